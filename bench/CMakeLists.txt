@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+# Google Benchmark programs (never run by ctest; run with tools/bench.sh).
+add_subdirectory(kin)
+add_subdirectory(filter)
+add_subdirectory(proto)
+if(PETMOCO_BUILD_RTL_SIM)
+  add_subdirectory(enc)
+endif()

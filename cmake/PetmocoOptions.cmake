@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+# Compile options shared by every petmoco target, as an interface target (no global flags).
+add_library(petmoco_options INTERFACE)
+add_library(petmoco::options ALIAS petmoco_options)
+target_compile_features(petmoco_options INTERFACE cxx_std_17)
+target_compile_options(petmoco_options INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()

@@ -1,0 +1,74 @@
+# SPDX-License-Identifier: MIT
+# Helpers for the firmware: read a Verilog file list, verilate one top into a static library,
+# add an RTL-vs-model GoogleTest, lint a top with Verilator, synthesize a top with yosys.
+find_program(PETMOCO_VERILATOR_WRAPPER NAMES verilator REQUIRED)
+option(PETMOCO_RTL_TRACE "Compile Verilated models with FST tracing (enable at run time with PETMOCO_FST=file.fst)" OFF)
+
+# petmoco_read_filelist(<out-var> <file.f>): the Verilog sources a file list names, as absolute
+# paths. Paths in the list are relative to the list's own folder (Verilator's -F rule); '#' and
+# '//' start comments.
+function(petmoco_read_filelist out_var filelist)
+  get_filename_component(list_dir "${filelist}" DIRECTORY)
+  file(STRINGS "${filelist}" lines)
+  set(sources "")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "(#|//).*$" "" line "${line}")
+    string(STRIP "${line}" line)
+    if(line STREQUAL "")
+      continue()
+    endif()
+    if(NOT IS_ABSOLUTE "${line}")
+      set(line "${list_dir}/${line}")
+    endif()
+    list(APPEND sources "${line}")
+  endforeach()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${filelist}")
+  set(${out_var} "${sources}" PARENT_SCOPE)
+endfunction()
+
+# petmoco_verilate(TARGET <lib> TOP <module> FILELIST <file.f> [ARGS ...])
+# One Verilated model per top, built once and shared by every test, tool and benchmark.
+function(petmoco_verilate)
+  cmake_parse_arguments(PV "" "TARGET;TOP;FILELIST" "ARGS" ${ARGN})
+  petmoco_read_filelist(sources "${PV_FILELIST}")
+  add_library(${PV_TARGET} STATIC)
+  set(trace_args "")
+  if(PETMOCO_RTL_TRACE)
+    set(trace_args TRACE_FST)
+    target_compile_definitions(${PV_TARGET} PUBLIC PETMOCO_RTL_TRACE=1)
+  endif()
+  verilate(${PV_TARGET} ${trace_args}
+    PREFIX V${PV_TOP}
+    TOP_MODULE ${PV_TOP}
+    SOURCES ${sources}
+    VERILATOR_ARGS --x-assign fast --x-initial unique -Wno-fatal ${PV_ARGS}
+    OPT_FAST -O2)
+  set_target_properties(${PV_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# petmoco_add_rtl_test(NAME <exe> SOURCES ... LIBS ...): a GoogleTest executable that drives a
+# Verilated model and its reference model side by side.
+function(petmoco_add_rtl_test)
+  cmake_parse_arguments(PT "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${PT_NAME} ${PT_SOURCES})
+  target_link_libraries(${PT_NAME} PRIVATE ${PT_LIBS} GTest::gtest_main petmoco::options)
+  gtest_discover_tests(${PT_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "rtl;${PT_LABELS}")
+endfunction()
+
+# petmoco_add_rtl_lint(NAME <test> TOP <module> FILELIST <file.f>): verilator --lint-only -Wall.
+function(petmoco_add_rtl_lint)
+  cmake_parse_arguments(PL "" "NAME;TOP;FILELIST" "" ${ARGN})
+  add_test(NAME ${PL_NAME}
+    COMMAND ${PETMOCO_VERILATOR_WRAPPER} --lint-only -Wall --top-module ${PL_TOP} -F ${PL_FILELIST})
+  set_tests_properties(${PL_NAME} PROPERTIES LABELS "rtl;lint")
+endfunction()
+
+# petmoco_add_rtl_synth(NAME <test> TOP <module> FILELIST <file.f> [ARGS ...]): yosys synthesis
+# for the Spartan-6, printing the cell counts (tools/rtl/synth.sh does the work).
+function(petmoco_add_rtl_synth)
+  cmake_parse_arguments(PS "" "NAME;TOP;FILELIST" "ARGS" ${ARGN})
+  add_test(NAME ${PS_NAME}
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/rtl/synth.sh --top ${PS_TOP} --filelist ${PS_FILELIST}
+            --out ${CMAKE_CURRENT_BINARY_DIR}/${PS_NAME} ${PS_ARGS})
+  set_tests_properties(${PS_NAME} PROPERTIES LABELS "rtl;synth" TIMEOUT 900)
+endfunction()

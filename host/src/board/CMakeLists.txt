@@ -1,0 +1,2 @@
+# SPDX-License-Identifier: MIT
+# petmoco::board sources (added to petmoco_host).

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: MIT
+# Everything that pretends to be hardware.
+add_subdirectory(model)
+add_subdirectory(plant)
+if(PETMOCO_BUILD_RTL_SIM)
+  add_subdirectory(verilator)
+endif()

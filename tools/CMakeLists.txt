@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+# Command-line programs, one folder each, sharing CLI11.
+if(PETMOCO_BUILD_RTL_SIM)
+  add_subdirectory(encdemo)
+endif()
+add_subdirectory(headmotion)

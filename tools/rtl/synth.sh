@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Synthesize one firmware top with yosys for the Spartan-6 and print its utilization.
+#   synth.sh --top MODULE --filelist FILE.f [--out DIR] [--family xc6s] [--lut-budget N]
+# Writes DIR/MODULE.edif (for ISE's back end) and DIR/MODULE.stat, and prints LUT/FF/CARRY4
+# counts. Exits 1 if yosys fails or if --lut-budget is given and the design uses more LUTs.
+set -euo pipefail
+top="" filelist="" out="" family="xc6s" lut_budget=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --top) top="$2"; shift 2 ;;
+    --filelist) filelist="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --family) family="$2"; shift 2 ;;
+    --lut-budget) lut_budget="$2"; shift 2 ;;
+    -h|--help) sed -n '3,7p' "$0"; exit 0 ;;
+    *) echo "synth.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[ -n "$top" ] && [ -n "$filelist" ] || { echo "synth.sh: --top and --filelist are required" >&2; exit 2; }
+out="${out:-synth_${top}}"
+mkdir -p "$out"
+list_dir=$(cd "$(dirname "$filelist")" && pwd)
+sources=()
+while IFS= read -r line; do
+  line="${line%%#*}"; line="${line%%//*}"; line="$(echo "$line" | xargs)"
+  [ -z "$line" ] && continue
+  case "$line" in /*) sources+=("$line") ;; *) sources+=("$list_dir/$line") ;; esac
+done < "$filelist"
+script="$out/$top.ys"
+{
+  for s in "${sources[@]}"; do echo "read_verilog -defer $s"; done
+  echo "synth_xilinx -family $family -top $top"
+  echo "tee -o $out/$top.stat stat"
+  echo "write_edif -pvector bra $out/$top.edif"
+} > "$script"
+yosys -q -l "$out/$top.log" -s "$script" > /dev/null
+stat="$out/$top.stat"
+count() { awk -v pat="$1" '$1 ~ pat {s += $2} END {print s + 0}' "$stat"; }
+luts=$(count '^LUT[1-6]$')
+ffs=$(count '^FD')
+carry=$(count '^CARRY4$')
+muxf=$(count '^MUXF[78]$')
+brams=$(count '^RAMB')
+dsps=$(count '^DSP48')
+lutram=$(count '^RAM(32|64|128|256)')
+printf '%s (%s): LUT %d  FF %d  CARRY4 %d  MUXF7/8 %d  LUTRAM %d  BRAM %d  DSP %d\n' \
+  "$top" "$family" "$luts" "$ffs" "$carry" "$muxf" "$lutram" "$brams" "$dsps"
+if [ -n "$lut_budget" ] && [ "$luts" -gt "$lut_budget" ]; then
+  echo "synth.sh: $top uses $luts LUTs, over the budget of $lut_budget" >&2
+  exit 1
+fi
