@@ -55,11 +55,13 @@ function(petmoco_add_rtl_test)
   gtest_discover_tests(${PT_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "rtl;${PT_LABELS}")
 endfunction()
 
-# petmoco_add_rtl_lint(NAME <test> TOP <module> FILELIST <file.f>): verilator --lint-only -Wall.
+# petmoco_add_rtl_lint(NAME <test> TOP <module> FILELIST <file.f>): verilator --lint-only -Wall,
+# with the per-case waivers of rtl/lint.vlt.
 function(petmoco_add_rtl_lint)
   cmake_parse_arguments(PL "" "NAME;TOP;FILELIST" "" ${ARGN})
   add_test(NAME ${PL_NAME}
-    COMMAND ${PETMOCO_VERILATOR_WRAPPER} --lint-only -Wall --top-module ${PL_TOP} -F ${PL_FILELIST})
+    COMMAND ${PETMOCO_VERILATOR_WRAPPER} --lint-only -Wall --top-module ${PL_TOP}
+            ${PROJECT_SOURCE_DIR}/rtl/lint.vlt -F ${PL_FILELIST})
   set_tests_properties(${PL_NAME} PROPERTIES LABELS "rtl;lint")
 endfunction()
 

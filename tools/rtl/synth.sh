@@ -36,7 +36,11 @@ script="$out/$top.ys"
 } > "$script"
 yosys -q -l "$out/$top.log" -s "$script" > /dev/null
 stat="$out/$top.stat"
-count() { awk -v pat="$1" '$1 ~ pat {s += $2} END {print s + 0}' "$stat"; }
+# With hierarchy kept, yosys prints one section per module and then the whole design under
+# "design hierarchy"; count only that last section (or the only one).
+count() {
+  awk -v pat="$1" '/=== design hierarchy ===/ {s = 0} $1 ~ pat {s += $2} END {print s + 0}' "$stat"
+}
 luts=$(count '^LUT[1-6]$')
 ffs=$(count '^FD')
 carry=$(count '^CARRY4$')

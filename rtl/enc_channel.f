@@ -1,0 +1,6 @@
+// File list of one encoder channel as a top (enc_channel); paths relative to this file.
+enc/enc_input_filter.v
+enc/enc_quadrature.v
+enc/enc_index.v
+enc/enc_period.v
+enc/enc_channel.v
