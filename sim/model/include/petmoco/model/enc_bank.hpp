@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// Cycle-accurate reference model of the encoder bank (docs/rtl.md, "Encoder bank").
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "petmoco/model/enc_channel.hpp"
+
+namespace petmoco::model {
+
+/// Everything the RTL bank sees in one cycle.
+struct EncBankInputs {
+  bool rst = false;
+  std::uint32_t a = 0, b = 0, index = 0;  ///< bit k = raw line of channel k+1
+  bool reg_wen = false;
+  std::uint8_t reg_waddr = 0;  ///< [7:4] channel 1..NumEnc, [3:0] offset
+  std::uint32_t reg_wdata = 0;
+  std::uint8_t reg_raddr = 0;
+  bool snap = false;
+  std::uint8_t snap_raddr = 0;  ///< field * NumEnc + (channel - 1)
+};
+
+/// The six real-time fields of the snapshot, in snapshot address order.
+enum class SnapField : int { kEncData = 0, kPeriod, kQtr1, kQtr5, kRun, kIndexLatch };
+inline constexpr int kNumSnapFields = 6;
+
+/// NumEnc channels, the register read mux and the snapshot register file.
+class EncBank {
+ public:
+  /// @throws petmoco::ConfigError if num_enc is outside 1..15 or a filter length is invalid.
+  explicit EncBank(int num_enc = 8, const EncChannelParams& params = {});
+
+  /// One rising clock edge.
+  void step(const EncBankInputs& in);
+
+  std::uint32_t regRdata() const { return reg_rdata_; }    ///< as reg_rdata_o
+  std::uint32_t snapRdata() const { return snap_rdata_; }  ///< as snap_rdata_o
+  const EncChannel& channel(int k) const { return channels_[static_cast<std::size_t>(k - 1)]; }
+  int numEnc() const { return num_enc_; }
+
+  /// What the read mux shows for an address now (the value reg_rdata_o takes at the next edge).
+  std::uint32_t readMux(std::uint8_t addr) const;
+  /// The snapshot register file entry at an address (0 past the end).
+  std::uint32_t snapshotEntry(std::uint8_t addr) const {
+    return addr < snapshot_.size() ? snapshot_[addr] : 0u;
+  }
+
+ private:
+  int num_enc_;
+  std::vector<EncChannel> channels_;
+  std::vector<std::uint32_t> snapshot_;
+  std::uint32_t reg_rdata_ = 0;
+  std::uint32_t snap_rdata_ = 0;
+};
+
+}  // namespace petmoco::model

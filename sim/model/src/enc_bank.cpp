@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// Encoder bank reference model: write decode, registered read mux and the coherent snapshot.
+#include "petmoco/model/enc_bank.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "petmoco/error.hpp"
+
+namespace petmoco::model {
+namespace {
+
+int checkedNumEnc(int num_enc) {
+  if (num_enc < 1 || num_enc > 15) {
+    throw ConfigError("EncBank: num_enc = " + std::to_string(num_enc) +
+                      " (the channel field is 4 bits: 1..15)");
+  }
+  return num_enc;
+}
+
+}  // namespace
+
+EncBank::EncBank(int num_enc, const EncChannelParams& params)
+    : num_enc_(checkedNumEnc(num_enc)),
+      channels_(static_cast<std::size_t>(num_enc), EncChannel(params)),
+      snapshot_(static_cast<std::size_t>(kNumSnapFields * num_enc), 0u) {}
+
+std::uint32_t EncBank::readMux(std::uint8_t addr) const {
+  const int ch = addr >> 4;
+  if (ch < 1 || ch > num_enc_) return 0;
+  return channels_[static_cast<std::size_t>(ch - 1)].reg(addr & 0xF);
+}
+
+void EncBank::step(const EncBankInputs& in) {
+  EncChannelInputs ci;
+  if (in.rst) {
+    ci.rst = true;
+    for (EncChannel& c : channels_) c.step(ci);
+    std::fill(snapshot_.begin(), snapshot_.end(), 0u);
+    reg_rdata_ = 0;
+    snap_rdata_ = 0;
+    return;
+  }
+  // Registered reads and the snapshot sample the values of this cycle (before the edge).
+  const std::uint32_t next_reg = readMux(in.reg_raddr);
+  const std::uint32_t next_snap = snapshotEntry(in.snap_raddr);
+  if (in.snap) {
+    const auto n = static_cast<std::size_t>(num_enc_);
+    for (std::size_t k = 0; k < n; ++k) {
+      const EncChannel& c = channels_[k];
+      snapshot_[0 * n + k] = c.encData();
+      snapshot_[1 * n + k] = c.period();
+      snapshot_[2 * n + k] = c.qtr1();
+      snapshot_[3 * n + k] = c.qtr5();
+      snapshot_[4 * n + k] = c.run();
+      snapshot_[5 * n + k] = c.indexLatch();
+    }
+  }
+  const int wch = in.reg_waddr >> 4;
+  const int woff = in.reg_waddr & 0xF;
+  ci.load_value = in.reg_wdata & 0xFFFFFFu;
+  ci.ctrl_wdata = in.reg_wdata;
+  for (int k = 1; k <= num_enc_; ++k) {
+    const auto bit = static_cast<unsigned>(k - 1);
+    ci.a = (in.a >> bit) & 1u;
+    ci.b = (in.b >> bit) & 1u;
+    ci.index = (in.index >> bit) & 1u;
+    const bool sel = in.reg_wen && wch == k;
+    ci.load = sel && woff == 4;
+    ci.ctrl_we = sel && woff == 12;
+    channels_[static_cast<std::size_t>(k - 1)].step(ci);
+  }
+  reg_rdata_ = next_reg;
+  snap_rdata_ = next_snap;
+}
+
+}  // namespace petmoco::model
