@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: MIT
+// Tests of forward kinematics: round trip, cold-start coverage, warm tracking, quantisation
+// noise against linear error propagation, and the failure statuses.
+#include "petmoco/kin/forward_kinematics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+
+#include "test_util.hpp"
+
+namespace petmoco::kin {
+namespace {
+
+using test::kPi;
+using test::randomEnvelopePose;
+using test::rotationError;
+using test::translationError;
+
+TEST(ForwardKinematics, RoundTripsRandomEnvelopePosesBelowOneNanometre) {
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  std::mt19937_64 rng(1);
+  for (int k = 0; k < 5000; ++k) {
+    const Pose truth = randomEnvelopePose(rng);
+    const FkResult r = solveForwardKinematics(platform, platform.lengths(truth), Pose::identity());
+    ASSERT_EQ(r.status, FkStatus::kConverged) << k;
+    ASSERT_LT(translationError(r.T_ring_helmet, truth), 1e-9) << k;
+    // Rotation error expressed at the characteristic length (100 mm).
+    ASSERT_LT(rotationError(r.T_ring_helmet, truth) * kCharacteristicLengthMm, 1e-9) << k;
+    ASSERT_LT(r.residual_mm, 1e-9);
+    ASSERT_GT(r.condition, 1.0);
+  }
+}
+
+TEST(ForwardKinematics, ColdStartFromNominalConvergesEverywhereInTheEnvelope) {
+  // Every corner, edge and face centre of the +-20 mm / +-10 deg box (3^6 = 729 poses) plus
+  // random interior poses, each solved from the nominal pose.
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  int worst_iterations = 0;
+  long total_iterations = 0;
+  int solves = 0;
+  auto check = [&](const Pose& truth) {
+    const FkResult r = solveForwardKinematics(platform, platform.lengths(truth), Pose::identity());
+    EXPECT_EQ(r.status, FkStatus::kConverged) << truth.toXyzRpyDeg().transpose();
+    EXPECT_LT(translationError(r.T_ring_helmet, truth), 1e-9);
+    EXPECT_LT(rotationError(r.T_ring_helmet, truth), 1e-11);
+    EXPECT_FALSE(r.damped);
+    worst_iterations = std::max(worst_iterations, r.iterations);
+    total_iterations += r.iterations;
+    ++solves;
+  };
+  const double steps[3] = {-1.0, 0.0, 1.0};
+  for (double x : steps)
+    for (double y : steps)
+      for (double z : steps)
+        for (double a : steps)
+          for (double b : steps)
+            for (double c : steps)
+              check(Pose::fromXyzRpyDeg(20 * x, 20 * y, 20 * z, 10 * a, 10 * b, 10 * c));
+  std::mt19937_64 rng(2);
+  for (int k = 0; k < 20000; ++k) check(randomEnvelopePose(rng));
+  // Reference 2.3 measured a mean of 4.09 and a maximum of 6 iterations (to 1e-6 mm there).
+  EXPECT_LE(worst_iterations, 7);
+  EXPECT_LT(static_cast<double>(total_iterations) / solves, 5.5);
+}
+
+TEST(ForwardKinematics, WarmStartTracksA1kHzHeadTrajectoryInFewIterations) {
+  // The head-like motion of reference 2.3 (20 mm at 0.85 Hz, 15 mm at 1.7 Hz, 3-5 deg) at 1 kHz.
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  ForwardKinematicsTracker tracker(platform);
+  int worst = 0;
+  long total = 0;
+  for (int n = 0; n < 5000; ++n) {
+    const double t = n * 1e-3;
+    const double w1 = 2 * kPi * 0.85 * t, w2 = 2 * kPi * 1.7 * t;
+    const Pose truth = Pose::fromXyzRpyDeg(10 * std::sin(w1), 7.5 * std::sin(w2), 5 * std::cos(w2),
+                                           4 * std::sin(w2), 5 * std::sin(w1), 3 * std::cos(w1));
+    const FkResult r = tracker.update(platform.lengths(truth));
+    ASSERT_EQ(r.status, FkStatus::kConverged) << n;
+    ASSERT_LT(translationError(r.T_ring_helmet, truth), 1e-9) << n;
+    worst = std::max(worst, r.iterations);
+    total += r.iterations;
+  }
+  // About 0.1 mm per step; Newton's error squares each iteration (0.1 -> 1e-4 -> 1e-10 mm).
+  EXPECT_LE(worst, 4);
+  EXPECT_LE(static_cast<double>(total) / 5000.0, 3.5);
+}
+
+TEST(ForwardKinematics, QuantisedLengthsGiveThePoseNoiseOfLinearErrorPropagation) {
+  // Lengths quantised to 1/60 mm have errors uniform in +-1/120 mm, sigma_L = (1/60)/sqrt(12).
+  // Linear propagation: pose error = J^-1 * length error, covariance sigma_L^2 (J^T J)^-1.
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  const double sigma_l = (1.0 / 60.0) / std::sqrt(12.0);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);  // mm / deg around nominal
+  const int n = 4000;
+  Vector6 sum_sq_measured = Vector6::Zero();
+  Vector6 sum_sq_predicted = Vector6::Zero();
+  double worst_linearisation = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Pose truth = Pose::fromXyzRpyDeg(jitter(rng), jitter(rng), jitter(rng), jitter(rng),
+                                           jitter(rng), jitter(rng));
+    const Vector6 l = platform.lengths(truth);
+    Counts counts{};
+    const Vector6 c = platform.countsFromLengths(l);
+    for (int i = 0; i < kNumStrings; ++i) counts[i] = static_cast<std::int32_t>(std::lround(c(i)));
+    const Vector6 lq = platform.lengthsFromCounts(counts);
+    const FkResult r = solveForwardKinematics(platform, lq, truth);
+    ASSERT_EQ(r.status, FkStatus::kConverged);
+    Vector6 e;
+    e.head<3>() = r.T_ring_helmet.translation_mm - truth.translation_mm;
+    e.tail<3>() = logSo3(r.T_ring_helmet.rotation * truth.rotation.transpose());
+    const Matrix6 j = platform.jacobian(truth);
+    const Vector6 linear = j.partialPivLu().solve(lq - l);
+    worst_linearisation = std::max(worst_linearisation, (e - linear).cwiseAbs().maxCoeff());
+    sum_sq_measured += e.cwiseAbs2();
+    const Matrix6 jinv = j.inverse();
+    sum_sq_predicted += (sigma_l * sigma_l) * (jinv * jinv.transpose()).diagonal();
+  }
+  // Each sample's error is the linear prediction up to second order (|dl| < 0.01 mm, errors
+  // ~0.005 mm): the difference is 1000 times smaller than the error itself.
+  EXPECT_LT(worst_linearisation, 1e-5);
+  const Vector6 measured = (sum_sq_measured / n).cwiseSqrt();
+  const Vector6 predicted = (sum_sq_predicted / n).cwiseSqrt();
+  for (int k = 0; k < 6; ++k) {
+    // Standard deviation from 4000 samples: relative standard error about 1/sqrt(2n) = 1.1 %.
+    EXPECT_NEAR(measured(k) / predicted(k), 1.0, 0.05) << k;
+  }
+  // Reference 1.2: sigma_pos ~ 0.005/0.005/0.003 mm and sigma_rot ~ 0.003 deg at nominal.
+  EXPECT_NEAR(predicted(0), 0.005, 0.001);
+  EXPECT_NEAR(predicted(1), 0.005, 0.001);
+  EXPECT_NEAR(predicted(2), 0.003, 0.001);
+  for (int k = 3; k < 6; ++k) EXPECT_NEAR(predicted(k) * 180 / kPi, 0.003, 0.0015) << k;
+}
+
+TEST(ForwardKinematics, MirrorAssemblyModeIsFlaggedImplausible) {
+  // Reflecting the helmet through the encoder plane z = 85 mm keeps every length (all b_i lie in
+  // that plane and all p_i in the helmet's z = 0 plane): t' = (0, 0, 170), R' = I at nominal.
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  const Vector6 l = platform.lengths(Pose::identity());
+  const Pose mirror_guess = Pose::fromXyzRpyDeg(1, -1, 168, 2, -1, 1);
+  const FkResult r = solveForwardKinematics(platform, l, mirror_guess);
+  EXPECT_EQ(r.status, FkStatus::kImplausible);
+  EXPECT_NEAR(r.T_ring_helmet.translation_mm.z(), 170.0, 1e-6);
+  EXPECT_LT(r.residual_mm, 1e-9);
+  FkOptions no_check;
+  no_check.check_plausibility = false;
+  EXPECT_EQ(solveForwardKinematics(platform, l, mirror_guess, no_check).status,
+            FkStatus::kConverged);
+}
+
+TEST(ForwardKinematics, JumpBeyondTheStepBoundIsFlaggedImplausible) {
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  FkOptions options;
+  options.max_step_mm = 1.0;
+  options.max_step_deg = 0.5;
+  const Pose start = Pose::fromXyzRpyDeg(2, 0, 0, 0, 0, 0);
+  // 0.9 mm and 0.4 deg away: accepted. 3 mm away, or 1 deg: rejected.
+  EXPECT_EQ(
+      solveForwardKinematics(platform, platform.lengths(Pose::fromXyzRpyDeg(2.9, 0, 0, 0, 0, 0.4)),
+                             start, options)
+          .status,
+      FkStatus::kConverged);
+  EXPECT_EQ(solveForwardKinematics(
+                platform, platform.lengths(Pose::fromXyzRpyDeg(5, 0, 0, 0, 0, 0)), start, options)
+                .status,
+            FkStatus::kImplausible);
+  EXPECT_EQ(solveForwardKinematics(
+                platform, platform.lengths(Pose::fromXyzRpyDeg(2, 0, 0, 1, 0, 0)), start, options)
+                .status,
+            FkStatus::kImplausible);
+}
+
+TEST(ForwardKinematics, NearSingularGeometryUsesDampedLeastSquaresAndSaysSo) {
+  // Shrink the helmet points to a 1 mm ellipse: rotations barely change the lengths, so the
+  // scaled Jacobian is close to rank 3 (its condition number is in the hundreds).
+  const StringPlatform base = StringPlatform::proposedGeometry();
+  std::array<StringSpec, kNumStrings> specs{};
+  for (int i = 0; i < kNumStrings; ++i) {
+    specs[i] = base.spec(i);
+    specs[i].p_helmet_mm *= 0.01;
+  }
+  const StringPlatform platform(specs, "tiny helmet");
+  EXPECT_GT(scaledCondition(platform.jacobian(Pose::identity())), 100.0);
+  const Pose truth = Pose::fromXyzRpyDeg(3, -2, 1, 0.5, 0.3, -0.2);
+  FkOptions options;
+  options.max_iterations = 50;
+  const FkResult r =
+      solveForwardKinematics(platform, platform.lengths(truth), Pose::identity(), options);
+  EXPECT_EQ(r.status, FkStatus::kNearSingular);
+  EXPECT_TRUE(r.damped);
+  EXPECT_LT(r.residual_mm, 1e-9);
+  EXPECT_GT(r.condition, options.max_condition);
+  // The lengths still fix the translation well.
+  EXPECT_LT(translationError(r.T_ring_helmet, truth), 1e-3);
+}
+
+TEST(ForwardKinematics, IterationCapAndNonFiniteInputReportNotConverged) {
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  const Vector6 l = platform.lengths(Pose::fromXyzRpyDeg(15, -15, 10, 8, -8, 8));
+  FkOptions one;
+  one.max_iterations = 1;
+  const FkResult r = solveForwardKinematics(platform, l, Pose::identity(), one);
+  EXPECT_EQ(r.status, FkStatus::kNotConverged);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_GT(r.residual_mm, 1e-6);
+  Vector6 bad = l;
+  bad(3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(solveForwardKinematics(platform, bad, Pose::identity()).status,
+            FkStatus::kNotConverged);
+}
+
+TEST(ForwardKinematicsTracker, KeepsTheLastGoodPoseWhenASampleIsRejected) {
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  FkOptions options;
+  options.max_step_mm = 1.0;
+  ForwardKinematicsTracker tracker(platform, options);
+  const Pose a = Pose::fromXyzRpyDeg(0.5, 0, 0, 0, 0, 0);
+  EXPECT_EQ(tracker.update(platform.lengths(a)).status, FkStatus::kConverged);
+  EXPECT_LT(translationError(tracker.lastAccepted(), a), 1e-9);
+  const FkResult jump = tracker.update(platform.lengths(Pose::fromXyzRpyDeg(10, 0, 0, 0, 0, 0)));
+  EXPECT_EQ(jump.status, FkStatus::kImplausible);
+  EXPECT_LT(translationError(tracker.lastAccepted(), a), 1e-9);
+}
+
+TEST(FkStatus, HasReadableNames) {
+  EXPECT_STREQ(toString(FkStatus::kConverged), "converged");
+  EXPECT_STREQ(toString(FkStatus::kNotConverged), "not converged");
+  EXPECT_STREQ(toString(FkStatus::kNearSingular), "near singular");
+  EXPECT_STREQ(toString(FkStatus::kImplausible), "implausible");
+}
+
+}  // namespace
+}  // namespace petmoco::kin
