@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+// Directed tests of the encoder channel RTL alone, with expected values written by hand from
+// docs/rtl.md (independent of the reference model).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "Venc_channel.h"
+#include "petmoco/plant/string_encoder.hpp"
+#include "petmoco/rtl/rtl_sim.hpp"
+
+namespace petmoco::test {
+namespace {
+
+constexpr int kDebounce = 9;
+// A lasting raw change is sampled by the edge it was set before (s1), then s2, then N history
+// edges, the filter output edge and the count edge: 2 + 9 + 1 + 1 = 13 edges.
+constexpr int kEdgesToCount = 13;
+
+class Channel {
+ public:
+  Channel() : sim_(11) {
+    // Inputs start random in a Verilated model (randReset): drive every one before reset.
+    top().enc_a_i = 0;
+    top().enc_b_i = 0;
+    top().enc_i_i = 0;
+    top().load_i = 0;
+    top().load_value_i = 0;
+    top().ctrl_we_i = 0;
+    top().ctrl_arm_i = 0;
+    top().ctrl_clear_i = 0;
+    sim_.reset(2);
+    hold(20);  // arm: ArmCycles = 9 + 4 edges after reset
+  }
+  Venc_channel& top() { return sim_.top(); }
+  void hold(int edges) {
+    for (int i = 0; i < edges; ++i) sim_.tick();
+  }
+  void moveTo(std::int64_t position) {
+    const auto levels = plant::levelsAt(position, 0);
+    top().enc_a_i = levels.a;
+    top().enc_b_i = levels.b;
+    hold(50);
+  }
+  std::uint32_t count() { return top().enc_data_o & 0xFFFFFFu; }
+
+ private:
+  rtl::RtlSim<Venc_channel> sim_;
+};
+
+TEST(EncChannel, CountsReversalWithCurrentDirection) {
+  Channel ch;
+  // Forward 6 counts, back 4, forward 3: the count follows the position exactly. (The stock dVRK
+  // EncQuad reads 0x800007, 0x800006, 0x800005, 0x800004 for the four reverse steps.)
+  const std::int64_t path[] = {1, 2, 3, 4, 5, 6, 5, 4, 3, 2, 3, 4, 5};
+  for (std::int64_t p : path) {
+    ch.moveTo(p);
+    EXPECT_EQ(ch.count(), 0x800000u + static_cast<std::uint32_t>(p)) << "position " << p;
+  }
+  EXPECT_EQ(ch.top().index_status_o >> 16, 0u);  // no errors
+}
+
+TEST(EncChannel, DebounceRejectsPulseShorterThanFilterLength) {
+  Channel ch;
+  ch.top().enc_a_i = 1;  // N-1 = 8 cycles high: never reaches the filter output
+  ch.hold(kDebounce - 1);
+  ch.top().enc_a_i = 0;
+  ch.hold(40);
+  EXPECT_EQ(ch.count(), 0x800000u);
+  EXPECT_EQ(ch.top().qtr1_o, 0x83FFFFFFu);  // no event entered the queue
+}
+
+TEST(EncChannel, DebouncePassesPulseOfFilterLength) {
+  Channel ch;
+  ch.top().enc_a_i = 1;  // exactly N cycles high: up one count, then back down
+  ch.hold(kDebounce);
+  ch.top().enc_a_i = 0;
+  ch.hold(kEdgesToCount - kDebounce);
+  EXPECT_EQ(ch.count(), 0x800001u);
+  ch.hold(kDebounce);
+  EXPECT_EQ(ch.count(), 0x800000u);
+}
+
+TEST(EncChannel, CountChangesThirteenEdgesAfterRawChange) {
+  Channel ch;
+  ch.top().enc_a_i = 1;
+  ch.hold(kEdgesToCount - 1);
+  EXPECT_EQ(ch.count(), 0x800000u);
+  ch.hold(1);
+  EXPECT_EQ(ch.count(), 0x800001u);
+}
+
+TEST(EncChannel, SimultaneousAbChangeIsAnErrorAndLeavesCount) {
+  Channel ch;
+  ch.top().enc_a_i = 1;
+  ch.top().enc_b_i = 1;  // 00 -> 11 in one sample
+  ch.hold(40);
+  EXPECT_EQ(ch.count(), 0x800000u);
+  EXPECT_EQ(ch.top().index_status_o >> 15, (1u << 1) | 1u);  // error count 1, error flag
+  EXPECT_EQ(ch.top().period_o & (1u << 28), 1u << 28);        // error within the last four
+}
+
+TEST(EncChannel, RunCountsCyclesBetweenEventsMinusOne) {
+  Channel ch;
+  ch.moveTo(1);  // moveTo holds 50 edges between changes
+  ch.moveTo(2);
+  // Two events 50 edges apart: QTR1 holds 49 (dVRK: "49 for edges 50 cycles apart"), direction
+  // up, edge mask B rising (0b0100) for 10 -> 11.
+  EXPECT_EQ(ch.top().qtr1_o, (1u << 30) | (0x4u << 26) | 49u);
+}
+
+TEST(EncChannel, OverflowIsStickyAndClearedByPreload) {
+  Channel ch;
+  ch.top().load_i = 1;
+  ch.top().load_value_i = 0xFFFFFF;
+  ch.hold(1);
+  ch.top().load_i = 0;
+  EXPECT_EQ(ch.top().enc_data_o, 0x00FFFFFFu);
+  ch.moveTo(1);  // up one: wraps to 0 and sets overflow
+  EXPECT_EQ(ch.top().enc_data_o, 0x01000000u);
+  ch.moveTo(0);  // back down: count 0xFFFFFF, overflow stays
+  EXPECT_EQ(ch.top().enc_data_o, 0x01FFFFFFu);
+  ch.top().load_i = 1;
+  ch.top().load_value_i = 0x123456;
+  ch.hold(1);
+  ch.top().load_i = 0;
+  EXPECT_EQ(ch.top().enc_data_o, 0x00123456u);
+  EXPECT_EQ(ch.top().enc_load_o, 0x00123456u);
+}
+
+TEST(EncChannel, IndexLatchesCountAndHomingPreloads) {
+  Channel ch;
+  ch.moveTo(1);
+  ch.moveTo(2);
+  ch.moveTo(3);
+  ch.top().enc_i_i = 1;
+  ch.hold(40);
+  ch.top().enc_i_i = 0;
+  ch.hold(40);
+  // Latched at count 0x800003, direction up, no overflow; one index seen.
+  EXPECT_EQ(ch.top().index_latch_o, (1u << 28) | (1u << 25) | 0x800003u);
+  EXPECT_EQ(ch.top().index_status_o & 0x1Fu, 0x11u);  // valid, count 1
+  // Arm homing with preload 0x000100: the next index loads the count and disarms.
+  ch.top().load_i = 1;
+  ch.top().load_value_i = 0x000100;
+  ch.hold(1);
+  ch.top().load_i = 0;
+  ch.top().ctrl_we_i = 1;
+  ch.top().ctrl_arm_i = 1;
+  ch.hold(1);
+  ch.top().ctrl_we_i = 0;
+  ch.top().ctrl_arm_i = 0;
+  EXPECT_EQ(ch.top().index_status_o & 0x300u, 0x100u);  // armed, not homed
+  ch.moveTo(4);
+  ch.top().enc_i_i = 1;
+  ch.hold(40);
+  EXPECT_EQ(ch.count(), 0x000100u);
+  EXPECT_EQ(ch.top().index_status_o & 0x300u, 0x200u);  // homed, disarmed
+  EXPECT_EQ(ch.top().index_latch_o, (2u << 28) | (1u << 25) | 0x000101u);
+}
+
+}  // namespace
+}  // namespace petmoco::test
