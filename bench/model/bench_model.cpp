@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+// Reference-model speed: simulated 49.152 MHz sysclk cycles per second, one channel and the bank.
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "petmoco/model/enc_bank.hpp"
+#include "petmoco/model/enc_channel.hpp"
+#include "petmoco/plant/string_encoder.hpp"
+
+namespace {
+
+constexpr double kSysclkHz = 49.152e6;
+constexpr std::size_t kPatternLen = 1u << 16;  // cycles in the precomputed stimulus
+
+// Quadrature stimulus for 8 channels over kPatternLen cycles: channel k moves one count every
+// 37 + 23 k cycles (fast: about 40-200 mm/s of string at 60 counts/mm would be 1600+ cycles, so
+// this is a harder case with many more events), with an index every 3000 counts.
+struct Pattern {
+  std::vector<std::uint32_t> a, b, index;
+  Pattern() : a(kPatternLen), b(kPatternLen), index(kPatternLen) {
+    for (std::size_t s = 0; s < kPatternLen; ++s) {
+      for (unsigned k = 0; k < 8; ++k) {
+        const std::int64_t pos = static_cast<std::int64_t>(s / (37 + 23 * k));
+        const petmoco::plant::QuadratureLevels l = petmoco::plant::levelsAt(pos, 3000);
+        a[s] |= static_cast<std::uint32_t>(l.a) << k;
+        b[s] |= static_cast<std::uint32_t>(l.b) << k;
+        index[s] |= static_cast<std::uint32_t>(l.index) << k;
+      }
+    }
+  }
+};
+
+const Pattern& pattern() {
+  static const Pattern p;
+  return p;
+}
+
+void setRates(benchmark::State& state, std::int64_t cycles) {
+  state.SetItemsProcessed(cycles);
+  // Simulated seconds per wall second: the ratio to real time.
+  state.counters["x_realtime"] =
+      benchmark::Counter(static_cast<double>(cycles) / kSysclkHz, benchmark::Counter::kIsRate);
+}
+
+void BM_ChannelMoving(benchmark::State& state) {
+  const Pattern& p = pattern();
+  petmoco::model::EncChannel ch;
+  petmoco::model::EncChannelInputs in;
+  std::size_t i = 0;
+  std::int64_t cycles = 0;
+  for (auto _ : state) {
+    for (int n = 0; n < 1024; ++n) {
+      in.a = p.a[i] & 1u;
+      in.b = p.b[i] & 1u;
+      in.index = p.index[i] & 1u;
+      ch.step(in);
+      i = (i + 1) & (kPatternLen - 1);
+    }
+    cycles += 1024;
+    benchmark::DoNotOptimize(ch.state().count);
+  }
+  setRates(state, cycles);
+}
+BENCHMARK(BM_ChannelMoving);
+
+void BM_ChannelIdle(benchmark::State& state) {
+  petmoco::model::EncChannel ch;
+  const petmoco::model::EncChannelInputs in;
+  std::int64_t cycles = 0;
+  for (auto _ : state) {
+    for (int n = 0; n < 1024; ++n) ch.step(in);
+    cycles += 1024;
+    benchmark::DoNotOptimize(ch.state().run);
+  }
+  setRates(state, cycles);
+}
+BENCHMARK(BM_ChannelIdle);
+
+void BM_BankAllChannelsMoving(benchmark::State& state) {
+  const Pattern& p = pattern();
+  petmoco::model::EncBank bank(8);
+  petmoco::model::EncBankInputs in;
+  std::size_t i = 0;
+  std::int64_t cycles = 0;
+  for (auto _ : state) {
+    for (int n = 0; n < 1024; ++n) {
+      in.a = p.a[i];
+      in.b = p.b[i];
+      in.index = p.index[i];
+      in.reg_raddr = static_cast<std::uint8_t>(i);  // a read every cycle, sweeping all addresses
+      in.snap = (i & 0x3FFF) == 0;                  // a snapshot every 16384 cycles (1/3 ms)
+      in.snap_raddr = static_cast<std::uint8_t>(i % 48);
+      bank.step(in);
+      i = (i + 1) & (kPatternLen - 1);
+    }
+    cycles += 1024;
+    benchmark::DoNotOptimize(bank.regRdata());
+  }
+  setRates(state, cycles);
+}
+BENCHMARK(BM_BankAllChannelsMoving);
+
+}  // namespace
+
+BENCHMARK_MAIN();
