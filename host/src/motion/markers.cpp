@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: MIT
+// TRC and marker-CSV readers, and reading by extension.
+#include "petmoco/motion/markers.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "petmoco/error.hpp"
+#include "text_util.hpp"
+
+namespace petmoco::motion {
+namespace {
+
+using detail::parseNumber;
+using detail::split;
+using detail::trim;
+
+double unitScale(const std::string& path, const std::string& field, const std::string& units) {
+  if (units == "mm") {
+    return 1.0;
+  }
+  if (units == "cm") {
+    return 10.0;
+  }
+  if (units == "m") {
+    return 1000.0;
+  }
+  throw ConfigError(path + ": " + field + ": '" + units + "' is not mm, cm or m");
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) {
+    if (c >= 'A' && c <= 'Z') {
+      c = static_cast<char>(c - 'A' + 'a');
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+std::optional<std::size_t> MarkerData::find(const std::string& label) const {
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == label) {
+      return i;
+    }
+  }
+  return std::nullopt;
+}
+
+MarkerData readTrc(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError(path + ": cannot open the TRC file");
+  }
+  auto fail = [&path](int line, const std::string& field, const std::string& why) {
+    throw ConfigError(path + ": TRC line " + std::to_string(line) + ", " + field + ": " + why);
+  };
+  std::vector<std::string> head(5);
+  for (int i = 0; i < 5; ++i) {
+    if (!std::getline(in, head[static_cast<std::size_t>(i)])) {
+      fail(i + 1, "header", "file ends inside the 5-line header");
+    }
+  }
+  if (head[0].rfind("PathFileType", 0) != 0) {
+    fail(1, "PathFileType", "the first line does not start with PathFileType: not a TRC file");
+  }
+  const std::vector<std::string> keys = split(head[1], '\t');
+  const std::vector<std::string> values = split(head[2], '\t');
+  std::map<std::string, std::string> meta;
+  for (std::size_t i = 0; i < keys.size() && i < values.size(); ++i) {
+    meta[trim(keys[i])] = trim(values[i]);
+  }
+  auto metaNumber = [&](const std::string& key) {
+    const auto it = meta.find(key);
+    double v = 0.0;
+    if (it == meta.end()) {
+      fail(2, key, "missing from the header");
+    }
+    if (!parseNumber(it->second, v) || std::isnan(v)) {
+      fail(3, key, "'" + it->second + "' is not a number");
+    }
+    return v;
+  };
+  const double rate = metaNumber("DataRate");
+  if (rate <= 0.0) {
+    fail(3, "DataRate", "must be > 0");
+  }
+  const double num_frames = metaNumber("NumFrames");
+  const double num_markers = metaNumber("NumMarkers");
+  if (num_markers < 1 || num_markers != std::floor(num_markers)) {
+    fail(3, "NumMarkers", "must be a positive integer");
+  }
+  const double scale = unitScale(path, "TRC line 3, Units", meta.count("Units") ? meta["Units"] : "");
+
+  std::vector<std::string> labels;
+  const std::vector<std::string> label_fields = split(head[3], '\t');
+  for (std::size_t i = 2; i < label_fields.size(); ++i) {
+    const std::string l = trim(label_fields[i]);
+    if (!l.empty()) {
+      labels.push_back(l);
+    }
+  }
+  const std::size_t m = static_cast<std::size_t>(num_markers);
+  if (labels.size() != m) {
+    fail(4, "marker labels", std::to_string(labels.size()) + " labels but NumMarkers is " +
+                                 std::to_string(m));
+  }
+  MarkerData out;
+  out.source = path;
+  out.labels = labels;
+  out.rate_hz = rate;
+  std::string line;
+  int line_no = 5;
+  bool first = true;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) {
+      continue;
+    }
+    const std::vector<std::string> f = split(line, '\t');
+    double frame = 0.0;
+    if (!parseNumber(f[0], frame) || std::isnan(frame)) {
+      fail(line_no, "Frame#", "'" + f[0] + "' is not a frame number");
+    }
+    if (first) {
+      out.first_frame = static_cast<int>(frame);
+      first = false;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      Eigen::Vector3d p;
+      bool ok = true;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::size_t col = 2 + 3 * k + a;
+        double v = std::nan("");
+        if (col < f.size() && !parseNumber(f[col], v)) {
+          fail(line_no, labels[k] + " column " + std::to_string(col + 1),
+               "'" + f[col] + "' is not a number");
+        }
+        ok = ok && !std::isnan(v);
+        p[static_cast<Eigen::Index>(a)] = v * scale;
+      }
+      out.xyz.push_back(ok ? p : Eigen::Vector3d::Constant(std::nan("")));
+      out.valid.push_back(ok ? 1 : 0);
+    }
+    ++out.frames;
+  }
+  if (static_cast<double>(out.frames) != num_frames) {
+    fail(3, "NumFrames", "says " + meta["NumFrames"] + " but the file has " +
+                             std::to_string(out.frames) + " data rows");
+  }
+  if (out.frames == 0) {
+    fail(line_no, "data", "no data rows");
+  }
+  return out;
+}
+
+MarkerData readMarkerCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError(path + ": cannot open the marker CSV file");
+  }
+  auto fail = [&path](int line, const std::string& field, const std::string& why) {
+    throw ConfigError(path + ": marker CSV line " + std::to_string(line) + ", " + field + ": " +
+                      why);
+  };
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!trim(line).empty() && trim(line)[0] != '#') {
+      header = split(line, ',');
+      break;
+    }
+  }
+  if (header.size() < 5 || trim(header[0]) != "frame" || trim(header[1]) != "time_s") {
+    fail(line_no, "header", "expected 'frame,time_s,<marker>_x,<marker>_y,<marker>_z,...'");
+  }
+  if ((header.size() - 2) % 3 != 0) {
+    fail(line_no, "header", std::to_string(header.size() - 2) +
+                                " marker columns is not a multiple of 3");
+  }
+  MarkerData out;
+  out.source = path;
+  for (std::size_t c = 2; c < header.size(); c += 3) {
+    const std::string x = trim(header[c]);
+    if (x.size() < 3 || x.compare(x.size() - 2, 2, "_x") != 0) {
+      fail(line_no, "column " + std::to_string(c + 1), "'" + x + "' does not end in _x");
+    }
+    const std::string stem = x.substr(0, x.size() - 2);
+    if (trim(header[c + 1]) != stem + "_y" || trim(header[c + 2]) != stem + "_z") {
+      fail(line_no, "columns " + std::to_string(c + 2) + "-" + std::to_string(c + 3),
+           "expected " + stem + "_y," + stem + "_z");
+    }
+    out.labels.push_back(stem);
+  }
+  const std::size_t m = out.labels.size();
+  std::vector<double> times;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty() || trim(line)[0] == '#') {
+      continue;
+    }
+    const std::vector<std::string> f = split(line, ',');
+    if (f.size() != header.size()) {
+      fail(line_no, "row", std::to_string(f.size()) + " fields, the header has " +
+                               std::to_string(header.size()));
+    }
+    double frame = 0.0;
+    double t = 0.0;
+    if (!parseNumber(f[0], frame) || std::isnan(frame)) {
+      fail(line_no, "frame", "'" + f[0] + "' is not a number");
+    }
+    if (!parseNumber(f[1], t) || std::isnan(t)) {
+      fail(line_no, "time_s", "'" + f[1] + "' is not a number");
+    }
+    if (!times.empty() && t <= times.back()) {
+      fail(line_no, "time_s", "does not increase");
+    }
+    if (times.empty()) {
+      out.first_frame = static_cast<int>(frame);
+    }
+    times.push_back(t);
+    for (std::size_t k = 0; k < m; ++k) {
+      Eigen::Vector3d p;
+      for (std::size_t a = 0; a < 3; ++a) {
+        double v = 0.0;
+        if (!parseNumber(f[2 + 3 * k + a], v)) {
+          fail(line_no, trim(header[2 + 3 * k + a]), "'" + f[2 + 3 * k + a] + "' is not a number");
+        }
+        p[static_cast<Eigen::Index>(a)] = v;
+      }
+      const bool ok = p.allFinite();
+      out.xyz.push_back(ok ? p : Eigen::Vector3d::Constant(std::nan("")));
+      out.valid.push_back(ok ? 1 : 0);
+    }
+  }
+  out.frames = times.size();
+  if (out.frames < 2) {
+    fail(line_no, "data", "needs at least 2 rows to know the rate");
+  }
+  out.rate_hz = detail::snapRate(static_cast<double>(out.frames - 1) / (times.back() - times[0]));
+  return out;
+}
+
+MarkerData readMarkers(const std::string& path, MarkerFormat format) {
+  if (format == MarkerFormat::kAuto) {
+    const std::size_t dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : lower(path.substr(dot + 1));
+    if (ext == "c3d") {
+      format = MarkerFormat::kC3d;
+    } else if (ext == "trc") {
+      format = MarkerFormat::kTrc;
+    } else if (ext == "csv") {
+      format = MarkerFormat::kCsv;
+    } else {
+      throw ConfigError(path + ": unknown marker file extension '" + ext +
+                        "' (expected .c3d, .trc or .csv; or give the format)");
+    }
+  }
+  switch (format) {
+    case MarkerFormat::kC3d:
+      return readC3d(path);
+    case MarkerFormat::kTrc:
+      return readTrc(path);
+    case MarkerFormat::kCsv:
+    case MarkerFormat::kAuto:
+    default:
+      return readMarkerCsv(path);
+  }
+}
+
+}  // namespace petmoco::motion

@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: MIT
+// Trajectory CSV writer and reader, and the per-axis mean/SD table.
+#include "petmoco/motion/trajectory.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "petmoco/error.hpp"
+#include "text_util.hpp"
+
+namespace petmoco::motion {
+namespace {
+
+const std::array<const char*, 19> kColumns = {
+    "t",  "x",  "y",  "z",  "roll",  "pitch",  "yaw",  "vx",  "vy",     "vz",
+    "vroll", "vpitch", "vyaw", "ax", "ay", "az", "aroll", "apitch", "ayaw"};
+
+}  // namespace
+
+void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
+                        const std::vector<std::string>& comments) {
+  std::ofstream out(path);
+  if (!out) {
+    throw ConfigError(path + ": cannot open the trajectory file for writing");
+  }
+  for (const std::string& c : comments) {
+    out << "# " << c << '\n';
+  }
+  for (std::size_t i = 0; i < kColumns.size(); ++i) {
+    out << (i ? "," : "") << kColumns[i];
+  }
+  out << '\n';
+  char buf[64];
+  for (const TrajectorySample& s : trajectory.samples) {
+    std::snprintf(buf, sizeof buf, "%.6f", s.t);
+    out << buf;
+    for (const auto* v : {&s.pose, &s.velocity, &s.acceleration}) {
+      for (const double x : *v) {
+        std::snprintf(buf, sizeof buf, ",%.6f", x);
+        out << buf;
+      }
+    }
+    out << '\n';
+  }
+  out.flush();
+  if (!out) {
+    throw ConfigError(path + ": writing the trajectory file failed");
+  }
+}
+
+Trajectory readTrajectoryCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError(path + ": cannot open the trajectory file");
+  }
+  auto fail = [&path](int line, const std::string& field, const std::string& why) {
+    throw ConfigError(path + ": trajectory line " + std::to_string(line) + ", " + field + ": " +
+                      why);
+  };
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = detail::trim(line);
+    if (!t.empty() && t[0] != '#') {
+      header = detail::split(line, ',');
+      break;
+    }
+  }
+  if (header.empty()) {
+    fail(line_no, "header", "no header line");
+  }
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    index[detail::trim(header[i])] = i;
+  }
+  std::array<std::size_t, 19> col{};
+  for (std::size_t k = 0; k < kColumns.size(); ++k) {
+    const auto it = index.find(kColumns[k]);
+    if (it == index.end()) {
+      fail(line_no, std::string("column ") + kColumns[k], "missing from the header");
+    }
+    col[k] = it->second;
+  }
+  Trajectory out;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = detail::trim(line);
+    if (t.empty() || t[0] == '#') {
+      continue;
+    }
+    const std::vector<std::string> f = detail::split(line, ',');
+    if (f.size() != header.size()) {
+      fail(line_no, "row", std::to_string(f.size()) + " fields, the header has " +
+                               std::to_string(header.size()));
+    }
+    std::array<double, 19> v{};
+    for (std::size_t k = 0; k < kColumns.size(); ++k) {
+      if (!detail::parseNumber(f[col[k]], v[k]) || std::isnan(v[k])) {
+        fail(line_no, kColumns[k], "'" + f[col[k]] + "' is not a finite number");
+      }
+    }
+    TrajectorySample s;
+    s.t = v[0];
+    for (std::size_t a = 0; a < 6; ++a) {
+      s.pose[a] = v[1 + a];
+      s.velocity[a] = v[7 + a];
+      s.acceleration[a] = v[13 + a];
+    }
+    if (!out.samples.empty() && s.t <= out.samples.back().t) {
+      fail(line_no, "t", "does not increase");
+    }
+    out.samples.push_back(s);
+  }
+  if (out.samples.size() < 2) {
+    fail(line_no, "data", "needs at least 2 rows");
+  }
+  const double span = out.samples.back().t - out.samples.front().t;
+  out.rate_hz = detail::snapRate(static_cast<double>(out.samples.size() - 1) / span);
+  const double dt = 1.0 / out.rate_hz;
+  for (std::size_t i = 1; i < out.samples.size(); ++i) {
+    const double step = out.samples[i].t - out.samples[i - 1].t;
+    if (std::abs(step - dt) > 0.1 * dt) {
+      fail(0, "t", "step " + std::to_string(step) + " s before row " + std::to_string(i + 1) +
+                       " is not the uniform 1/rate = " + std::to_string(dt) + " s");
+    }
+  }
+  return out;
+}
+
+TrajectoryStats trajectoryStats(const Trajectory& trajectory, double skip_s) {
+  TrajectoryStats st;
+  st.skip_s = skip_s;
+  if (trajectory.samples.empty()) {
+    throw ConfigError("trajectory statistics: the trajectory is empty");
+  }
+  const double t0 = trajectory.samples.front().t + skip_s;
+  std::array<std::array<double, 6>, 3> sum{};
+  std::array<std::array<double, 6>, 3> sum2{};
+  for (const TrajectorySample& s : trajectory.samples) {
+    if (s.t < t0 - 1e-9) {
+      continue;
+    }
+    ++st.samples;
+    for (std::size_t a = 0; a < 6; ++a) {
+      sum[0][a] += s.pose[a];
+      sum[1][a] += s.velocity[a];
+      sum[2][a] += s.acceleration[a];
+    }
+  }
+  if (st.samples == 0) {
+    throw ConfigError("trajectory statistics: no sample left after skipping " +
+                      std::to_string(skip_s) + " s");
+  }
+  const double n = static_cast<double>(st.samples);
+  std::array<std::array<double, 6>, 3> mean{};
+  for (std::size_t q = 0; q < 3; ++q) {
+    for (std::size_t a = 0; a < 6; ++a) {
+      mean[q][a] = sum[q][a] / n;
+    }
+  }
+  // Second pass about the mean (numerically stable).
+  for (const TrajectorySample& s : trajectory.samples) {
+    if (s.t < t0 - 1e-9) {
+      continue;
+    }
+    for (std::size_t a = 0; a < 6; ++a) {
+      const double d0 = s.pose[a] - mean[0][a];
+      const double d1 = s.velocity[a] - mean[1][a];
+      const double d2 = s.acceleration[a] - mean[2][a];
+      sum2[0][a] += d0 * d0;
+      sum2[1][a] += d1 * d1;
+      sum2[2][a] += d2 * d2;
+    }
+  }
+  for (std::size_t a = 0; a < 6; ++a) {
+    st.displacement[a] = {mean[0][a], std::sqrt(sum2[0][a] / n)};
+    st.velocity[a] = {mean[1][a], std::sqrt(sum2[1][a] / n)};
+    st.acceleration[a] = {mean[2][a], std::sqrt(sum2[2][a] / n)};
+  }
+  return st;
+}
+
+std::string formatStatsTable(const TrajectoryStats& st) {
+  std::ostringstream out;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "Mean and SD of displacement, velocity and acceleration (%zu samples, first %.3g s "
+                "skipped)\nUnits: mm, mm/s, mm/s^2 (x, y, z); deg, deg/s, deg/s^2 (roll, pitch, "
+                "yaw)\n",
+                st.samples, st.skip_s);
+  out << buf;
+  std::snprintf(buf, sizeof buf, "%-6s %10s %10s %10s %10s %10s %10s\n", "axis", "Displ.mean",
+                "Displ.SD", "Vel.mean", "Vel.SD", "Acc.mean", "Acc.SD");
+  out << buf;
+  for (std::size_t a = 0; a < 6; ++a) {
+    std::snprintf(buf, sizeof buf, "%-6s %10.3f %10.3f %10.3f %10.3f %10.3f %10.3f\n",
+                  kAxisNames[a], st.displacement[a].mean, st.displacement[a].sd,
+                  st.velocity[a].mean, st.velocity[a].sd, st.acceleration[a].mean,
+                  st.acceleration[a].sd);
+    out << buf;
+  }
+  return out.str();
+}
+
+}  // namespace petmoco::motion

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// petmoco-headmotion: converts motion-capture markers to a head trajectory CSV, prints its table.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "petmoco/error.hpp"
+#include "petmoco/motion/head_pose.hpp"
+#include "petmoco/motion/markers.hpp"
+#include "petmoco/motion/trajectory.hpp"
+#include "petmoco/version.hpp"
+
+namespace {
+
+namespace motion = petmoco::motion;
+
+// Runs argv[0] with the arguments (no shell), returns its exit status or -1.
+int runProgram(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) {
+    argv.push_back(const_cast<char*>(a.c_str()));
+  }
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    return -1;
+  }
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) {
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool readable(const std::string& path) { return access(path.c_str(), R_OK) == 0; }
+
+// The plotting script: the source tree's, else the installed one next to the binary.
+std::string defaultPlotScript() {
+  const std::string source = PETMOCO_HEADMOTION_PLOT_SCRIPT;
+  if (readable(source)) {
+    return source;
+  }
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    std::string dir(exe, static_cast<std::size_t>(n));
+    dir = dir.substr(0, dir.find_last_of('/'));
+    const std::string installed = dir + "/../share/petmoco/plot_headmotion.py";
+    if (readable(installed)) {
+      return installed;
+    }
+  }
+  return source;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Head trajectory from motion-capture markers (.c3d, .trc, marker .csv): the paper's head-pose "
+      "method, Euler ZYX, Savitzky-Golay (order 4, frame 17) velocity and acceleration.\n"
+      "Writes t,x,y,z,roll,pitch,yaw and their derivatives (s, mm, deg) and prints the per-axis "
+      "mean/SD table."};
+  std::string input;
+  std::string output;
+  std::string plot;
+  std::string format = "auto";
+  std::string markers = "auto";
+  std::string progression = "auto";
+  std::string up = "auto";
+  double skip_s = 1.0;
+  bool keep_offset = false;
+  std::string plot_script = defaultPlotScript();
+  std::string python = "/usr/bin/python3";
+  app.add_option("input", input, "Marker file (.c3d, .trc or .csv)")->required();
+  app.add_option("-o,--output", output, "Trajectory CSV to write")->required();
+  app.add_option("--plot", plot, "Also write a PNG of the six axes (needs python3-matplotlib)");
+  app.add_option("--format", format, "Input format (default: by extension)")
+      ->check(CLI::IsMember({"auto", "c3d", "trc", "csv"}));
+  app.add_option("--markers", markers, "Head marker set")
+      ->check(CLI::IsMember({"auto", "four", "temples-top", "top-front-rear"}));
+  app.add_option("--progression", progression, "What removes overground progression")
+      ->check(CLI::IsMember({"auto", "none", "c7", "shoulders", "head"}));
+  app.add_option("--up", up, "Lab axis that points up")->check(CLI::IsMember({"auto", "y", "z"}));
+  app.add_option("--skip", skip_s, "Seconds left out of the table at the start (paper: 1)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--keep-offset", keep_offset,
+               "Do not subtract the first frame's head centre (eq. 1 as written)");
+  app.add_option("--plot-script", plot_script, "Plotting script (default: the installed one)");
+  app.add_option("--python", python, "Python interpreter for --plot");
+  app.set_version_flag("--version", std::string(petmoco::versionString()));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  const std::map<std::string, motion::MarkerFormat> formats = {
+      {"auto", motion::MarkerFormat::kAuto},
+      {"c3d", motion::MarkerFormat::kC3d},
+      {"trc", motion::MarkerFormat::kTrc},
+      {"csv", motion::MarkerFormat::kCsv}};
+  const std::map<std::string, motion::HeadMarkerSet> sets = {
+      {"auto", motion::HeadMarkerSet::kAuto},
+      {"four", motion::HeadMarkerSet::kFourMarker},
+      {"temples-top", motion::HeadMarkerSet::kTemplesTop},
+      {"top-front-rear", motion::HeadMarkerSet::kTopFrontRear}};
+  const std::map<std::string, motion::Progression> progressions = {
+      {"auto", motion::Progression::kAuto},
+      {"none", motion::Progression::kNone},
+      {"c7", motion::Progression::kC7},
+      {"shoulders", motion::Progression::kShoulders},
+      {"head", motion::Progression::kHeadCentre}};
+  const std::map<std::string, motion::UpAxis> ups = {
+      {"auto", motion::UpAxis::kAuto}, {"y", motion::UpAxis::kY}, {"z", motion::UpAxis::kZ}};
+
+  try {
+    const motion::MarkerData data = motion::readMarkers(input, formats.at(format));
+    motion::HeadPoseOptions options;
+    options.markers = sets.at(markers);
+    options.progression = progressions.at(progression);
+    options.up = ups.at(up);
+    options.zero_start = !keep_offset;
+    motion::HeadPoseReport report;
+    const motion::Trajectory trajectory = motion::computeHeadTrajectory(data, options, &report);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "markers %s, progression %s (%.0f mm/s), up %s, forward (%.3f, %.3f, %.3f) lab",
+                  motion::toString(report.markers).c_str(),
+                  motion::toString(report.progression).c_str(), report.progression_speed_mm_s,
+                  report.up == motion::UpAxis::kY ? "y" : "z", report.forward_lab.x(),
+                  report.forward_lab.y(), report.forward_lab.z());
+    const std::string method = line;
+    std::vector<std::string> comments = {
+        "petmoco-headmotion " + std::string(petmoco::versionString()) + " from " + input,
+        std::to_string(data.frames) + " frames at " + std::to_string(data.rate_hz) + " Hz; " +
+            method + "; gaps filled " + std::to_string(report.gap_samples_filled),
+        "units: s, mm, deg; v* per s, a* per s^2; R = Rz(yaw)*Ry(pitch)*Rx(roll) relative to the "
+        "first frame; SG order " +
+            std::to_string(options.sg_order) + " frame " + std::to_string(options.sg_window)};
+    motion::writeTrajectoryCsv(output, trajectory, comments);
+    std::cout << input << ": " << data.frames << " frames at " << data.rate_hz << " Hz\n"
+              << method << ", gaps filled " << report.gap_samples_filled << "\n"
+              << motion::formatStatsTable(motion::trajectoryStats(trajectory, skip_s))
+              << "wrote " << output << "\n";
+    if (!plot.empty()) {
+      const int rc = runProgram({python, plot_script, output, plot});
+      if (rc != 0) {
+        std::cerr << "petmoco-headmotion: plotting failed (" << python << " " << plot_script
+                  << " exited with " << rc << ")\n";
+        return 1;
+      }
+      std::cout << "wrote " << plot << "\n";
+    }
+  } catch (const petmoco::Error& e) {
+    std::cerr << "petmoco-headmotion: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
