@@ -14,15 +14,14 @@ namespace {
 constexpr double kSysclkHz = 49.152e6;
 constexpr std::size_t kPatternLen = 1u << 16;  // cycles in the precomputed stimulus
 
-// Quadrature stimulus for 8 channels over kPatternLen cycles: channel k moves one count every
-// 37 + 23 k cycles (fast: about 40-200 mm/s of string at 60 counts/mm would be 1600+ cycles, so
-// this is a harder case with many more events), with an index every 3000 counts.
+// Quadrature stimulus for 8 channels over kPatternLen cycles, with an index every 3000 counts.
+// Channel k moves one count every `base + step * k` cycles.
 struct Pattern {
   std::vector<std::uint32_t> a, b, index;
-  Pattern() : a(kPatternLen), b(kPatternLen), index(kPatternLen) {
+  Pattern(unsigned base, unsigned step) : a(kPatternLen), b(kPatternLen), index(kPatternLen) {
     for (std::size_t s = 0; s < kPatternLen; ++s) {
       for (unsigned k = 0; k < 8; ++k) {
-        const std::int64_t pos = static_cast<std::int64_t>(s / (37 + 23 * k));
+        const auto pos = static_cast<std::int64_t>(s / (base + step * k));
         const petmoco::plant::QuadratureLevels l = petmoco::plant::levelsAt(pos, 3000);
         a[s] |= static_cast<std::uint32_t>(l.a) << k;
         b[s] |= static_cast<std::uint32_t>(l.b) << k;
@@ -32,9 +31,13 @@ struct Pattern {
   }
 };
 
-const Pattern& pattern() {
-  static const Pattern p;
-  return p;
+// state.range(0) = 0: string speeds, 500 mm/s down to about 60 mm/s at 60 counts/mm (an edge every
+// 1638 + 1800 k cycles); 1: a stress case with an edge every 37 + 23 k cycles (the filters are
+// busy most of the time).
+const Pattern& pattern(std::int64_t which) {
+  static const Pattern string_speeds(1638, 1800);
+  static const Pattern stress(37, 23);
+  return which == 0 ? string_speeds : stress;
 }
 
 void setRates(benchmark::State& state, std::int64_t cycles) {
@@ -45,7 +48,7 @@ void setRates(benchmark::State& state, std::int64_t cycles) {
 }
 
 void BM_ChannelMoving(benchmark::State& state) {
-  const Pattern& p = pattern();
+  const Pattern& p = pattern(state.range(0));
   petmoco::model::EncChannel ch;
   petmoco::model::EncChannelInputs in;
   std::size_t i = 0;
@@ -63,7 +66,7 @@ void BM_ChannelMoving(benchmark::State& state) {
   }
   setRates(state, cycles);
 }
-BENCHMARK(BM_ChannelMoving);
+BENCHMARK(BM_ChannelMoving)->Arg(0)->Arg(1);
 
 void BM_ChannelIdle(benchmark::State& state) {
   petmoco::model::EncChannel ch;
@@ -79,7 +82,7 @@ void BM_ChannelIdle(benchmark::State& state) {
 BENCHMARK(BM_ChannelIdle);
 
 void BM_BankAllChannelsMoving(benchmark::State& state) {
-  const Pattern& p = pattern();
+  const Pattern& p = pattern(state.range(0));
   petmoco::model::EncBank bank(8);
   petmoco::model::EncBankInputs in;
   std::size_t i = 0;
@@ -100,7 +103,7 @@ void BM_BankAllChannelsMoving(benchmark::State& state) {
   }
   setRates(state, cycles);
 }
-BENCHMARK(BM_BankAllChannelsMoving);
+BENCHMARK(BM_BankAllChannelsMoving)->Arg(0)->Arg(1);
 
 }  // namespace
 

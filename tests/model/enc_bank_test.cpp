@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Directed tests of the encoder bank model: write decode, read mux and latency, snapshot.
+#include "petmoco/model/enc_bank.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
 
 #include "petmoco/error.hpp"
-#include "petmoco/model/enc_bank.hpp"
 #include "petmoco/proto/registers.hpp"
 
 namespace petmoco::model {
@@ -104,7 +105,7 @@ TEST_F(EncBankTest, RunCountsEdgesSinceReset) {
   in_.rst = true;
   step();
   in_.rst = false;
-  step(99);  // 99 edges after the reset edge
+  step(99);                                  // 99 edges after the reset edge
   EXPECT_EQ(read(addr(3, reg::kRun)), 99u);  // the value before the 100th edge
 }
 

@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Directed tests of the encoder channel model; every expected value is derived by hand from
 // docs/rtl.md (derivations in the comments).
+#include "petmoco/model/enc_channel.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
 
 #include "channel_driver.hpp"
 #include "petmoco/error.hpp"
-#include "petmoco/model/enc_channel.hpp"
 
 namespace petmoco::model {
 namespace {
@@ -140,7 +142,7 @@ TEST(EncChannel, LatencyFromRawChangeToCountIsNPlusThreeEdges) {
   EXPECT_TRUE(d.st().fa.filt);
   EXPECT_EQ(d.count(), kMid);
   EXPECT_EQ(d.ch().indexStatus() & 0x20u, 0x20u);  // a_f shows in INDEX_STATUS [5]
-  d.step();  // edge N+3: the event
+  d.step();                                        // edge N+3: the event
   EXPECT_EQ(d.count(), kMid + 1);
   static_assert(kCountEdge == 12, "9-long filters: 12 cycles, 244 ns from the sampling edge");
 }
@@ -385,7 +387,7 @@ TEST(EncChannel, RunCountsNMinusOneForEventsNCyclesApart) {
   d.moveTo(1, 50);  // event at edge N+3 of this move; then 50 - 13 = 37 edges
   // RUN counts from 0 at the event edge: after 50 - (N+3) - 1 = 37 more edges, RUN = 37.
   EXPECT_EQ(d.ch().run() & kMax26, 37u);
-  d.moveTo(2, 50);  // next event exactly 50 edges after the first
+  d.moveTo(2, 50);                  // next event exactly 50 edges after the first
   EXPECT_EQ(d.st().q[0].val, 49u);  // dVRK: "49 for edges 50 cycles apart"
   d.moveTo(3, 16);  // event 3 at the 13th edge of this 16-edge hold (16 >= N passes the filter)
   d.moveTo(4, 50);  // event 4: (16 - 13) + 13 = 16 edges after event 3
@@ -486,7 +488,66 @@ TEST_F(EncChannelSequence, ErrorBitCoversFourEventsAfterAnIllegalOne) {
   EXPECT_EQ(d_.ch().period() >> 28, 0x5u);  // the illegal entry is q4
   edgeTo(11);
   EXPECT_EQ(d_.ch().period(), 0x40000000u | 396u);  // now in q5: flag gone
-  EXPECT_EQ(d_.count(), kMid + 5 + 4);  // the illegal event did not count
+  EXPECT_EQ(d_.count(), kMid + 5 + 4);              // the illegal event did not count
+}
+
+bool sameFilter(const FilterState& x, const FilterState& y) {
+  return x.s1 == y.s1 && x.s2 == y.s2 && x.hist == y.hist && x.filt == y.filt;
+}
+bool sameEntry(const QtrEntry& x, const QtrEntry& y) {
+  return x.val == y.val && x.ovf == y.ovf && x.dir == y.dir && x.err == y.err && x.mask == y.mask;
+}
+// Every register of the two channels is equal.
+bool sameState(const EncChannelState& x, const EncChannelState& y) {
+  bool same = sameFilter(x.fa, y.fa) && sameFilter(x.fb, y.fb) && sameFilter(x.fi, y.fi) &&
+              x.a_p == y.a_p && x.b_p == y.b_p && x.i_p == y.i_p && x.arm == y.arm &&
+              x.count == y.count && x.ovf == y.ovf && x.dir == y.dir && x.preload == y.preload &&
+              x.err_flag == y.err_flag && x.err_cnt == y.err_cnt &&
+              x.latch_count == y.latch_count && x.latch_ovf == y.latch_ovf &&
+              x.latch_dir == y.latch_dir && x.idx_cnt == y.idx_cnt && x.idx_valid == y.idx_valid &&
+              x.home_armed == y.home_armed && x.homed == y.homed && x.run == y.run &&
+              x.run_ovf == y.run_ovf && x.ev_cnt == y.ev_cnt;
+  for (int k = 0; k < 5; ++k) same = same && sameEntry(x.q[k], y.q[k]);
+  return same;
+}
+
+TEST(EncChannel, FastPathMatchesTheFullUpdateOnRandomStimulus) {
+  // Random lines (holds from 1 cycle, i.e. glitches, to a few hundred), random preloads, index
+  // status writes and resets; a second channel with the fast path off must agree on every
+  // register after every edge. Short debounce lengths too, so more events happen.
+  for (const EncChannelParams params : {EncChannelParams{}, EncChannelParams{2, 5}}) {
+    EncChannel fast(params);
+    EncChannel full(params);
+    full.setFastPath(false);
+    std::mt19937 rng(1234);
+    std::uniform_int_distribution<int> hold(1, 300);
+    std::uniform_int_distribution<int> pct(0, 9999);
+    EncChannelInputs in;
+    int next_a = 0, next_b = 0, next_i = 0;
+    for (int cycle = 0; cycle < 1000000; ++cycle) {
+      if (cycle >= next_a) {
+        in.a = !in.a;
+        next_a = cycle + hold(rng);
+      }
+      if (cycle >= next_b) {
+        in.b = !in.b;
+        next_b = cycle + hold(rng);
+      }
+      if (cycle >= next_i) {
+        in.index = !in.index;
+        next_i = cycle + 4 * hold(rng);
+      }
+      in.load = pct(rng) < 5;
+      in.load_value = static_cast<std::uint32_t>(rng());
+      in.ctrl_we = pct(rng) < 5;
+      in.ctrl_wdata = static_cast<std::uint32_t>(rng()) & 0x101u;
+      in.rst = pct(rng) == 0;
+      fast.step(in);
+      full.step(in);
+      ASSERT_TRUE(sameState(fast.state(), full.state())) << "cycle " << cycle;
+    }
+    EXPECT_GT(fast.state().ev_cnt, 0u);
+  }
 }
 
 }  // namespace

@@ -16,15 +16,15 @@ constexpr std::uint32_t qtr(std::uint32_t mask, bool positive, std::uint32_t tic
 
 TEST(EncoderVelocity, VelocityIsFourOverPeriodSignedByDirection) {
   // P = 49152 ticks = 1 ms at 49.152 MHz: 4 counts per ms = 4000 counts/s.
-  const EncoderVelocity f = decodeEncoderVelocity(kPos | 49152u, qtr(8, true, 12288),
-                                                  qtr(8, true, 12288), kPos | 0u);
+  const EncoderVelocity f =
+      decodeEncoderVelocity(kPos | 49152u, qtr(8, true, 12288), qtr(8, true, 12288), kPos | 0u);
   EXPECT_DOUBLE_EQ(f.velocity_cps, 4000.0);
   EXPECT_DOUBLE_EQ(f.acceleration_cps2, 0.0);  // Q1 == Q5
   EXPECT_DOUBLE_EQ(f.predicted_cps, 4000.0);   // a = 0, RUN = 0: no cap
   EXPECT_EQ(f.period_ticks, 49152u);
   EXPECT_TRUE(f.positive);
-  const EncoderVelocity b = decodeEncoderVelocity(49152u, qtr(8, false, 12288),
-                                                  qtr(8, false, 12288), 0u);
+  const EncoderVelocity b =
+      decodeEncoderVelocity(49152u, qtr(8, false, 12288), qtr(8, false, 12288), 0u);
   EXPECT_DOUBLE_EQ(b.velocity_cps, -4000.0);
   EXPECT_DOUBLE_EQ(b.predicted_cps, -4000.0);
   // In mm at 60 counts/mm: 66.67 mm/s.
@@ -98,7 +98,7 @@ TEST(EncoderVelocity, AccelerationIsZeroWhenInvalid) {
   const std::uint32_t q5 = qtr(4, true, 1100);
   EXPECT_NE(decodeEncoderVelocity(p, q1, q5, 0).acceleration_cps2, 0.0);
   EXPECT_EQ(decodeEncoderVelocity(p | kVelOverflowBit, q1, q5, 0).acceleration_cps2, 0.0);
-  EXPECT_EQ(decodeEncoderVelocity(p, q1, qtr(8, true, 1100), 0).acceleration_cps2, 0.0);  // mask
+  EXPECT_EQ(decodeEncoderVelocity(p, q1, qtr(8, true, 1100), 0).acceleration_cps2, 0.0);   // mask
   EXPECT_EQ(decodeEncoderVelocity(p, q1, qtr(4, false, 1100), 0).acceleration_cps2, 0.0);  // dir
   EXPECT_EQ(decodeEncoderVelocity(4000u, q1, q5, 0).acceleration_cps2, 0.0);  // P dir differs
   EXPECT_EQ(decodeEncoderVelocity(p, qtr(4, true, 0), q5, 0).acceleration_cps2, 0.0);
@@ -115,7 +115,8 @@ TEST(EncoderVelocity, AccelerationIsZeroWhenInvalid) {
 }
 
 TEST(EncoderVelocity, RawFieldsAreSplitOut) {
-  const EncoderVelocity f = decodeEncoderVelocity(0xFBFFFFFFu, 0xA4000123u, 0x58000456u, 0xC0000789u);
+  const EncoderVelocity f =
+      decodeEncoderVelocity(0xFBFFFFFFu, 0xA4000123u, 0x58000456u, 0xC0000789u);
   EXPECT_TRUE(f.overflow && f.positive && f.dir_change && f.error && f.partial);
   EXPECT_EQ(f.period_ticks, 0x3FFFFFFu);
   EXPECT_TRUE(f.qtr1_overflow);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The model driven by the string-encoder plant at 49.152 MHz, read every 1 ms and decoded as the
-// stock host does, against the true velocity of the stimulus, with a bound derived from quantization.
+// stock host does, against the true velocity of the stimulus, with a bound derived from
+// quantization.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,7 +20,7 @@ using board::EncoderVelocity;
 
 constexpr double kT = board::kSysclkPeriodS;
 constexpr double kCountsPerMm = 60.0;
-constexpr int kN = 9;                   // DebounceLen
+constexpr int kN = 9;                       // DebounceLen
 constexpr std::int64_t kReadEvery = 49152;  // 1 ms
 constexpr double kPi = 3.14159265358979323846;
 
@@ -105,25 +106,26 @@ TEST_P(VelocityVsTruthConstant, DecodedVelocityIsWithinTheQuantizationBound) {
   const double duration = 6.0 / std::abs(v) + 0.05;
   int checked = 0;
   double worst = 0.0;
-  simulate([&](double t) { return l0 + v_mm * t; }, duration, [&](const Sample& s) {
-    const EncoderVelocity& d = s.dec;
-    if (d.partial) return;
-    ASSERT_FALSE(d.overflow) << "t = " << s.t_s;
-    ASSERT_FALSE(d.dir_change) << "t = " << s.t_s;
-    ASSERT_FALSE(d.error) << "t = " << s.t_s;
-    ASSERT_EQ(d.positive, v > 0);
-    const double p = d.period_ticks;
-    const double err = d.velocity_cps - v;
-    const double sign = v > 0 ? 1.0 : -1.0;
-    const double b = bound(p, d.run_ticks, 0.0, 0.0);
-    EXPECT_LE(std::abs(err), b * (1 + kFloatSlack)) << "t = " << s.t_s << " P = " << p;
-    EXPECT_GT(err * sign, quantizationBiasMin(p) * (1 - kFloatSlack)) << "t = " << s.t_s;
-    // No acceleration: the stock prediction equals the plain velocity except for the tiny
-    // acceleration that a one-tick Q1/Q5 difference produces; it never beats the cap.
-    EXPECT_LE(std::abs(d.predicted_cps) * d.run_s, 1.0 + 1e-12);
-    worst = std::max(worst, std::abs(err) / b);
-    ++checked;
-  });
+  simulate([&](double t) { return l0 + v_mm * t; }, duration,
+           [&](const Sample& s) {
+             const EncoderVelocity& d = s.dec;
+             if (d.partial) return;
+             ASSERT_FALSE(d.overflow) << "t = " << s.t_s;
+             ASSERT_FALSE(d.dir_change) << "t = " << s.t_s;
+             ASSERT_FALSE(d.error) << "t = " << s.t_s;
+             ASSERT_EQ(d.positive, v > 0);
+             const double p = d.period_ticks;
+             const double err = d.velocity_cps - v;
+             const double sign = v > 0 ? 1.0 : -1.0;
+             const double b = bound(p, d.run_ticks, 0.0, 0.0);
+             EXPECT_LE(std::abs(err), b * (1 + kFloatSlack)) << "t = " << s.t_s << " P = " << p;
+             EXPECT_GT(err * sign, quantizationBiasMin(p) * (1 - kFloatSlack)) << "t = " << s.t_s;
+             // No acceleration: the stock prediction equals the plain velocity except for the tiny
+             // acceleration that a one-tick Q1/Q5 difference produces; it never beats the cap.
+             EXPECT_LE(std::abs(d.predicted_cps) * d.run_s, 1.0 + 1e-12);
+             worst = std::max(worst, std::abs(err) / b);
+             ++checked;
+           });
   EXPECT_GE(checked, 50);
   std::cout << "  " << v_mm << " mm/s: " << checked << " reads, worst |error| / bound = " << worst
             << "\n";
@@ -143,15 +145,17 @@ TEST(VelocityVsTruth, SlowCreepIsWithinTheBound) {
   const double v = v_mm * kCountsPerMm;
   const double l0 = 500.0 + 0.9 / kCountsPerMm;  // first edge after 16.7 ms
   int checked = 0;
-  simulate([&](double t) { return l0 + v_mm * t; }, 1.0, [&](const Sample& s) {
-    const EncoderVelocity& d = s.dec;
-    if (d.partial) return;
-    ASSERT_FALSE(d.overflow);
-    const double p = d.period_ticks;
-    EXPECT_LE(std::abs(d.velocity_cps - v), bound(p, d.run_ticks, 0, 0) * (1 + kFloatSlack));
-    EXPECT_GT(d.velocity_cps - v, quantizationBiasMin(p) * (1 - kFloatSlack));
-    ++checked;
-  });
+  simulate([&](double t) { return l0 + v_mm * t; }, 1.0,
+           [&](const Sample& s) {
+             const EncoderVelocity& d = s.dec;
+             if (d.partial) return;
+             ASSERT_FALSE(d.overflow);
+             const double p = d.period_ticks;
+             EXPECT_LE(std::abs(d.velocity_cps - v),
+                       bound(p, d.run_ticks, 0, 0) * (1 + kFloatSlack));
+             EXPECT_GT(d.velocity_cps - v, quantizationBiasMin(p) * (1 - kFloatSlack));
+             ++checked;
+           });
   EXPECT_GE(checked, 250);  // 5 edges by 0.7 s: reads from then to 1 s
 }
 
@@ -164,47 +168,49 @@ TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
   int checked = 0, dir_change = 0, skipped_turnaround = 0;
   double sum_plain = 0.0, sum_pred = 0.0;
   double worst = 0.0;
-  simulate([&](double t) { return l0 + amp_mm * std::sin(w * t); }, 1.0, [&](const Sample& s) {
-    const EncoderVelocity& d = s.dec;
-    if (d.partial) return;
-    ASSERT_FALSE(d.overflow);
-    ASSERT_FALSE(d.error);
-    const double v = amp_mm * w * std::cos(w * s.t_s) * kCountsPerMm;
-    const double a = -amp_mm * w * w * std::sin(w * s.t_s) * kCountsPerMm;
-    const double p = d.period_ticks;
-    // Does the velocity change sign inside the window [t_r - (R + N + P + 9) T, t_r]? The
-    // turnarounds are at w t = pi/2 + n pi.
-    const double t0 = s.t_s - windowCycles(p, d.run_ticks) * kT;
-    const double n0 = std::ceil((w * t0 - kPi / 2) / kPi);
-    const bool turnaround_in_window = kPi / 2 + n0 * kPi <= w * s.t_s;
-    if (d.dir_change) {
-      // A reversal among the last four edges implies a turnaround inside the window.
-      EXPECT_TRUE(turnaround_in_window) << "t = " << s.t_s;
-      ++dir_change;
-      return;
-    }
-    if (turnaround_in_window) {
-      ++skipped_turnaround;  // 4 counts in tau no longer holds: the bound does not apply
-      return;
-    }
-    const double err = d.velocity_cps - v;
-    const double b = bound(p, d.run_ticks, a, jerk_max);
-    EXPECT_LE(std::abs(err), b * (1 + kFloatSlack)) << "t = " << s.t_s << " v = " << v;
-    worst = std::max(worst, std::abs(err) / b);
-    if (s.t_s > 0.01) {  // QTR5 is an edge-to-edge interval only from the sixth edge
-      sum_plain += std::abs(err);
-      sum_pred += std::abs(d.predicted_cps - v);
-    }
-    ++checked;
-  });
+  simulate([&](double t) { return l0 + amp_mm * std::sin(w * t); }, 1.0,
+           [&](const Sample& s) {
+             const EncoderVelocity& d = s.dec;
+             if (d.partial) return;
+             ASSERT_FALSE(d.overflow);
+             ASSERT_FALSE(d.error);
+             const double v = amp_mm * w * std::cos(w * s.t_s) * kCountsPerMm;
+             const double a = -amp_mm * w * w * std::sin(w * s.t_s) * kCountsPerMm;
+             const double p = d.period_ticks;
+             // Does the velocity change sign inside the window [t_r - (R + N + P + 9) T, t_r]? The
+             // turnarounds are at w t = pi/2 + n pi.
+             const double t0 = s.t_s - windowCycles(p, d.run_ticks) * kT;
+             const double n0 = std::ceil((w * t0 - kPi / 2) / kPi);
+             const bool turnaround_in_window = kPi / 2 + n0 * kPi <= w * s.t_s;
+             if (d.dir_change) {
+               // A reversal among the last four edges implies a turnaround inside the window.
+               EXPECT_TRUE(turnaround_in_window) << "t = " << s.t_s;
+               ++dir_change;
+               return;
+             }
+             if (turnaround_in_window) {
+               ++skipped_turnaround;  // 4 counts in tau no longer holds: the bound does not apply
+               return;
+             }
+             const double err = d.velocity_cps - v;
+             const double b = bound(p, d.run_ticks, a, jerk_max);
+             EXPECT_LE(std::abs(err), b * (1 + kFloatSlack)) << "t = " << s.t_s << " v = " << v;
+             worst = std::max(worst, std::abs(err) / b);
+             if (s.t_s > 0.01) {  // QTR5 is an edge-to-edge interval only from the sixth edge
+               sum_plain += std::abs(err);
+               sum_pred += std::abs(d.predicted_cps - v);
+             }
+             ++checked;
+           });
   EXPECT_GE(checked, 900);
   EXPECT_GE(dir_change, 2);  // 4 turnarounds in 1 s at 2 Hz
   const double mean_plain = sum_plain / checked / kCountsPerMm;
   const double mean_pred = sum_pred / checked / kCountsPerMm;
   EXPECT_LT(mean_pred, mean_plain);
   std::cout << "  sine: " << checked << " reads checked, " << dir_change << " dir-change, "
-            << skipped_turnaround << " with a turnaround in the window; worst |error| / bound = "
-            << worst << "; mean |error| plain " << mean_plain << " mm/s, predicted " << mean_pred
+            << skipped_turnaround
+            << " with a turnaround in the window; worst |error| / bound = " << worst
+            << "; mean |error| plain " << mean_plain << " mm/s, predicted " << mean_pred
             << " mm/s\n";
 }
 

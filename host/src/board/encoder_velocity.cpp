@@ -30,9 +30,9 @@ double accelerationOf(const EncoderVelocity& e, const EncoderVelocityConfig& con
   const double t = config.clock_period_s;
   const double q1 = e.qtr1_ticks;
   const double q5 = e.qtr5_ticks;
-  const double a = 8.0 * (q5 - q1) /
-                   (static_cast<double>(e.period_ticks) * static_cast<double>(period_prev) * t * t *
-                    (q1 + q5));
+  const double a =
+      8.0 * (q5 - q1) /
+      (static_cast<double>(e.period_ticks) * static_cast<double>(period_prev) * t * t * (q1 + q5));
   return e.positive ? a : -a;
 }
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Decode of the edge-timing registers (PERIOD, QTR1, QTR5, RUN) as the stock dVRK host does for Rev 7.
+// Decode of the edge-timing registers (PERIOD, QTR1, QTR5, RUN) as the stock dVRK host does for
+// Rev 7.
 #pragma once
 
 #include <cstdint>
@@ -23,7 +24,8 @@ inline constexpr int kQtrMaskShift = 26;  ///< QTR1/QTR5 [29:26] edge mask {A up
 struct EncoderVelocityConfig {
   double clock_period_s = kSysclkPeriodS;
   /// Acceleration is computed only while 1/QTR1 (QTR1 in clock ticks) is at most this value, as
-  /// the stock `GetEncoderAcceleration(percent_threshold)`; the stock default 1.0 never disables it.
+  /// the stock `GetEncoderAcceleration(percent_threshold)`; the stock default 1.0 never disables
+  /// it.
   double accel_qtr1_threshold = 1.0;
 };
 
@@ -45,10 +47,10 @@ struct EncoderVelocity {
   bool run_overflow = false;  ///< RUN [31]
   bool run_positive = false;  ///< RUN [30]: direction of the last legal edge
   // Computed, in counts.
-  double velocity_cps = 0.0;      ///< ±4/(PERIOD·T); 0 on overflow or direction change
-  double acceleration_cps2 = 0.0; ///< 8(Q5−Q1)/(P·Pprev·T²·(Q1+Q5)), signed; 0 when invalid
-  double predicted_cps = 0.0;     ///< v + a·(P·T/2 + RUN·T), same sign as v, |·| ≤ 1/(RUN·T)
-  double run_s = 0.0;             ///< RUN·T
+  double velocity_cps = 0.0;       ///< ±4/(PERIOD·T); 0 on overflow or direction change
+  double acceleration_cps2 = 0.0;  ///< 8(Q5−Q1)/(P·Pprev·T²·(Q1+Q5)), signed; 0 when invalid
+  double predicted_cps = 0.0;  ///< v + a·(P·T/2 + RUN·T), same sign as v, |·| ≤ 1/(RUN·T)
+  double run_s = 0.0;          ///< RUN·T
 };
 
 /// Decode one channel's four quadlets. Never throws, never allocates.

@@ -14,7 +14,7 @@ struct EncChannelParams {
 
 /// Everything the RTL channel sees in one cycle.
 struct EncChannelInputs {
-  bool rst = false;  ///< synchronous reset: this edge loads reset values
+  bool rst = false;                          ///< synchronous reset: this edge loads reset values
   bool a = false, b = false, index = false;  ///< raw (unsynchronized) lines
   bool load = false;                         ///< ENC_LOAD write strobe
   std::uint32_t load_value = 0;              ///< ENC_LOAD data (bits [23:0] are used)
@@ -68,7 +68,7 @@ struct EncChannelState {
                    {0x3FFFFFF, true, false, false, 0},
                    {0x3FFFFFF, true, false, false, 0},
                    {0x3FFFFFF, true, false, false, 0}};  ///< q[0] = q1 ... q[4] = q5
-  std::uint32_t ev_cnt = 0;  ///< [2:0], saturates at 5
+  std::uint32_t ev_cnt = 0;                              ///< [2:0], saturates at 5
 };
 
 /// Saturation value of the 26-bit timing counters (Max26).
@@ -85,9 +85,22 @@ class EncChannel {
   void step(const EncChannelInputs& in) {
     if (in.rst) {
       state_ = EncChannelState{};
+      settled_ = false;
       return;
     }
     EncChannelState& s = state_;
+    // Fast path, exactly equivalent to the full update below: when every filter stage already
+    // holds its line's level, the previous samples equal the filtered ones and the channel is
+    // armed, inputs equal to those levels and no write change nothing but RUN.
+    if (settled_ && in.a == s.fa.filt && in.b == s.fb.filt && in.index == s.fi.filt && !in.load &&
+        !in.ctrl_we) {
+      if (s.run == kMax26) {
+        s.run_ovf = true;
+      } else {
+        ++s.run;
+      }
+      return;
+    }
     // Combinational signals of this cycle, from registers only (§2).
     const bool armed = s.arm == arm_cycles_;
     const bool ch_a = s.fa.filt != s.a_p;
@@ -99,11 +112,10 @@ class EncChannel {
     const bool idx_rise = armed && s.fi.filt && !s.i_p;
     const bool home_fire = idx_rise && s.home_armed;
     // mask = {a_up, b_up, a_dn, b_dn}; only read on an event, which implies armed.
-    const auto mask = static_cast<std::uint8_t>(
-        (static_cast<unsigned>(ch_a && s.fa.filt) << 3) |
-        (static_cast<unsigned>(ch_b && s.fb.filt) << 2) |
-        (static_cast<unsigned>(ch_a && !s.fa.filt) << 1) |
-        static_cast<unsigned>(ch_b && !s.fb.filt));
+    const auto mask = static_cast<std::uint8_t>((static_cast<unsigned>(ch_a && s.fa.filt) << 3) |
+                                                (static_cast<unsigned>(ch_b && s.fb.filt) << 2) |
+                                                (static_cast<unsigned>(ch_a && !s.fa.filt) << 1) |
+                                                static_cast<unsigned>(ch_b && !s.fb.filt));
 
     // Previous samples, then the filters (each reads only its own old values).
     s.a_p = s.fa.filt;
@@ -181,6 +193,8 @@ class EncChannel {
         s.err_cnt = 0;
       }
     }
+    settled_ = fast_path_ && s.arm == arm_cycles_ && isSettled(s.fa, s.a_p, hist_mask_) &&
+               isSettled(s.fb, s.b_p, hist_mask_) && isSettled(s.fi, s.i_p, index_hist_mask_);
   }
 
   std::uint32_t encLoad() const { return state_.preload; }
@@ -204,6 +218,12 @@ class EncChannel {
   const EncChannelParams& params() const { return params_; }
   /// ArmCycles = max(DebounceLen, IndexDebounceLen) + 4.
   int armCycles() const { return arm_cycles_; }
+  /// Enable (default) or disable the settled-state fast path; the results are identical, this
+  /// exists so tests can check that.
+  void setFastPath(bool enabled) {
+    fast_path_ = enabled;
+    settled_ = false;
+  }
 
  private:
   static void stepFilter(FilterState& f, bool raw, std::uint32_t full) {
@@ -216,6 +236,10 @@ class EncChannel {
     f.s2 = f.s1;
     f.s1 = raw;
   }
+  // A line is settled when s1, s2, every history bit, filt and the previous sample agree.
+  static bool isSettled(const FilterState& f, bool prev, std::uint32_t full) {
+    return f.s1 == f.filt && f.s2 == f.filt && f.hist == (f.filt ? full : 0u) && prev == f.filt;
+  }
   static std::uint32_t qtrWord(const QtrEntry& e) {
     return (static_cast<std::uint32_t>(e.ovf) << 31) | (static_cast<std::uint32_t>(e.dir) << 30) |
            (static_cast<std::uint32_t>(e.mask) << 26) | e.val;
@@ -225,6 +249,8 @@ class EncChannel {
   std::uint32_t hist_mask_;
   std::uint32_t index_hist_mask_;
   int arm_cycles_;
+  bool fast_path_ = true;
+  bool settled_ = false;  ///< the state is settled (see isSettled) and armed
   EncChannelState state_;
 };
 
