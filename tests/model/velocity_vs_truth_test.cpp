@@ -139,25 +139,51 @@ INSTANTIATE_TEST_SUITE_P(SpeedsFrom1To500MmPerS, VelocityVsTruthConstant,
                                            ConstantCase{-1.0}, ConstantCase{-100.0},
                                            ConstantCase{-500.0}));
 
-TEST(VelocityVsTruth, SlowCreepIsWithinTheBound) {
-  // 0.1 mm/s = 6 counts/s: a quarter cycle is 8.2 M clocks, PERIOD about 32.8 M (< Max26).
-  const double v_mm = 0.1;
-  const double v = v_mm * kCountsPerMm;
-  const double l0 = 500.0 + 0.9 / kCountsPerMm;  // first edge after 16.7 ms
+// Creep near the slowest measurable speed. Four counts must take at most Max26 cycles to be
+// measured: the slowest speed is 4 / ((Max26 + 3) T) = 2.93 counts/s = 0.0488 mm/s (step 3 of the
+// derivation with P <= Max26); PERIOD overflows below it, and the host reports 0.
+struct CreepCase {
+  double speed_mm_s;
+  double duration_s;
+  int min_reads;
+};
+
+class VelocityVsTruthCreep : public ::testing::TestWithParam<CreepCase> {};
+
+TEST_P(VelocityVsTruthCreep, IsWithinTheBoundOrReportedAsOverflow) {
+  const CreepCase c = GetParam();
+  const double v = c.speed_mm_s * kCountsPerMm;
+  const double v_min = 4.0 / ((kMax26 + 3.0) * kT);
+  const double l0 = 500.0 + 0.9 / kCountsPerMm;  // the first edge comes after 0.1 count
   int checked = 0;
-  simulate([&](double t) { return l0 + v_mm * t; }, 1.0,
+  simulate([&](double t) { return l0 + c.speed_mm_s * t; }, c.duration_s,
            [&](const Sample& s) {
              const EncoderVelocity& d = s.dec;
              if (d.partial) return;
-             ASSERT_FALSE(d.overflow);
+             ++checked;
+             if (v < v_min) {
+               EXPECT_TRUE(d.overflow) << "t = " << s.t_s;
+               EXPECT_EQ(d.velocity_cps, 0.0);
+               EXPECT_EQ(d.predicted_cps, 0.0);
+               return;
+             }
+             ASSERT_FALSE(d.overflow) << "t = " << s.t_s;
              const double p = d.period_ticks;
              EXPECT_LE(std::abs(d.velocity_cps - v),
                        bound(p, d.run_ticks, 0, 0) * (1 + kFloatSlack));
              EXPECT_GT(d.velocity_cps - v, quantizationBiasMin(p) * (1 - kFloatSlack));
-             ++checked;
+             // The cap 1/(RUN T) never binds at constant speed: RUN T < 1/v.
+             EXPECT_LE(std::abs(d.predicted_cps) * d.run_s, 1.0 + 1e-12);
            });
-  EXPECT_GE(checked, 250);  // 5 edges by 0.7 s: reads from then to 1 s
+  EXPECT_GE(checked, c.min_reads);
 }
+
+// 0.1 mm/s = 6 counts/s: quarters of 8.2 M cycles, five edges by 0.7 s; 0.06 mm/s = 3.6 counts/s:
+// PERIOD 54.6 M cycles, five edges by 1.13 s; 0.04 mm/s = 2.4 counts/s: five edges by 1.68 s, then
+// PERIOD = 81.9 M cycles > Max26.
+INSTANTIATE_TEST_SUITE_P(NearTheSlowestMeasurableSpeed, VelocityVsTruthCreep,
+                         ::testing::Values(CreepCase{0.1, 1.0, 250}, CreepCase{0.06, 1.5, 300},
+                                           CreepCase{0.04, 2.0, 250}));
 
 TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
   // 2 Hz, +-10 mm: peak 126 mm/s, peak acceleration 1.58 m/s^2 (head-like).
