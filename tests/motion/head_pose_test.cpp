@@ -321,23 +321,25 @@ double peakAbsRate(const Trajectory& tr) {
   return m;
 }
 
-// The three recordings against the facts in shared/data/mocap/README.md and kinematics.md §5: each
-// marker set's frame sits within 35 deg of the locomotion frame at the start (signs right), the
-// head moves centimetres and its angular rate stays below the literature's 90 deg/s for walking.
-TEST(HeadPose, RealRecordingsGivePlausibleHeadFramesAndMotion) {
+// The three recordings against the facts in shared/data/mocap/README.md (computed there with an
+// independent reader and SG): each marker set's frame sits within 35 deg of the locomotion frame at
+// the start (signs right); vertical and lateral peak-to-peak and the peak angular rate (README:
+// 90/142 mm and ~50 deg/s treadmill, 50/115 mm and ~66 deg/s Vicon, 52/71 mm and ~25 deg/s MAC)
+// agree within the stated ranges (the README detrends linearly, we remove the start).
+TEST(HeadPose, RealRecordingsAgreeWithTheDataReadme) {
   struct Case {
     std::string file;
     HeadMarkerSet set;
     Progression progression;
-    double vertical_p2p_min, vertical_p2p_max;
+    double vertical_lo, vertical_hi, lateral_lo, lateral_hi, rate_lo, rate_hi;
   };
   const Case cases[] = {
       {"opensim_subject01_walk1_treadmill_60Hz_15s.trc", HeadMarkerSet::kTemplesTop,
-       Progression::kNone, 60, 120},
+       Progression::kNone, 75, 105, 125, 165, 40, 60},
       {"c3dorg_sample32_vicon_zerowire_PiG_100Hz.c3d", HeadMarkerSet::kFourMarker,
-       Progression::kC7, 30, 80},
+       Progression::kC7, 40, 65, 95, 135, 55, 80},
       {"c3dorg_sample00_MotionAnalysis_Walk1_60Hz.c3d", HeadMarkerSet::kTopFrontRear,
-       Progression::kShoulders, 30, 80},
+       Progression::kShoulders, 42, 65, 60, 85, 18, 32},
   };
   for (const Case& c : cases) {
     const std::string path = kShared + c.file;
@@ -352,11 +354,14 @@ TEST(HeadPose, RealRecordingsGivePlausibleHeadFramesAndMotion) {
     EXPECT_EQ(rep.progression, c.progression);
     const double start_angle = Eigen::AngleAxisd(rep.start_rotation).angle() * kDeg;
     EXPECT_LT(start_angle, 35.0);
-    const double vz = peakToPeak(tr, 2);
-    EXPECT_GT(vz, c.vertical_p2p_min);
-    EXPECT_LT(vz, c.vertical_p2p_max);
-    EXPECT_LT(peakAbsRate(tr), 90.0);
-    EXPECT_GT(peakAbsRate(tr), 10.0);
+    const double vertical = peakToPeak(tr, 2);
+    EXPECT_GT(vertical, c.vertical_lo);
+    EXPECT_LT(vertical, c.vertical_hi);
+    const double lateral = peakToPeak(tr, 1);
+    EXPECT_GT(lateral, c.lateral_lo);
+    EXPECT_LT(lateral, c.lateral_hi);
+    EXPECT_GT(peakAbsRate(tr), c.rate_lo);
+    EXPECT_LT(peakAbsRate(tr), c.rate_hi);
   }
 }
 
