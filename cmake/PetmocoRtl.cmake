@@ -44,6 +44,9 @@ function(petmoco_verilate)
     VERILATOR_ARGS --x-assign fast --x-initial unique -Wno-fatal ${PV_ARGS}
     OPT_FAST -O2)
   set_target_properties(${PV_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Verilator's own headers are not -Wconversion clean: include them as system headers.
+  target_include_directories(${PV_TARGET} SYSTEM PUBLIC ${VERILATOR_ROOT}/include
+                             ${VERILATOR_ROOT}/include/vltstd)
 endfunction()
 
 # petmoco_add_rtl_test(NAME <exe> SOURCES ... LIBS ...): a GoogleTest executable that drives a

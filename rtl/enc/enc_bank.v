@@ -113,16 +113,14 @@ module enc_bank #(
   end
 
   // ---- snapshot ----
+  // A clock-enabled register file: it loads only on snap_i (written as an enable rather than as
+  // snap_d = snap_q, so that simulation copies the 1536 bits only when a snapshot is taken).
   wire [SnapWords*32-1:0] live = {index_latch, run, qtr5, qtr1, period, enc_data};
 
-  reg [SnapWords*32-1:0] snap_q, snap_d;
+  reg [SnapWords*32-1:0] snap_q;
   reg [31:0]             snap_rdata_q, snap_rdata_d;
 
   always @* begin
-    snap_d = snap_q;
-    if (snap_i) begin
-      snap_d = live;
-    end
     snap_rdata_d = 32'd0;
     if ({1'b0, snap_raddr_i} < SnapWordsAddr) begin
       snap_rdata_d = snap_q[snap_raddr_i*32 +: 32];
@@ -131,12 +129,18 @@ module enc_bank #(
 
   always @(posedge clk_i) begin
     if (rst_i) begin
+      snap_q <= {(SnapWords*32){1'b0}};
+    end else if (snap_i) begin
+      snap_q <= live;
+    end
+  end
+
+  always @(posedge clk_i) begin
+    if (rst_i) begin
       rdata_q      <= 32'd0;
-      snap_q       <= {(SnapWords*32){1'b0}};
       snap_rdata_q <= 32'd0;
     end else begin
       rdata_q      <= rdata_d;
-      snap_q       <= snap_d;
       snap_rdata_q <= snap_rdata_d;
     end
   end
