@@ -31,6 +31,8 @@ Client::Client(Transport& transport, const ClientConfig& config) noexcept
 
 std::uint8_t Client::nextTl(Clock::time_point now) noexcept {
   // Skip labels whose request timed out recently: their late reply may still be on its way.
+  // If every label is quarantined, take the one that timed out longest ago.
+  std::uint8_t oldest = static_cast<std::uint8_t>((tl_ + 1) & proto::kMaxTl);
   for (unsigned i = 1; i <= 64; ++i) {
     const auto candidate = static_cast<std::uint8_t>((tl_ + i) & proto::kMaxTl);
     if (tl_state_[candidate] != TlState::kTimedOut ||
@@ -38,8 +40,9 @@ std::uint8_t Client::nextTl(Clock::time_point now) noexcept {
       tl_ = candidate;
       return tl_;
     }
+    if (tl_timed_out_at_[candidate] < tl_timed_out_at_[oldest]) oldest = candidate;
   }
-  tl_ = static_cast<std::uint8_t>((tl_ + 1) & proto::kMaxTl);  // all quarantined: plain increment
+  tl_ = oldest;
   return tl_;
 }
 

@@ -23,7 +23,8 @@ struct ClientConfig {
   /// calls setBusGeneration().
   bool auto_adopt_generation = true;
   /// A label whose request timed out is not reused for this long, so that its late reply can never
-  /// be taken for the answer to a newer request with the same label.
+  /// be taken for the answer to a newer request with the same label. If all 64 labels are
+  /// quarantined (heavy loss), the one that timed out longest ago is reused.
   std::chrono::milliseconds tl_quarantine{100};
   std::uint8_t fw_flags = 0;  ///< FwCtrl byte 0 of every request (proto::kFwCtrlNoForward)
 };

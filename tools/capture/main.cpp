@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// petmoco-capture: capture or read dVRK 1394-over-UDP traffic, decode it and summarize the session.
+#include <pcap/pcap.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "analyzer.hpp"
+#include "petmoco/proto/packet.hpp"
+#include "petmoco/version.hpp"
+
+namespace {
+
+pcap_t* g_handle = nullptr;
+
+void onSignal(int) {
+  if (g_handle != nullptr) pcap_breakloop(g_handle);
+}
+
+struct LoopState {
+  petmoco::capture::Analyzer* analyzer;
+  pcap_dumper_t* dumper;
+  int linktype;
+};
+
+void onPacket(unsigned char* user, const pcap_pkthdr* h, const unsigned char* bytes) {
+  auto* state = reinterpret_cast<LoopState*>(user);
+  if (state->dumper != nullptr)
+    pcap_dump(reinterpret_cast<unsigned char*>(state->dumper), h, bytes);
+  const double t = static_cast<double>(h->ts.tv_sec) + 1e-6 * static_cast<double>(h->ts.tv_usec);
+  state->analyzer->frame(state->linktype, t, bytes, h->caplen);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Capture (-i) or read (-r) dVRK 1394-over-UDP traffic, decode every datagram with the "
+      "petmoco codec, pair requests with replies (address, port, label) and print round-trip "
+      "times, loss, duplicates and malformed packets in a summary."};
+  std::string iface;
+  std::string read_file;
+  std::string write_file;
+  std::string format = "text";
+  std::string output;
+  std::string filter;
+  int port = petmoco::proto::kUdpPort;
+  int count = 0;
+  double timeout_ms = 20.0;
+  bool quiet = false;
+  auto* opt_i = app.add_option("-i,--interface", iface, "Capture live on this interface (root)");
+  auto* opt_r = app.add_option("-r,--read", read_file, "Read this pcap file (no root needed)");
+  opt_i->excludes(opt_r);
+  app.add_option("-w,--write", write_file, "Also save the captured frames to this pcap file");
+  app.add_option("--format", format, "Per-packet output format")
+      ->check(CLI::IsMember({"text", "csv", "jsonl"}));
+  app.add_option("-o,--output", output,
+                 "Write the decoded lines and summary here (default stdout)");
+  app.add_option("-f,--filter", filter, "BPF capture filter (default: udp port PORT)");
+  app.add_option("--port", port, "The protocol's UDP port")->check(CLI::Range(1, 65535));
+  app.add_option("-c,--count", count, "Stop after this many frames (0 = no limit)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", timeout_ms, "Replies later than this (ms) are counted late")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("-q,--summary-only", quiet, "Print only the summary");
+  app.set_version_flag("--version", std::string(petmoco::versionString()));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (iface.empty() && read_file.empty()) {
+    std::cerr << "petmoco-capture: give -i IFACE or -r FILE (see --help)\n";
+    return 2;
+  }
+  if (filter.empty()) filter = "udp port " + std::to_string(port);
+
+  char err[PCAP_ERRBUF_SIZE] = {};
+  pcap_t* handle = nullptr;
+  if (!read_file.empty()) {
+    handle = pcap_open_offline(read_file.c_str(), err);
+    if (handle == nullptr) {
+      std::cerr << "petmoco-capture: cannot read " << read_file << ": " << err << '\n';
+      return 1;
+    }
+  } else {
+    handle = pcap_create(iface.c_str(), err);
+    if (handle == nullptr) {
+      std::cerr << "petmoco-capture: " << iface << ": " << err << '\n';
+      return 1;
+    }
+    pcap_set_snaplen(handle, 65535);
+    pcap_set_timeout(handle, 100);
+    pcap_set_immediate_mode(handle, 1);
+    const int rc = pcap_activate(handle);
+    if (rc < 0) {
+      std::cerr << "petmoco-capture: cannot capture on " << iface << ": " << pcap_geterr(handle)
+                << (rc == PCAP_ERROR_PERM_DENIED ? " (needs root or CAP_NET_RAW)" : "") << '\n';
+      pcap_close(handle);
+      return 1;
+    }
+  }
+  bpf_program program{};
+  if (pcap_compile(handle, &program, filter.c_str(), 1, PCAP_NETMASK_UNKNOWN) != 0 ||
+      pcap_setfilter(handle, &program) != 0) {
+    std::cerr << "petmoco-capture: bad filter '" << filter << "': " << pcap_geterr(handle) << '\n';
+    pcap_close(handle);
+    return 2;
+  }
+  pcap_freecode(&program);
+
+  pcap_dumper_t* dumper = nullptr;
+  if (!write_file.empty()) {
+    dumper = pcap_dump_open(handle, write_file.c_str());
+    if (dumper == nullptr) {
+      std::cerr << "petmoco-capture: cannot write " << write_file << ": " << pcap_geterr(handle)
+                << '\n';
+      pcap_close(handle);
+      return 1;
+    }
+  }
+  std::ofstream file;
+  if (!output.empty()) {
+    file.open(output);
+    if (!file) {
+      std::cerr << "petmoco-capture: cannot write " << output << '\n';
+      return 1;
+    }
+  }
+  std::ostream& out = output.empty() ? std::cout : file;
+  const auto fmt = format == "csv"     ? petmoco::capture::Format::kCsv
+                   : format == "jsonl" ? petmoco::capture::Format::kJsonl
+                                       : petmoco::capture::Format::kText;
+  petmoco::capture::Analyzer analyzer(out, fmt, !quiet, static_cast<std::uint16_t>(port),
+                                      1000.0 * timeout_ms);
+  LoopState state{&analyzer, dumper, pcap_datalink(handle)};
+  g_handle = handle;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  const int rc =
+      pcap_loop(handle, count > 0 ? count : -1, onPacket, reinterpret_cast<unsigned char*>(&state));
+  g_handle = nullptr;
+  int status = 0;
+  if (rc == PCAP_ERROR) {
+    std::cerr << "petmoco-capture: " << pcap_geterr(handle) << '\n';
+    status = 1;
+  }
+  analyzer.finish();
+  out.flush();
+  if (dumper != nullptr) pcap_dump_close(dumper);
+  pcap_close(handle);
+  return status;
+}
