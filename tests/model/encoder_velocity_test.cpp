@@ -131,5 +131,17 @@ TEST(EncoderVelocity, RawFieldsAreSplitOut) {
   EXPECT_EQ(f.run_ticks, 0x789u);
 }
 
+TEST(EncoderVelocity, OptionalQtr5ReversalCheckZeroesVelocity) {
+  // PERIOD positive with no dir change, but QTR5 (the edge that starts the cycle) negative.
+  const std::uint32_t period = kPos | 49152u;
+  const std::uint32_t q1 = qtr(8, true, 12288);
+  const std::uint32_t q5 = qtr(8, false, 12288);
+  EXPECT_DOUBLE_EQ(decodeEncoderVelocity(period, q1, q5, 0).velocity_cps, 4000.0);  // stock
+  EncoderVelocityConfig cfg;
+  cfg.zero_on_qtr5_reversal = true;
+  EXPECT_EQ(decodeEncoderVelocity(period, q1, q5, 0, cfg).velocity_cps, 0.0);
+  EXPECT_DOUBLE_EQ(decodeEncoderVelocity(period, q1, q1, 0, cfg).velocity_cps, 4000.0);
+}
+
 }  // namespace
 }  // namespace petmoco::board

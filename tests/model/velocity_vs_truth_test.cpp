@@ -62,6 +62,7 @@ double bound(double p, double r, double a, double jerk_max) {
 struct Sample {
   double t_s;
   EncoderVelocity dec;
+  std::uint32_t raw_period, raw_qtr1, raw_qtr5, raw_run;
 };
 
 /// Drive one channel with position(t) = floor(length_mm(t) * 60) for `duration_s`, one step per
@@ -86,7 +87,8 @@ void simulate(LengthFn length_mm, double duration_s, ReadFn on_read) {
     ch.step(in);
     if ((s + 1) % kReadEvery == 0) {
       on_read(Sample{static_cast<double>(s) * kT,
-                     board::decodeEncoderVelocity(ch.period(), ch.qtr1(), ch.qtr5(), ch.run())});
+                     board::decodeEncoderVelocity(ch.period(), ch.qtr1(), ch.qtr5(), ch.run()),
+                     ch.period(), ch.qtr1(), ch.qtr5(), ch.run()});
     }
   }
 }
@@ -187,13 +189,22 @@ INSTANTIATE_TEST_SUITE_P(NearTheSlowestMeasurableSpeed, VelocityVsTruthCreep,
 
 TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
   // 2 Hz, +-10 mm: peak 126 mm/s, peak acceleration 1.58 m/s^2 (head-like).
+  // Step 4 of the derivation needs exactly 4 counts in tau. That holds whenever the five events
+  // that bound the full cycle (q5's, the edge that starts it, and q4..q1's) have one direction:
+  // then the crossings are p, p+1, ..., p+4 in order, whatever happened between them. The host
+  // sees it: PERIOD [29] = 0 (q1..q4 agree) and QTR5 [30] == PERIOD [30]. Step 5 is a Taylor
+  // expansion valid for any motion. So the bound is checked on every read with both.
   const double amp_mm = 10.0;
   const double w = 2.0 * kPi * 2.0;
   const double l0 = 500.0;
   const double jerk_max = amp_mm * w * w * w * kCountsPerMm;
-  int checked = 0, dir_change = 0, skipped_turnaround = 0;
+  int checked = 0, dir_change = 0, qtr5_reversal = 0, turnaround_checked = 0;
+  double worst_qtr5_reversal_mm_s = 0.0;
+  int n_mean = 0;
   double sum_plain = 0.0, sum_pred = 0.0;
   double worst = 0.0;
+  board::EncoderVelocityConfig with_q5;
+  with_q5.zero_on_qtr5_reversal = true;
   simulate([&](double t) { return l0 + amp_mm * std::sin(w * t); }, 1.0,
            [&](const Sample& s) {
              const EncoderVelocity& d = s.dec;
@@ -203,21 +214,30 @@ TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
              const double v = amp_mm * w * std::cos(w * s.t_s) * kCountsPerMm;
              const double a = -amp_mm * w * w * std::sin(w * s.t_s) * kCountsPerMm;
              const double p = d.period_ticks;
-             // Does the velocity change sign inside the window [t_r - (R + N + P + 9) T, t_r]? The
-             // turnarounds are at w t = pi/2 + n pi.
+             // Is there a turnaround (w t = pi/2 + n pi) in the window [t_r - (R+N+P+9) T, t_r]?
              const double t0 = s.t_s - windowCycles(p, d.run_ticks) * kT;
              const double n0 = std::ceil((w * t0 - kPi / 2) / kPi);
              const bool turnaround_in_window = kPi / 2 + n0 * kPi <= w * s.t_s;
              if (d.dir_change) {
-               // A reversal among the last four edges implies a turnaround inside the window.
+               // A reversal among the edges ending q1..q4 implies a turnaround inside the window.
                EXPECT_TRUE(turnaround_in_window) << "t = " << s.t_s;
+               EXPECT_EQ(d.velocity_cps, 0.0);
                ++dir_change;
                return;
              }
-             if (turnaround_in_window) {
-               ++skipped_turnaround;  // 4 counts in tau no longer holds: the bound does not apply
+             if (d.qtr5_positive != d.positive) {
+               // The edge that starts the cycle went the other way: 3 counts in tau, not 4. The
+               // stock decode does not flag it; report its error here, and check the optional flag.
+               EXPECT_TRUE(turnaround_in_window) << "t = " << s.t_s;
+               ++qtr5_reversal;
+               worst_qtr5_reversal_mm_s =
+                   std::max(worst_qtr5_reversal_mm_s, std::abs(d.velocity_cps - v) / kCountsPerMm);
+               const EncoderVelocity z = board::decodeEncoderVelocity(
+                   s.raw_period, s.raw_qtr1, s.raw_qtr5, s.raw_run, with_q5);
+               EXPECT_EQ(z.velocity_cps, 0.0);
                return;
              }
+             if (turnaround_in_window) ++turnaround_checked;
              const double err = d.velocity_cps - v;
              const double b = bound(p, d.run_ticks, a, jerk_max);
              EXPECT_LE(std::abs(err), b * (1 + kFloatSlack)) << "t = " << s.t_s << " v = " << v;
@@ -225,19 +245,22 @@ TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
              if (s.t_s > 0.01) {  // QTR5 is an edge-to-edge interval only from the sixth edge
                sum_plain += std::abs(err);
                sum_pred += std::abs(d.predicted_cps - v);
+               ++n_mean;
              }
              ++checked;
            });
   EXPECT_GE(checked, 900);
   EXPECT_GE(dir_change, 2);  // 4 turnarounds in 1 s at 2 Hz
-  const double mean_plain = sum_plain / checked / kCountsPerMm;
-  const double mean_pred = sum_pred / checked / kCountsPerMm;
+  ASSERT_GT(n_mean, 0);
+  const double mean_plain = sum_plain / n_mean / kCountsPerMm;
+  const double mean_pred = sum_pred / n_mean / kCountsPerMm;
   EXPECT_LT(mean_pred, mean_plain);
-  std::cout << "  sine: " << checked << " reads checked, " << dir_change << " dir-change, "
-            << skipped_turnaround
-            << " with a turnaround in the window; worst |error| / bound = " << worst
-            << "; mean |error| plain " << mean_plain << " mm/s, predicted " << mean_pred
-            << " mm/s\n";
+  std::cout << "  sine: " << checked << " reads within the bound (" << turnaround_checked
+            << " of them with a turnaround in the window), worst |error| / bound = " << worst
+            << "\n        " << dir_change << " reads with PERIOD dir change (v = 0), "
+            << qtr5_reversal << " with QTR5 reversed and unflagged (worst |error| "
+            << worst_qtr5_reversal_mm_s << " mm/s)\n        mean |error| plain " << mean_plain
+            << " mm/s, predicted " << mean_pred << " mm/s\n";
 }
 
 }  // namespace

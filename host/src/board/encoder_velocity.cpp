@@ -7,8 +7,10 @@
 namespace petmoco::board {
 namespace {
 
-double velocityOf(const EncoderVelocity& e, double t) {
+double velocityOf(const EncoderVelocity& e, const EncoderVelocityConfig& config) {
   if (e.overflow || e.dir_change) return 0.0;
+  if (config.zero_on_qtr5_reversal && e.qtr5_positive != e.positive) return 0.0;
+  const double t = config.clock_period_s;
   // A zero period cannot come from the firmware; the stock host divides by 1 instead.
   const double p = e.period_ticks == 0 ? 1.0 : static_cast<double>(e.period_ticks);
   const double v = 4.0 / (p * t);
@@ -78,7 +80,7 @@ EncoderVelocity decodeEncoderVelocity(std::uint32_t period, std::uint32_t qtr1, 
 
   const double t = config.clock_period_s;
   e.run_s = static_cast<double>(e.run_ticks) * t;
-  e.velocity_cps = velocityOf(e, t);
+  e.velocity_cps = velocityOf(e, config);
   e.acceleration_cps2 = accelerationOf(e, config);
   e.predicted_cps = predictedOf(e, t);
   return e;

@@ -27,6 +27,12 @@ struct EncoderVelocityConfig {
   /// the stock `GetEncoderAcceleration(percent_threshold)`; the stock default 1.0 never disables
   /// it.
   double accel_qtr1_threshold = 1.0;
+  /// Not in the stock host (off by default): also report velocity 0 when QTR5's direction differs
+  /// from PERIOD's. PERIOD [29] covers the directions of the edges that end q1..q4, not of the edge
+  /// that starts the full cycle (q5's), so a reversal right at the start of the cycle goes
+  /// unflagged and the cycle then spans 3 counts, not 4 (tests/model/velocity_vs_truth_test.cpp
+  /// measures the error this leaves near turnarounds).
+  bool zero_on_qtr5_reversal = false;
 };
 
 /// The decoded registers of one channel: the raw fields and what the host computes from them.
