@@ -2,5 +2,6 @@
 # Command-line programs, one folder each, sharing CLI11.
 if(PETMOCO_BUILD_RTL_SIM)
   add_subdirectory(encdemo)
+  add_subdirectory(vboard)
 endif()
 add_subdirectory(headmotion)

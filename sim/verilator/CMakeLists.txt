@@ -11,3 +11,4 @@ petmoco_verilate(TARGET petmoco_rtl_enc_bank TOP enc_bank
                  FILELIST ${PROJECT_SOURCE_DIR}/rtl/enc_bank.f)
 target_link_libraries(petmoco_rtl_enc_channel PUBLIC petmoco_rtl_harness)
 target_link_libraries(petmoco_rtl_enc_bank PUBLIC petmoco_rtl_harness)
+add_subdirectory(board)
