@@ -15,13 +15,13 @@ using petmoco::filter::MovingAverage;
 
 TEST(MovingAverage, ReturnsMeanOfNewestWindowSamples) {
   MovingAverage ma(3);
-  EXPECT_DOUBLE_EQ(ma.push(3.0), 3.0);          // start-up: mean of what there is
+  EXPECT_DOUBLE_EQ(ma.push(3.0), 3.0);  // start-up: mean of what there is
   EXPECT_DOUBLE_EQ(ma.push(6.0), 4.5);
   EXPECT_FALSE(ma.ready());
   EXPECT_DOUBLE_EQ(ma.push(9.0), 6.0);
   EXPECT_TRUE(ma.ready());
-  EXPECT_DOUBLE_EQ(ma.push(0.0), 5.0);          // (6 + 9 + 0) / 3
-  EXPECT_DOUBLE_EQ(ma.push(-3.0), 2.0);         // (9 + 0 - 3) / 3
+  EXPECT_DOUBLE_EQ(ma.push(0.0), 5.0);   // (6 + 9 + 0) / 3
+  EXPECT_DOUBLE_EQ(ma.push(-3.0), 2.0);  // (9 + 0 - 3) / 3
   EXPECT_DOUBLE_EQ(ma.value(), 2.0);
   ma.reset();
   EXPECT_DOUBLE_EQ(ma.push(1.0), 1.0);
@@ -68,8 +68,6 @@ TEST(MovingAverage, BatchFormEqualsStreaming) {
   }
 }
 
-TEST(MovingAverage, RejectsEmptyWindow) {
-  EXPECT_THROW(MovingAverage(0), petmoco::ConfigError);
-}
+TEST(MovingAverage, RejectsEmptyWindow) { EXPECT_THROW(MovingAverage(0), petmoco::ConfigError); }
 
 }  // namespace

@@ -15,10 +15,10 @@
 
 namespace {
 
-using petmoco::filter::SavgolMode;
-using petmoco::filter::SavgolOptions;
 using petmoco::filter::savgolCoeffs;
 using petmoco::filter::savgolFilter;
+using petmoco::filter::SavgolMode;
+using petmoco::filter::SavgolOptions;
 using petmoco::filter::StreamingSavgol;
 
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -52,7 +52,7 @@ void expectNear(const std::vector<double>& got, const std::vector<double>& want,
 
 // kinematics.md §4.2: the (17,4) smoothing weights are [195,-195,...]/4199.
 TEST(SavitzkyGolay, CoefficientsMatchIntegerFormOf17By4) {
-  const std::vector<double> integer = {195, -195, -260, -117, 135, 415, 660, 825, 883,
+  const std::vector<double> integer = {195, -195, -260, -117, 135,  415,  660,  825, 883,
                                        825, 660,  415,  135,  -117, -260, -195, 195};
   const std::vector<double> c = savgolCoeffs(17, 4, 0, 1.0, -1);
   ASSERT_EQ(c.size(), integer.size());
@@ -95,18 +95,17 @@ TEST(SavitzkyGolay, MatchesScipyThreeSampleCases) {
   expectNear(savgolFilter(x, opts(3, 1, 0, SavgolMode::kConstant)), {1, 4.0 / 3, 1}, 1e-15);
   expectNear(savgolFilter(x, opts(3, 1, 0, SavgolMode::kMirror)), {5.0 / 3, 4.0 / 3, 5.0 / 3},
              1e-15);
-  expectNear(savgolFilter(x, opts(3, 1, 0, SavgolMode::kWrap)), {4.0 / 3, 4.0 / 3, 4.0 / 3},
-             1e-15);
+  expectNear(savgolFilter(x, opts(3, 1, 0, SavgolMode::kWrap)), {4.0 / 3, 4.0 / 3, 4.0 / 3}, 1e-15);
   expectNear(savgolFilter({3.0}, opts(3, 1, 0, SavgolMode::kNearest)), {3.0}, 1e-15);
 }
 
 // The savgol_filter docstring example.
 TEST(SavitzkyGolay, MatchesScipyDocstringExample) {
   const std::vector<double> x = {2, 2, 5, 2, 1, 0, 1, 4, 9};
-  expectNear(savgolFilter(x, opts(5, 2)),
-             {1.6571428571, 3.1714285714, 3.5428571429, 2.8571428571, 0.6571428571,
-              0.1714285714, 1, 4, 9},
-             1e-10);
+  expectNear(
+      savgolFilter(x, opts(5, 2)),
+      {1.6571428571, 3.1714285714, 3.5428571429, 2.8571428571, 0.6571428571, 0.1714285714, 1, 4, 9},
+      1e-10);
   const std::vector<double> nearest = savgolFilter(x, opts(5, 2, 0, SavgolMode::kNearest));
   EXPECT_NEAR(nearest[7], 4.6, 1e-10);
   EXPECT_NEAR(nearest[8], 7.9714285714, 1e-10);
@@ -219,9 +218,9 @@ TEST(SavitzkyGolay, MatchesScipyInEveryEdgeMode) {
 }
 
 // The head centroid mean(R.Temple, L.Temple, Top.Head) straight from the TRC, computed as numpy
-// does ((a + b) + c) / 3, so the filter sees exactly scipy's input (the CSV's raw columns are rounded
-// to 9 decimals, which alone moves the 2nd derivative by up to ~1e-6). A small independent parser:
-// tab-separated, labels on line 4, each label spanning X, Y, Z columns.
+// does ((a + b) + c) / 3, so the filter sees exactly scipy's input (the CSV's raw columns are
+// rounded to 9 decimals, which alone moves the 2nd derivative by up to ~1e-6). A small independent
+// parser: tab-separated, labels on line 4, each label spanning X, Y, Z columns.
 std::vector<std::vector<double>> trcHeadCentroid(const std::string& path) {
   std::ifstream in(path);
   std::vector<std::vector<double>> xyz(3);
@@ -366,8 +365,8 @@ TEST(StreamingSavgol, EqualsInterpModeLastSampleOfEveryPrefix) {
       const double v = sg.push(x[i]);
       if (i + 1 >= 17) {
         const std::vector<double> prefix(x.begin(), x.begin() + static_cast<long>(i) + 1);
-        const std::vector<double> y = savgolFilter(prefix, opts(17, 4, deriv, SavgolMode::kInterp,
-                                                                0.01));
+        const std::vector<double> y =
+            savgolFilter(prefix, opts(17, 4, deriv, SavgolMode::kInterp, 0.01));
         EXPECT_NEAR(v, y.back(), 1e-9 * std::max(1.0, std::abs(y.back()))) << i;
         EXPECT_TRUE(sg.ready());
       } else {

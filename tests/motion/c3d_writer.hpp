@@ -17,12 +17,12 @@ enum class Proc : std::uint8_t { kIntel = 84, kDec = 85, kMips = 86 };
 struct C3dSpec {
   Proc proc = Proc::kIntel;
   bool float_data = true;
-  double scale = 0.1;            // |POINT:SCALE|; written negative for float data
+  double scale = 0.1;  // |POINT:SCALE|; written negative for float data
   double rate = 100.0;
   int first_frame = 1;
   std::vector<std::string> labels;
-  int label_count = -1;          // POINT:LABELS entries written (-1: all labels)
-  int analog_words = 0;          // analog words per frame (written as zeros)
+  int label_count = -1;  // POINT:LABELS entries written (-1: all labels)
+  int analog_words = 0;  // analog words per frame (written as zeros)
   std::string units = "mm";
   // frames x markers x (x, y, z, residual); residual < 0 marks a gap.
   std::vector<std::vector<std::array<double, 4>>> frames;
@@ -111,7 +111,8 @@ inline std::vector<std::uint8_t> parameterEntries(const C3dSpec& s, int data_blo
     w.u8(static_cast<int>(name.size()));
     w.u8(id);
     w.chars(name);
-    const int next = 2 + 1 + 1 + static_cast<int>(dims.size()) + static_cast<int>(payload.size()) + 1;
+    const int next =
+        2 + 1 + 1 + static_cast<int>(dims.size()) + static_cast<int>(payload.size()) + 1;
     w.i16(next);
     w.u8(type);
     w.u8(static_cast<int>(dims.size()));
@@ -208,7 +209,8 @@ inline std::vector<std::uint8_t> buildC3d(const C3dSpec& s) {
 
 inline void writeFile(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 }  // namespace petmoco::motion::test

@@ -45,7 +45,8 @@ Eigen::Matrix3d handZyx(double roll, double pitch, double yaw) {
 }
 
 TEST(EulerZyx, MatchesHandWrittenRzRyRxAndRoundTrips) {
-  const double cases[][3] = {{0.1, -0.2, 0.3}, {-1.2, 0.7, 2.9}, {0.0, 1.5, -3.0}, {3.1, -1.4, 0.2}};
+  const double cases[][3] = {
+      {0.1, -0.2, 0.3}, {-1.2, 0.7, 2.9}, {0.0, 1.5, -3.0}, {3.1, -1.4, 0.2}};
   for (const auto& c : cases) {
     const Eigen::Matrix3d r = rotationFromEulerZyx({c[0], c[1], c[2]});
     EXPECT_TRUE(r.isApprox(handZyx(c[0], c[1], c[2]), 1e-14));
@@ -122,10 +123,10 @@ MarkerData makeMarkers(const Scene& s, double rate, std::size_t frames) {
 }
 
 // Pose, velocity and acceleration equal the known motion. In the interior SG(17,4) on these slow
-// sinusoids at 100 Hz is exact to ~1e-4 of the amplitude (measured 0.0047 mm/s on 75 mm/s); in the first and
-// last 8 samples the 'interp' edge fit is evaluated off-centre, where the truncation error of a
-// 4th-order fit is larger (measured: 0.025 mm/s and 2.4 mm/s^2 on the 0.8 Hz, 15 mm axis), so the
-// edges get their own, looser bounds.
+// sinusoids at 100 Hz is exact to ~1e-4 of the amplitude (measured 0.0047 mm/s on 75 mm/s); in the
+// first and last 8 samples the 'interp' edge fit is evaluated off-centre, where the truncation
+// error of a 4th-order fit is larger (measured: 0.025 mm/s and 2.4 mm/s^2 on the 0.8 Hz, 15 mm
+// axis), so the edges get their own, looser bounds.
 void expectKnownMotion(const Trajectory& tr) {
   struct Worst {
     double pos = 0, vel = 0, acc = 0, ang = 0, rate = 0;
@@ -159,10 +160,11 @@ void expectKnownMotion(const Trajectory& tr) {
   EXPECT_LT(edge.acc, 5.0);
   EXPECT_LT(edge.ang, 1e-3);
   EXPECT_LT(edge.rate, 0.05);
-  std::printf("known motion: interior worst %.2g mm %.2g mm/s %.2g mm/s2 %.2g deg %.2g deg/s; "
-              "edges %.2g %.2g %.2g %.2g %.2g\n",
-              inner.pos, inner.vel, inner.acc, inner.ang, inner.rate, edge.pos, edge.vel, edge.acc,
-              edge.ang, edge.rate);
+  std::printf(
+      "known motion: interior worst %.2g mm %.2g mm/s %.2g mm/s2 %.2g deg %.2g deg/s; "
+      "edges %.2g %.2g %.2g %.2g %.2g\n",
+      inner.pos, inner.vel, inner.acc, inner.ang, inner.rate, edge.pos, edge.vel, edge.acc,
+      edge.ang, edge.rate);
 }
 
 TEST(HeadPose, RecoversKnownMotionOfFourMarkerHeadWalkingOvergroundWithC7) {
@@ -253,8 +255,7 @@ TEST(HeadPose, MissingMarkersAndShortRecordsGiveConfigError) {
     computeHeadTrajectory(d, o);
     ADD_FAILURE() << "no throw";
   } catch (const petmoco::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("marker LFHD is missing"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("marker LFHD is missing"), std::string::npos) << e.what();
   }
   d.labels = {"THEA", "FHEA", "RHEA"};
   d.frames = 10;
@@ -268,7 +269,8 @@ TEST(HeadPose, MissingMarkersAndShortRecordsGiveConfigError) {
 // velocities must equal scipy's sg1_interp columns of the shared reference (to the CSV's rounding).
 TEST(HeadPose, TreadmillVelocityEqualsScipyReferenceOfTheCentroid) {
   const std::string trc = kShared + "opensim_subject01_walk1_treadmill_60Hz_15s.trc";
-  const std::string ref = kShared + "opensim_subject01_walk1_head_centroid_savgol17_4_reference.csv";
+  const std::string ref =
+      kShared + "opensim_subject01_walk1_head_centroid_savgol17_4_reference.csv";
   std::ifstream in(ref);
   if (!in) {
     GTEST_SKIP() << "shared data absent: " << ref;
@@ -336,8 +338,8 @@ TEST(HeadPose, RealRecordingsAgreeWithTheDataReadme) {
   const Case cases[] = {
       {"opensim_subject01_walk1_treadmill_60Hz_15s.trc", HeadMarkerSet::kTemplesTop,
        Progression::kNone, 75, 105, 125, 165, 40, 60},
-      {"c3dorg_sample32_vicon_zerowire_PiG_100Hz.c3d", HeadMarkerSet::kFourMarker,
-       Progression::kC7, 40, 65, 95, 135, 55, 80},
+      {"c3dorg_sample32_vicon_zerowire_PiG_100Hz.c3d", HeadMarkerSet::kFourMarker, Progression::kC7,
+       40, 65, 95, 135, 55, 80},
       {"c3dorg_sample00_MotionAnalysis_Walk1_60Hz.c3d", HeadMarkerSet::kTopFrontRear,
        Progression::kShoulders, 42, 65, 60, 85, 18, 32},
   };
@@ -348,8 +350,7 @@ TEST(HeadPose, RealRecordingsAgreeWithTheDataReadme) {
     }
     SCOPED_TRACE(c.file);
     HeadPoseReport rep;
-    const Trajectory tr =
-        computeHeadTrajectory(petmoco::motion::readMarkers(path), {}, &rep);
+    const Trajectory tr = computeHeadTrajectory(petmoco::motion::readMarkers(path), {}, &rep);
     EXPECT_EQ(rep.markers, c.set);
     EXPECT_EQ(rep.progression, c.progression);
     const double start_angle = Eigen::AngleAxisd(rep.start_rotation).angle() * kDeg;

@@ -286,11 +286,10 @@ const char* kTrcHeader =
     "\n";
 
 TEST(TrcReader, MarksEmptyFieldsAsGapsAndConvertsUnits) {
-  const std::string path = writeText(
-      "gaps.trc", std::string(kTrcHeader) +
-                      "1\t0.00\t1\t2\t3\t4\t5\t6\n"
-                      "2\t0.02\t1.5\t2\t3\t\t\t\n"
-                      "3\t0.04\t2\t2\t3\t4\t5\n");
+  const std::string path = writeText("gaps.trc", std::string(kTrcHeader) +
+                                                     "1\t0.00\t1\t2\t3\t4\t5\t6\n"
+                                                     "2\t0.02\t1.5\t2\t3\t\t\t\n"
+                                                     "3\t0.04\t2\t2\t3\t4\t5\n");
   const MarkerData d = readTrc(path);
   ASSERT_EQ(d.frames, 3u);
   EXPECT_DOUBLE_EQ(d.rate_hz, 50.0);
@@ -301,9 +300,10 @@ TEST(TrcReader, MarksEmptyFieldsAsGapsAndConvertsUnits) {
 }
 
 TEST(TrcReader, BadFilesGiveConfigErrorNamingFieldAndReason) {
-  const std::string bad_number = writeText(
-      "bad_number.trc", std::string(kTrcHeader) + "1\t0\t1\t2\tx3\t4\t5\t6\n2\t0\t1\t2\t3\t4\t5\t6\n"
-                                                  "3\t0\t1\t2\t3\t4\t5\t6\n");
+  const std::string bad_number =
+      writeText("bad_number.trc", std::string(kTrcHeader) +
+                                      "1\t0\t1\t2\tx3\t4\t5\t6\n2\t0\t1\t2\t3\t4\t5\t6\n"
+                                      "3\t0\t1\t2\t3\t4\t5\t6\n");
   std::string msg = errorOf([&] { readTrc(bad_number); });
   EXPECT_NE(msg.find(bad_number), std::string::npos) << msg;
   EXPECT_NE(msg.find("line 7"), std::string::npos) << msg;

@@ -96,15 +96,16 @@ TEST(TrajectoryFile, ReaderRejectsBadFilesNamingLineAndColumn) {
   EXPECT_NE(errorOfReading("no_ayaw.csv", "t,x,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n")
                 .find("column vx: missing"),
             std::string::npos);
-  EXPECT_NE(errorOfReading("bad_num.csv", header + row0 + "0.1,0,0,abc,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
-                .find("line 3, z: 'abc' is not a finite number"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOfReading("bad_num.csv", header + row0 + "0.1,0,0,abc,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
+          .find("line 3, z: 'abc' is not a finite number"),
+      std::string::npos);
   EXPECT_NE(errorOfReading("short_row.csv", header + row0 + "0.1,0\n").find("2 fields"),
             std::string::npos);
   EXPECT_NE(errorOfReading("decreasing.csv", header + row1 + row0).find("t: does not increase"),
             std::string::npos);
-  EXPECT_NE(errorOfReading("uneven.csv", header + row0 + row1 +
-                                             "0.35,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
+  EXPECT_NE(errorOfReading("uneven.csv",
+                           header + row0 + row1 + "0.35,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
                 .find("not the uniform"),
             std::string::npos);
 }
@@ -138,15 +139,13 @@ TEST(ShippedTrajectory, IsTheCurrentConversionOfTheSharedTreadmillTrial) {
   if (!std::ifstream(kTrc)) {
     GTEST_SKIP() << "shared data absent: " << kTrc;
   }
-  const Trajectory fresh =
-      petmoco::motion::computeHeadTrajectory(petmoco::motion::readTrc(kTrc));
+  const Trajectory fresh = petmoco::motion::computeHeadTrajectory(petmoco::motion::readTrc(kTrc));
   ASSERT_EQ(fresh.samples.size(), shipped.samples.size());
   for (std::size_t i = 0; i < fresh.samples.size(); ++i) {
     for (std::size_t a = 0; a < 6; ++a) {
       ASSERT_NEAR(shipped.samples[i].pose[a], fresh.samples[i].pose[a], 1e-6) << i;
       ASSERT_NEAR(shipped.samples[i].velocity[a], fresh.samples[i].velocity[a], 1e-6) << i;
-      ASSERT_NEAR(shipped.samples[i].acceleration[a], fresh.samples[i].acceleration[a], 1e-6)
-          << i;
+      ASSERT_NEAR(shipped.samples[i].acceleration[a], fresh.samples[i].acceleration[a], 1e-6) << i;
     }
   }
 }
@@ -225,8 +224,8 @@ TEST(HeadmotionTool, ExitCodesForUsageAndRuntimeErrorsAndVersion) {
   if (!haveTool()) {
     GTEST_SKIP() << "petmoco-headmotion not built";
   }
-  EXPECT_EQ(runTool("").status, 2);                                   // no input, no -o
-  EXPECT_EQ(runTool("in.trc -o x.csv --format xyz").status, 2);      // bad option value
+  EXPECT_EQ(runTool("").status, 2);                              // no input, no -o
+  EXPECT_EQ(runTool("in.trc -o x.csv --format xyz").status, 2);  // bad option value
   const ToolRun missing = runTool(kOut + "/no_such.trc -o " + kOut + "/x.csv");
   EXPECT_EQ(missing.status, 1);
   EXPECT_NE(missing.out.find("cannot open"), std::string::npos) << missing.out;

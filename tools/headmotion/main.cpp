@@ -67,7 +67,8 @@ std::string defaultPlotScript() {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Head trajectory from motion-capture markers (.c3d, .trc, marker .csv): the paper's head-pose "
+      "Head trajectory from motion-capture markers (.c3d, .trc, marker .csv): the paper's "
+      "head-pose "
       "method, Euler ZYX, Savitzky-Golay (order 4, frame 17) velocity and acceleration.\n"
       "Writes t,x,y,z,roll,pitch,yaw and their derivatives (s, mm, deg) and prints the per-axis "
       "mean/SD table."};
@@ -152,8 +153,8 @@ int main(int argc, char** argv) {
     motion::writeTrajectoryCsv(output, trajectory, comments);
     std::cout << input << ": " << data.frames << " frames at " << data.rate_hz << " Hz\n"
               << method << ", gaps filled " << report.gap_samples_filled << "\n"
-              << motion::formatStatsTable(motion::trajectoryStats(trajectory, skip_s))
-              << "wrote " << output << "\n";
+              << motion::formatStatsTable(motion::trajectoryStats(trajectory, skip_s)) << "wrote "
+              << output << "\n";
     if (!plot.empty()) {
       const int rc = runProgram({python, plot_script, output, plot});
       if (rc != 0) {

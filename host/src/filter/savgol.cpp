@@ -25,8 +25,8 @@ void checkOptions(int window, int order, int deriv, double delta) {
     throw ConfigError(where + "order = " + std::to_string(order) + " must be >= 0");
   }
   if (order >= window) {
-    throw ConfigError(where + "order = " + std::to_string(order) + " must be less than window = " +
-                      std::to_string(window));
+    throw ConfigError(where + "order = " + std::to_string(order) +
+                      " must be less than window = " + std::to_string(window));
   }
   if (deriv < 0) {
     throw ConfigError(where + "deriv = " + std::to_string(deriv) + " must be >= 0");
@@ -61,8 +61,7 @@ std::vector<double> fitWeights(int n, int order, int deriv, double delta, int po
     }
   }
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(v);
-  const Eigen::MatrixXd r =
-      qr.matrixQR().topRows(order + 1).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd r = qr.matrixQR().topRows(order + 1).triangularView<Eigen::Upper>();
   // Row e_derivᵀ R⁻¹: solve Rᵀ z = e_deriv.
   Eigen::VectorXd e = Eigen::VectorXd::Zero(order + 1);
   e(deriv) = 1.0;
@@ -142,9 +141,8 @@ std::vector<double> savgolFilter(const std::vector<double>& x, const SavgolOptio
   if (n == 0) {
     return y;
   }
-  const std::vector<double> centre =
-      fitWeights(options.window, options.order, options.deriv, options.delta,
-                 static_cast<int>(half));
+  const std::vector<double> centre = fitWeights(options.window, options.order, options.deriv,
+                                                options.delta, static_cast<int>(half));
   for (long i = 0; i < n; ++i) {
     const bool inside = i - half >= 0 && i + half < n;
     if (options.mode == SavgolMode::kInterp && !inside) {

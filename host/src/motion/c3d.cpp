@@ -102,9 +102,7 @@ class C3dFile {
     std::size_t pos = start;
     for (int entry = 0; entry < 100000; ++entry) {
       if (pos + 2 > end) {
-        fail("parameter section", "entry " + std::to_string(entry) + " at byte " +
-                                      std::to_string(pos) + " runs past the section end (" +
-                                      std::to_string(end) + ")");
+        break;  // the last entry's offset may point at or past the section end: the list ends
       }
       const int name_len = std::abs(static_cast<int>(i8(pos)));
       const int id = i8(pos + 1);
@@ -144,8 +142,8 @@ class C3dFile {
         p.data = body + 2 + static_cast<std::size_t>(ndims);
         p.bytes = count * static_cast<std::size_t>(std::abs(p.type));
         if (p.data + p.bytes > end) {
-          fail("parameter " + name, "data (" + std::to_string(p.bytes) +
-                                        " bytes) runs past the parameter section");
+          fail("parameter " + name,
+               "data (" + std::to_string(p.bytes) + " bytes) runs past the parameter section");
         }
         params.emplace_back(upper(name), p);
       }
@@ -248,12 +246,12 @@ MarkerData readC3d(const std::string& path) {
                                   std::istreambuf_iterator<char>());
   C3dFile f(path, std::move(bytes));
   if (f.size() < kBlock) {
-    f.fail("header", "truncated: the header block needs 512 bytes, the file has " +
-                         std::to_string(f.size()));
+    f.fail("header",
+           "truncated: the header block needs 512 bytes, the file has " + std::to_string(f.size()));
   }
   if (f.u8(1) != 0x50) {
-    f.fail("header byte 2 (key)", "is " + std::to_string(f.u8(1)) +
-                                      ", expected 80 (0x50): not a C3D file");
+    f.fail("header byte 2 (key)",
+           "is " + std::to_string(f.u8(1)) + ", expected 80 (0x50): not a C3D file");
   }
   const std::size_t param_block = f.u8(0);
   if (param_block < 2 || (param_block - 1) * kBlock + 4 > f.size()) {
@@ -272,9 +270,9 @@ MarkerData readC3d(const std::string& path) {
   std::size_t param_end = param_start + std::max<std::size_t>(param_blocks, 1) * kBlock;
   if (param_end > f.size()) {
     f.fail("parameter section", "truncated: " + std::to_string(param_blocks) +
-                                    " blocks from block " + std::to_string(param_block) +
-                                    " need " + std::to_string(param_end) +
-                                    " bytes, the file has " + std::to_string(f.size()));
+                                    " blocks from block " + std::to_string(param_block) + " need " +
+                                    std::to_string(param_end) + " bytes, the file has " +
+                                    std::to_string(f.size()));
   }
   f.parseParameters(param_start + 4, param_end);
 
@@ -305,8 +303,9 @@ MarkerData readC3d(const std::string& path) {
     data_block = static_cast<std::size_t>(static_cast<std::uint16_t>(static_cast<int>(v)));
   }
   if (!std::isfinite(scale) || scale == 0.0) {
-    f.fail("POINT:SCALE", "is " + std::to_string(scale) + ", must be non-zero (> 0 integer data, "
-                          "< 0 float data)");
+    f.fail("POINT:SCALE", "is " + std::to_string(scale) +
+                              ", must be non-zero (> 0 integer data, "
+                              "< 0 float data)");
   }
   if (!std::isfinite(rate) || rate <= 0.0) {
     f.fail("POINT:RATE", "is " + std::to_string(rate) + ", must be > 0");
@@ -334,8 +333,8 @@ MarkerData readC3d(const std::string& path) {
     labels.insert(labels.end(), more.begin(), more.end());
   }
   if (labels.size() < static_cast<std::size_t>(points)) {
-    f.fail("POINT:LABELS", "holds " + std::to_string(labels.size()) +
-                               " labels but POINT:USED is " + std::to_string(points));
+    f.fail("POINT:LABELS", "holds " + std::to_string(labels.size()) + " labels but POINT:USED is " +
+                               std::to_string(points));
   }
   labels.resize(static_cast<std::size_t>(points));
 
@@ -358,8 +357,8 @@ MarkerData readC3d(const std::string& path) {
   const std::size_t word = is_float ? 4 : 2;
   const std::size_t frame_bytes = (4 * static_cast<std::size_t>(points) + analog_words) * word;
   if (data_block < 2) {
-    f.fail("POINT:DATA_START / header word 9", "data block " + std::to_string(data_block) +
-                                                   " must be 2 or later");
+    f.fail("POINT:DATA_START / header word 9",
+           "data block " + std::to_string(data_block) + " must be 2 or later");
   }
   const std::size_t data_start = (data_block - 1) * kBlock;
   if (data_start < param_start + 4) {

@@ -205,17 +205,21 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
   }
 
   // Up axis and progression.
-  rep.up = o.up != UpAxis::kAuto ? o.up
-                                 : (set->set == HeadMarkerSet::kTemplesTop ? UpAxis::kY : UpAxis::kZ);
-  const Eigen::Vector3d up = rep.up == UpAxis::kY ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-  auto horizontal = [&up](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - v.dot(up) * up; };
+  rep.up = o.up != UpAxis::kAuto
+               ? o.up
+               : (set->set == HeadMarkerSet::kTemplesTop ? UpAxis::kY : UpAxis::kZ);
+  const Eigen::Vector3d up =
+      rep.up == UpAxis::kY ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  auto horizontal = [&up](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+    return v - v.dot(up) * up;
+  };
   rep.progression = o.progression;
   if (rep.progression == Progression::kAuto) {
     if (d.find("C7")) {
       rep.progression = Progression::kC7;
     } else if (horizontal(fitLine(centre, d.rate_hz).b).norm() > kOvergroundSpeedMmS) {
-      rep.progression = d.find("RSHO") && d.find("LSHO") ? Progression::kShoulders
-                                                          : Progression::kHeadCentre;
+      rep.progression =
+          d.find("RSHO") && d.find("LSHO") ? Progression::kShoulders : Progression::kHeadCentre;
     } else {
       rep.progression = Progression::kNone;
     }

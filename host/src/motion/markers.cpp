@@ -94,7 +94,8 @@ MarkerData readTrc(const std::string& path) {
   if (num_markers < 1 || num_markers != std::floor(num_markers)) {
     fail(3, "NumMarkers", "must be a positive integer");
   }
-  const double scale = unitScale(path, "TRC line 3, Units", meta.count("Units") ? meta["Units"] : "");
+  const double scale =
+      unitScale(path, "TRC line 3, Units", meta.count("Units") ? meta["Units"] : "");
 
   std::vector<std::string> labels;
   const std::vector<std::string> label_fields = split(head[3], '\t');
@@ -106,8 +107,8 @@ MarkerData readTrc(const std::string& path) {
   }
   const std::size_t m = static_cast<std::size_t>(num_markers);
   if (labels.size() != m) {
-    fail(4, "marker labels", std::to_string(labels.size()) + " labels but NumMarkers is " +
-                                 std::to_string(m));
+    fail(4, "marker labels",
+         std::to_string(labels.size()) + " labels but NumMarkers is " + std::to_string(m));
   }
   MarkerData out;
   out.source = path;
@@ -149,8 +150,9 @@ MarkerData readTrc(const std::string& path) {
     ++out.frames;
   }
   if (static_cast<double>(out.frames) != num_frames) {
-    fail(3, "NumFrames", "says " + meta["NumFrames"] + " but the file has " +
-                             std::to_string(out.frames) + " data rows");
+    fail(3, "NumFrames",
+         "says " + meta["NumFrames"] + " but the file has " + std::to_string(out.frames) +
+             " data rows");
   }
   if (out.frames == 0) {
     fail(line_no, "data", "no data rows");
@@ -181,8 +183,8 @@ MarkerData readMarkerCsv(const std::string& path) {
     fail(line_no, "header", "expected 'frame,time_s,<marker>_x,<marker>_y,<marker>_z,...'");
   }
   if ((header.size() - 2) % 3 != 0) {
-    fail(line_no, "header", std::to_string(header.size() - 2) +
-                                " marker columns is not a multiple of 3");
+    fail(line_no, "header",
+         std::to_string(header.size() - 2) + " marker columns is not a multiple of 3");
   }
   MarkerData out;
   out.source = path;
@@ -207,8 +209,8 @@ MarkerData readMarkerCsv(const std::string& path) {
     }
     const std::vector<std::string> f = split(line, ',');
     if (f.size() != header.size()) {
-      fail(line_no, "row", std::to_string(f.size()) + " fields, the header has " +
-                               std::to_string(header.size()));
+      fail(line_no, "row",
+           std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
     }
     double frame = 0.0;
     double t = 0.0;

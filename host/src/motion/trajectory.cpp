@@ -16,8 +16,8 @@ namespace petmoco::motion {
 namespace {
 
 const std::array<const char*, 19> kColumns = {
-    "t",  "x",  "y",  "z",  "roll",  "pitch",  "yaw",  "vx",  "vy",     "vz",
-    "vroll", "vpitch", "vyaw", "ax", "ay", "az", "aroll", "apitch", "ayaw"};
+    "t",     "x",      "y",    "z",  "roll", "pitch", "yaw",   "vx",     "vy",  "vz",
+    "vroll", "vpitch", "vyaw", "ax", "ay",   "az",    "aroll", "apitch", "ayaw"};
 
 }  // namespace
 
@@ -96,8 +96,8 @@ Trajectory readTrajectoryCsv(const std::string& path) {
     }
     const std::vector<std::string> f = detail::split(line, ',');
     if (f.size() != header.size()) {
-      fail(line_no, "row", std::to_string(f.size()) + " fields, the header has " +
-                               std::to_string(header.size()));
+      fail(line_no, "row",
+           std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
     }
     std::array<double, 19> v{};
     for (std::size_t k = 0; k < kColumns.size(); ++k) {
@@ -126,8 +126,9 @@ Trajectory readTrajectoryCsv(const std::string& path) {
   for (std::size_t i = 1; i < out.samples.size(); ++i) {
     const double step = out.samples[i].t - out.samples[i - 1].t;
     if (std::abs(step - dt) > 0.1 * dt) {
-      fail(0, "t", "step " + std::to_string(step) + " s before row " + std::to_string(i + 1) +
-                       " is not the uniform 1/rate = " + std::to_string(dt) + " s");
+      fail(0, "t",
+           "step " + std::to_string(step) + " s before row " + std::to_string(i + 1) +
+               " is not the uniform 1/rate = " + std::to_string(dt) + " s");
     }
   }
   return out;

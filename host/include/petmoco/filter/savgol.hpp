@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Savitzky-Golay smoothing and differentiation, matching scipy.signal.savgol_filter, and a causal form.
+// Savitzky-Golay smoothing and differentiation, matching scipy.signal.savgol_filter, and a causal
+// form.
 #pragma once
 
 #include <cstddef>
@@ -16,7 +17,8 @@ enum class SavgolMode {
   kWrap,      ///< Pad periodically.
 };
 
-/// Options of savgolFilter(), named and defaulted as scipy's arguments (defaults: the paper's 17/4).
+/// Options of savgolFilter(), named and defaulted as scipy's arguments (defaults: the paper's
+/// 17/4).
 struct SavgolOptions {
   int window = 17;     ///< Window length in samples: odd, > order.
   int order = 4;       ///< Polynomial order, >= 0.
@@ -26,23 +28,24 @@ struct SavgolOptions {
   double cval = 0.0;  ///< Pad value for kConstant.
 };
 
-/// Like scipy.signal.savgol_filter(x, window, order, deriv, delta, mode=mode, cval=cval) on one axis.
-/// Even windows are rejected (scipy >= 1.11's even-window semantics are not implemented).
+/// Like scipy.signal.savgol_filter(x, window, order, deriv, delta, mode=mode, cval=cval) on one
+/// axis. Even windows are rejected (scipy >= 1.11's even-window semantics are not implemented).
 /// @throws petmoco::ConfigError on invalid options, or for kInterp when x.size() < window.
 std::vector<double> savgolFilter(const std::vector<double>& x, const SavgolOptions& options);
 
-/// Like scipy.signal.savgol_coeffs(window, order, deriv, delta, pos, use='dot'): weights w such that
-/// sum_j w[j]·x[j] is the deriv-th derivative, at sample `pos` of the window, of the least-squares
-/// polynomial of degree `order` through x[0..window-1]. pos < 0 means the centre (window/2).
+/// Like scipy.signal.savgol_coeffs(window, order, deriv, delta, pos, use='dot'): weights w such
+/// that sum_j w[j]·x[j] is the deriv-th derivative, at sample `pos` of the window, of the
+/// least-squares polynomial of degree `order` through x[0..window-1]. pos < 0 means the centre
+/// (window/2).
 /// @throws petmoco::ConfigError on invalid arguments (pos must be in [0, window)).
 std::vector<double> savgolCoeffs(int window, int order, int deriv = 0, double delta = 1.0,
                                  int pos = -1);
 
-/// Causal (streaming) Savitzky-Golay: each push() fits a polynomial over the newest `window` samples
-/// and returns its value (or derivative) at the newest sample, i.e. savgolCoeffs(..., pos=window-1)
-/// applied to the last window. This is exactly what scipy's 'interp' mode gives at the last sample
-/// of a record, with no look-ahead delay but a higher noise gain than the centred filter.
-/// Until `window` samples have arrived, the fit uses all samples so far with order
+/// Causal (streaming) Savitzky-Golay: each push() fits a polynomial over the newest `window`
+/// samples and returns its value (or derivative) at the newest sample, i.e. savgolCoeffs(...,
+/// pos=window-1) applied to the last window. This is exactly what scipy's 'interp' mode gives at
+/// the last sample of a record, with no look-ahead delay but a higher noise gain than the centred
+/// filter. Until `window` samples have arrived, the fit uses all samples so far with order
 /// min(order, count-1) (a single sample gives itself for deriv 0 and 0 for derivatives).
 /// All coefficient tables and the ring buffer are allocated in the constructor; push() does not
 /// allocate, lock or throw.
@@ -80,8 +83,9 @@ class StreamingSavgol {
   // last block (n = window) is the steady-state weights. Weights are in time order, oldest first.
   std::vector<std::size_t> start_;
   std::vector<double> coeffs_;
-  std::vector<double> ring_;  // size 2*window: each sample is stored twice so a window is contiguous
-  int head_ = 0;              // next write index in [0, window)
+  std::vector<double>
+      ring_;      // size 2*window: each sample is stored twice so a window is contiguous
+  int head_ = 0;  // next write index in [0, window)
   int count_ = 0;
   double value_ = 0.0;
 };

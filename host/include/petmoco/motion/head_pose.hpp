@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The paper's head-pose method: head centre and orientation from markers, Euler ZYX, SG derivatives.
+// The paper's head-pose method: head centre and orientation from markers, Euler ZYX, SG
+// derivatives.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,12 +21,12 @@ enum class HeadMarkerSet {
 
 /// What is subtracted to remove overground progression (the paper: a linear fit of C7).
 enum class Progression {
-  kAuto,         ///< C7 if present; else, if the head moves > 100 mm/s on average, the shoulders
-                 ///< (RSHO, LSHO) if present or the head centre itself; else nothing (treadmill).
-  kNone,         ///< Nothing (treadmill trials).
-  kC7,           ///< Linear fit of C7 over time (the paper).
-  kShoulders,    ///< Linear fit of the mid-point of RSHO and LSHO.
-  kHeadCentre,   ///< Linear fit of the head centre itself.
+  kAuto,        ///< C7 if present; else, if the head moves > 100 mm/s on average, the shoulders
+                ///< (RSHO, LSHO) if present or the head centre itself; else nothing (treadmill).
+  kNone,        ///< Nothing (treadmill trials).
+  kC7,          ///< Linear fit of C7 over time (the paper).
+  kShoulders,   ///< Linear fit of the mid-point of RSHO and LSHO.
+  kHeadCentre,  ///< Linear fit of the head centre itself.
 };
 
 /// The lab axis that points up.

@@ -29,8 +29,8 @@ struct Trajectory {
 };
 
 /// Writes the trajectory CSV (see docs/headmotion.md): optional `# ` comment lines, then the
-/// header `t,x,y,z,roll,pitch,yaw,vx,vy,vz,vroll,vpitch,vyaw,ax,ay,az,aroll,apitch,ayaw` and one row
-/// per sample.
+/// header `t,x,y,z,roll,pitch,yaw,vx,vy,vz,vroll,vpitch,vyaw,ax,ay,az,aroll,apitch,ayaw` and one
+/// row per sample.
 /// @throws petmoco::ConfigError if the file cannot be written.
 void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
                         const std::vector<std::string>& comments = {});
