@@ -65,4 +65,24 @@ class ChannelDriver {
   EncChannelInputs in_;
 };
 
+inline bool sameFilter(const FilterState& x, const FilterState& y) {
+  return x.s1 == y.s1 && x.s2 == y.s2 && x.hist == y.hist && x.filt == y.filt;
+}
+inline bool sameEntry(const QtrEntry& x, const QtrEntry& y) {
+  return x.val == y.val && x.ovf == y.ovf && x.dir == y.dir && x.err == y.err && x.mask == y.mask;
+}
+// Every register of the two channels is equal.
+inline bool sameState(const EncChannelState& x, const EncChannelState& y) {
+  bool same = sameFilter(x.fa, y.fa) && sameFilter(x.fb, y.fb) && sameFilter(x.fi, y.fi) &&
+              x.a_p == y.a_p && x.b_p == y.b_p && x.i_p == y.i_p && x.arm == y.arm &&
+              x.count == y.count && x.ovf == y.ovf && x.dir == y.dir && x.preload == y.preload &&
+              x.err_flag == y.err_flag && x.err_cnt == y.err_cnt &&
+              x.latch_count == y.latch_count && x.latch_ovf == y.latch_ovf &&
+              x.latch_dir == y.latch_dir && x.idx_cnt == y.idx_cnt && x.idx_valid == y.idx_valid &&
+              x.home_armed == y.home_armed && x.homed == y.homed && x.run == y.run &&
+              x.run_ovf == y.run_ovf && x.ev_cnt == y.ev_cnt;
+  for (int k = 0; k < 5; ++k) same = same && sameEntry(x.q[k], y.q[k]);
+  return same;
+}
+
 }  // namespace petmoco::model::testing

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
 
+#include "channel_driver.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/proto/registers.hpp"
 
@@ -207,6 +209,47 @@ TEST_F(EncBankTest, SnapshotInTheSameCycleAsAnEdgeHoldsPreEdgeValues) {
   step();
   EXPECT_EQ(bank_.snapRdata(), 0x00800000u);
   EXPECT_EQ(readSnap(0), 0x00800001u);
+}
+
+TEST(EncBank, FastPathMatchesTheFullUpdateOnRandomStimulus) {
+  // Eight channels with random lines (mostly long holds, some glitches), random register writes
+  // to random addresses, reads, snapshots and resets; a bank with every fast path off must agree
+  // on the read data, the snapshot read data and every channel register after every edge.
+  EncBank fast(8);
+  EncBank full(8);
+  full.setFastPath(false);
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> hold(1, 30000);  // the bank is mostly all settled
+  std::uniform_int_distribution<int> pct(0, 99999);
+  EncBankInputs in;
+  int next[24] = {};
+  for (int cycle = 0; cycle < 400000; ++cycle) {
+    for (int line = 0; line < 24; ++line) {
+      if (cycle < next[line]) continue;
+      std::uint32_t& word = line < 8 ? in.a : (line < 16 ? in.b : in.index);
+      word ^= 1u << (line % 8);
+      next[line] = cycle + (pct(rng) < 2000 ? 1 + pct(rng) % 8 : hold(rng));
+    }
+    in.a |= pct(rng) < 10 ? 0x100u : 0u;  // bits above NumEnc are ignored
+    in.reg_wen = pct(rng) < 200;
+    // Half the writes go to a real channel's ENC_LOAD or INDEX_STATUS, half anywhere.
+    in.reg_waddr = pct(rng) < 50000
+                       ? static_cast<std::uint8_t>(rng())
+                       : static_cast<std::uint8_t>(((1 + rng() % 8) << 4) | (rng() % 2 ? 4u : 12u));
+    in.reg_wdata = static_cast<std::uint32_t>(rng()) & 0x00FFF1FFu;
+    in.reg_raddr = static_cast<std::uint8_t>(rng());
+    in.snap = pct(rng) < 50;
+    in.snap_raddr = static_cast<std::uint8_t>(rng() % 56);
+    in.rst = pct(rng) == 0;
+    fast.step(in);
+    full.step(in);
+    ASSERT_EQ(fast.regRdata(), full.regRdata()) << "cycle " << cycle;
+    ASSERT_EQ(fast.snapRdata(), full.snapRdata()) << "cycle " << cycle;
+    for (int c = 1; c <= 8; ++c) {
+      ASSERT_TRUE(testing::sameState(fast.channel(c).state(), full.channel(c).state()))
+          << "cycle " << cycle << " channel " << c;
+    }
+  }
 }
 
 }  // namespace

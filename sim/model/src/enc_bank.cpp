@@ -23,7 +23,26 @@ int checkedNumEnc(int num_enc) {
 EncBank::EncBank(int num_enc, const EncChannelParams& params)
     : num_enc_(checkedNumEnc(num_enc)),
       channels_(static_cast<std::size_t>(num_enc), EncChannel(params)),
-      snapshot_(static_cast<std::size_t>(kNumSnapFields * num_enc), 0u) {}
+      snapshot_(static_cast<std::size_t>(kNumSnapFields * num_enc), 0u),
+      line_mask_((1u << num_enc_) - 1u) {}
+
+void EncBank::setFastPath(bool enabled) {
+  fast_path_ = enabled;
+  all_settled_ = false;
+  for (EncChannel& c : channels_) c.setFastPath(enabled);
+}
+
+void EncBank::updateSettled() {
+  all_settled_ = fast_path_;
+  level_a_ = level_b_ = level_i_ = 0;
+  for (std::size_t k = 0; k < channels_.size(); ++k) {
+    const EncChannelState& s = channels_[k].state();
+    all_settled_ = all_settled_ && channels_[k].settled();
+    level_a_ |= static_cast<std::uint32_t>(s.fa.filt) << k;
+    level_b_ |= static_cast<std::uint32_t>(s.fb.filt) << k;
+    level_i_ |= static_cast<std::uint32_t>(s.fi.filt) << k;
+  }
+}
 
 std::uint32_t EncBank::readMux(std::uint8_t addr) const {
   const int ch = addr >> 4;
@@ -39,6 +58,7 @@ void EncBank::step(const EncBankInputs& in) {
     std::fill(snapshot_.begin(), snapshot_.end(), 0u);
     reg_rdata_ = 0;
     snap_rdata_ = 0;
+    all_settled_ = false;
     return;
   }
   // Registered reads and the snapshot sample the values of this cycle (before the edge).
@@ -56,6 +76,15 @@ void EncBank::step(const EncBankInputs& in) {
       snapshot_[5 * n + k] = c.indexLatch();
     }
   }
+  // Fast path: every channel settled, its lines at the filtered levels, no write: each channel's
+  // edge changes only RUN (EncChannel::settled).
+  if (all_settled_ && !in.reg_wen && (in.a & line_mask_) == level_a_ &&
+      (in.b & line_mask_) == level_b_ && (in.index & line_mask_) == level_i_) {
+    for (EncChannel& c : channels_) c.stepSettled();
+    reg_rdata_ = next_reg;
+    snap_rdata_ = next_snap;
+    return;
+  }
   const int wch = in.reg_waddr >> 4;
   const int woff = in.reg_waddr & 0xF;
   ci.load_value = in.reg_wdata & 0xFFFFFFu;
@@ -70,6 +99,7 @@ void EncBank::step(const EncBankInputs& in) {
     ci.ctrl_we = sel && woff == 12;
     channels_[static_cast<std::size_t>(k - 1)].step(ci);
   }
+  updateSettled();
   reg_rdata_ = next_reg;
   snap_rdata_ = next_snap;
 }

@@ -45,6 +45,9 @@ class EncBank {
   std::uint32_t snapshotEntry(std::uint8_t addr) const {
     return addr < snapshot_.size() ? snapshot_[addr] : 0u;
   }
+  /// Enable (default) or disable the fast path of the bank and its channels (identical results;
+  /// for tests).
+  void setFastPath(bool enabled);
 
  private:
   int num_enc_;
@@ -52,6 +55,12 @@ class EncBank {
   std::vector<std::uint32_t> snapshot_;
   std::uint32_t reg_rdata_ = 0;
   std::uint32_t snap_rdata_ = 0;
+  // Bank fast path: every channel settled; the filtered levels as line words.
+  bool fast_path_ = true;
+  bool all_settled_ = false;
+  std::uint32_t line_mask_;
+  std::uint32_t level_a_ = 0, level_b_ = 0, level_i_ = 0;
+  void updateSettled();
 };
 
 }  // namespace petmoco::model

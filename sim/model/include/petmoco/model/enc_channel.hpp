@@ -94,11 +94,7 @@ class EncChannel {
     // armed, inputs equal to those levels and no write change nothing but RUN.
     if (settled_ && in.a == s.fa.filt && in.b == s.fb.filt && in.index == s.fi.filt && !in.load &&
         !in.ctrl_we) {
-      if (s.run == kMax26) {
-        s.run_ovf = true;
-      } else {
-        ++s.run;
-      }
+      stepSettled();
       return;
     }
     // Combinational signals of this cycle, from registers only (§2).
@@ -218,6 +214,17 @@ class EncChannel {
   const EncChannelParams& params() const { return params_; }
   /// ArmCycles = max(DebounceLen, IndexDebounceLen) + 4.
   int armCycles() const { return arm_cycles_; }
+  /// True when the next edge changes nothing but RUN, provided the raw lines equal the filtered
+  /// levels (state().fa.filt, fb.filt, fi.filt) and nothing is written.
+  bool settled() const { return settled_; }
+  /// That edge, under exactly those conditions (the caller checks them; EncBank does).
+  void stepSettled() {
+    if (state_.run == kMax26) {
+      state_.run_ovf = true;
+    } else {
+      ++state_.run;
+    }
+  }
   /// Enable (default) or disable the settled-state fast path; the results are identical, this
   /// exists so tests can check that.
   void setFastPath(bool enabled) {
