@@ -92,6 +92,28 @@ TEST(EncChannel, LinesHighAtResetNeitherCountNorRaiseAnError) {
   EXPECT_EQ(d.ch().indexStatus(), 0xE0u);
 }
 
+TEST(EncChannel, ArmingCoversTheLongerFilterWhenTheLengthsDiffer) {
+  // ArmCycles = max(N_ab, N_i) + 4. A line high from reset reaches filt_q at edge N + 2 (the
+  // first step is edge 0) and a_p_q one edge later, i.e. after N + 4 steps; the channel is armed
+  // after ArmCycles >= N + 4 steps, so it never sees a change. Check both orders of lengths.
+  for (const EncChannelParams params : {EncChannelParams{2, 9}, EncChannelParams{9, 2},
+                                        EncChannelParams{1, 1}, EncChannelParams{32, 3}}) {
+    ChannelDriver d(params);
+    d.setLines(true, true);
+    d.setIndex(true);
+    d.step(100);
+    EXPECT_EQ(d.st().ev_cnt, 0u) << params.debounce_len << "/" << params.index_debounce_len;
+    EXPECT_EQ(d.st().idx_cnt, 0u);
+    EXPECT_EQ(d.ch().encData(), kMid);
+    // And a real edge after arming still counts, N + 3 edges after it is first sampled.
+    d.setLines(false, true);  // state 2 -> 3: A falls, forward
+    d.step(params.debounce_len + 3);
+    EXPECT_EQ(d.ch().encData(), kMid);
+    d.step();
+    EXPECT_EQ(d.ch().encData(), kMid + 1);
+  }
+}
+
 TEST(EncChannel, DebounceRejectsAPulseOfNMinusOneCycles) {
   ChannelDriver d = armedDriver();
   // A high for N-1 = 8 edges: s2_q is high for 8 consecutive edges, so hist_q never holds N ones.
