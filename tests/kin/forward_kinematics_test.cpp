@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <Eigen/QR>
+#include <Eigen/SVD>
 #include <cmath>
 #include <random>
 
@@ -223,6 +225,39 @@ TEST(ForwardKinematicsTracker, KeepsTheLastGoodPoseWhenASampleIsRejected) {
   const FkResult jump = tracker.update(platform.lengths(Pose::fromXyzRpyDeg(10, 0, 0, 0, 0, 0)));
   EXPECT_EQ(jump.status, FkStatus::kImplausible);
   EXPECT_LT(translationError(tracker.lastAccepted(), a), 1e-9);
+}
+
+TEST(ScaledCondition, EqualsTheRatioOfExtremeSingularValues) {
+  // Independent value: Eigen's JacobiSVD of the column-scaled Jacobian.
+  auto svd_condition = [](const Matrix6& j) {
+    Matrix6 js = j;
+    js.rightCols<3>() /= kCharacteristicLengthMm;
+    const Eigen::JacobiSVD<Matrix6> svd(js);
+    return svd.singularValues()(0) / svd.singularValues()(5);
+  };
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  std::mt19937_64 rng(13);
+  for (int k = 0; k < 2000; ++k) {
+    const Matrix6 j = platform.jacobian(randomEnvelopePose(rng));
+    const double expected = svd_condition(j);
+    ASSERT_NEAR(scaledCondition(j), expected, 1e-9 * expected) << k;
+  }
+  // General matrices, from well to badly conditioned. Going through J^T J squares the condition
+  // number, so the relative accuracy is about eps * cond^2 (ample for a monitor at cond 30).
+  for (int k = 0; k < 500; ++k) {
+    Matrix6 q1 = Eigen::HouseholderQR<Matrix6>(Matrix6::Random()).householderQ();
+    Matrix6 q2 = Eigen::HouseholderQR<Matrix6>(Matrix6::Random()).householderQ();
+    Vector6 sv = Vector6::Random().cwiseAbs() + Vector6::Constant(0.1);
+    sv(k % 6) = std::pow(10.0, -(k % 5));
+    const Matrix6 j = q1 * sv.asDiagonal() * q2;
+    const double expected = svd_condition(j);
+    const double tolerance = 1e-10 + 1e-15 * expected * expected;
+    ASSERT_NEAR(scaledCondition(j), expected, tolerance * expected) << k << " cond " << expected;
+  }
+  Matrix6 singular = platform.jacobian(Pose::identity());
+  singular.row(4) = singular.row(1);
+  // Through J^T J an exactly singular J reads about 1/sqrt(eps) = 7e7 (or infinity).
+  EXPECT_GT(scaledCondition(singular), 1e7);
 }
 
 TEST(FkStatus, HasReadableNames) {

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -42,14 +43,105 @@ const char* toString(FkStatus status) noexcept {
 }
 
 double scaledCondition(const Matrix6& jacobian) noexcept {
+  // cond_2(Js) = sqrt(lambda_max / lambda_min) of A = Js^T Js. A general 6x6 eigensolver costs
+  // ~1.5 us; instead reduce A to tridiagonal form and find only the two extreme eigenvalues with
+  // Laguerre's method on the characteristic polynomial.
   const Matrix6 js = scaleRotationColumns(jacobian);
-  // Eigenvalues of Js^T Js are the squared singular values of Js.
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(js.transpose() * js, Eigen::EigenvaluesOnly);
-  const double smallest = eig.eigenvalues()(0);
-  const double largest = eig.eigenvalues()(5);
+  const Matrix6 a = js.transpose() * js;
+  if (!a.allFinite()) return std::numeric_limits<double>::infinity();
+  Vector6 d;
+  Eigen::Matrix<double, 5, 1> e;
+  detail::tridiagonalize(a, d, e);
+  double smallest = 0.0;
+  double largest = 0.0;
+  detail::extremeEigenvalues(d, e, smallest, largest);
   if (!(smallest > 0.0)) return std::numeric_limits<double>::infinity();
   return std::sqrt(largest / smallest);
 }
+
+namespace detail {
+
+void tridiagonalize(Matrix6 a, Vector6& d, Eigen::Matrix<double, 5, 1>& e) noexcept {
+  // Symmetric Householder reduction (Golub & Van Loan, Algorithm 8.3.1), unblocked and on
+  // full-size vectors whose leading entries are zero, so every operation stays fixed-size.
+  for (int k = 0; k < 4; ++k) {
+    Vector6 v = a.col(k);
+    v.head(k + 1).setZero();
+    const double sigma = v.norm();
+    d(k) = a(k, k);
+    if (sigma == 0.0) {
+      e(k) = 0.0;
+      continue;
+    }
+    const double alpha = v(k + 1) > 0.0 ? -sigma : sigma;
+    e(k) = alpha;
+    v(k + 1) -= alpha;
+    const double beta = 2.0 / v.squaredNorm();
+    Vector6 p = beta * (a * v);
+    p.head(k + 1).setZero();
+    const Vector6 w = p - (0.5 * beta * p.dot(v)) * v;
+    a.noalias() -= v * w.transpose() + w * v.transpose();
+  }
+  d(4) = a(4, 4);
+  d(5) = a(5, 5);
+  e(4) = a(5, 4);
+}
+
+void extremeEigenvalues(const Vector6& d, const Eigen::Matrix<double, 5, 1>& e, double& smallest,
+                        double& largest) noexcept {
+  constexpr int kN = 6;
+  // Gershgorin bounds: every eigenvalue lies in [lo, hi]. From outside the spectrum Laguerre's
+  // method converges monotonically (cubically near the root) to the extreme root on that side.
+  // Both iterations run in one loop so their dependency chains overlap.
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (int i = 0; i < kN; ++i) {
+    const double r = (i > 0 ? std::abs(e(i - 1)) : 0.0) + (i < kN - 1 ? std::abs(e(i)) : 0.0);
+    lo = std::min(lo, d(i) - r);
+    hi = std::max(hi, d(i) + r);
+  }
+  const double tolerance = 1e-13 * std::max(std::abs(lo), std::abs(hi));
+  std::array<double, 2> x = {lo, hi};
+  std::array<bool, 2> done = {false, false};
+  for (int iteration = 0; iteration < 30 && !(done[0] && done[1]); ++iteration) {
+    // p_k(x) = det of the leading k x k block of (T - x I), with first and second derivatives.
+    std::array<double, 2> p2{0.0, 0.0}, p1{1.0, 1.0}, dp2{0.0, 0.0}, dp1{0.0, 0.0}, ddp2{0.0, 0.0},
+        ddp1{0.0, 0.0};
+    for (int k = 0; k < kN; ++k) {
+      const double off = k > 0 ? e(k - 1) * e(k - 1) : 0.0;
+      for (int s = 0; s < 2; ++s) {
+        const double diag = d(k) - x[s];
+        const double p = diag * p1[s] - off * p2[s];
+        const double dp = -p1[s] + diag * dp1[s] - off * dp2[s];
+        const double ddp = -2.0 * dp1[s] + diag * ddp1[s] - off * ddp2[s];
+        p2[s] = p1[s];
+        p1[s] = p;
+        dp2[s] = dp1[s];
+        dp1[s] = dp;
+        ddp2[s] = ddp1[s];
+        ddp1[s] = ddp;
+      }
+    }
+    for (int s = 0; s < 2; ++s) {
+      if (done[s]) continue;
+      if (p1[s] == 0.0) {
+        done[s] = true;
+        continue;
+      }
+      const double g = dp1[s] / p1[s];
+      const double h = g * g - ddp1[s] / p1[s];
+      const double root = std::sqrt(std::max(0.0, (kN - 1) * (kN * h - g * g)));
+      const double denominator = g >= 0.0 ? g + root : g - root;
+      const double step = denominator != 0.0 ? kN / denominator : 0.0;
+      x[s] -= step;
+      done[s] = !(std::abs(step) > tolerance);
+    }
+  }
+  smallest = x[0];
+  largest = x[1];
+}
+
+}  // namespace detail
 
 FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& lengths_mm,
                                 const Pose& guess, const FkOptions& options) noexcept {
@@ -75,8 +167,10 @@ FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& l
     const Matrix6 js = scaleRotationColumns(j);
     lu.compute(js);
     Vector6 step_scaled;
-    // The cheap LU 1-norm estimate picks the step; the reported figure is the exact 2-norm.
-    if (lu.rcond() * options.max_condition < 1.0) {
+    // Cheap near-singularity test on the LU pivots (smallest/largest |U_ii|); the reported
+    // condition number is the exact 2-norm one, computed once at the solution.
+    const Vector6 pivots = lu.matrixLU().diagonal().cwiseAbs();
+    if (!(pivots.minCoeff() * options.max_condition > pivots.maxCoeff())) {
       Matrix6 normal = js.transpose() * js;
       normal.diagonal().array() += options.damping_per_mm * f.norm();
       step_scaled = -Eigen::LLT<Matrix6>(normal).solve(js.transpose() * f);

@@ -63,8 +63,18 @@ struct FkResult {
 FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& lengths_mm,
                                 const Pose& guess, const FkOptions& options = {}) noexcept;
 
-/// 2-norm condition number of J with its rotation columns divided by kCharacteristicLengthMm.
+/// 2-norm condition number of J with its rotation columns divided by kCharacteristicLengthMm
+/// (infinite if J is singular). About 0.4 us; allocation-free.
 double scaledCondition(const Matrix6& jacobian) noexcept;
+
+namespace detail {
+/// Diagonal d and sub-diagonal e of a tridiagonal matrix similar to the symmetric matrix a.
+void tridiagonalize(Matrix6 a, Vector6& d, Eigen::Matrix<double, 5, 1>& e) noexcept;
+/// Smallest and largest eigenvalue of the symmetric tridiagonal matrix with diagonal d and
+/// sub-diagonal e (Laguerre iteration from the Gershgorin bounds).
+void extremeEigenvalues(const Vector6& d, const Eigen::Matrix<double, 5, 1>& e, double& smallest,
+                        double& largest) noexcept;
+}  // namespace detail
 
 /// Streaming forward kinematics: warm-starts every solve from the last accepted pose and keeps
 /// that pose when a solve is not kConverged (the caller sees the status and decides).
