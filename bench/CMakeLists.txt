@@ -3,6 +3,7 @@
 add_subdirectory(kin)
 add_subdirectory(filter)
 add_subdirectory(proto)
+add_subdirectory(model)
 if(PETMOCO_BUILD_RTL_SIM)
   add_subdirectory(enc)
 endif()
