@@ -4,6 +4,7 @@ set(PETMOCO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(PETMOCO_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data CACHE PATH
     "The shared motion-capture data (tests that need it skip when it is absent)")
 add_subdirectory(model)
+add_subdirectory(coremodel)
 add_subdirectory(kin)
 add_subdirectory(filter)
 add_subdirectory(motion)
