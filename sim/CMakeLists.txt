@@ -2,6 +2,7 @@
 # Everything that pretends to be hardware.
 add_subdirectory(model)
 add_subdirectory(plant)
+add_subdirectory(net)
 if(PETMOCO_BUILD_RTL_SIM)
   add_subdirectory(verilator)
 endif()

@@ -11,4 +11,7 @@ petmoco_verilate(TARGET petmoco_rtl_enc_bank TOP enc_bank
                  FILELIST ${PROJECT_SOURCE_DIR}/rtl/enc_bank.f)
 target_link_libraries(petmoco_rtl_enc_channel PUBLIC petmoco_rtl_harness)
 target_link_libraries(petmoco_rtl_enc_bank PUBLIC petmoco_rtl_harness)
+petmoco_verilate(TARGET petmoco_rtl_board_core TOP board_core
+                 FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f)
+target_link_libraries(petmoco_rtl_board_core PUBLIC petmoco_rtl_harness)
 add_subdirectory(board)

@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+// The board core RTL answering packets, with expected values written by hand from docs/board.md
+// and docs/protocol.md (the frame-level model comparison is in core_vs_model_test.cpp).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "petmoco/proto/packet.hpp"
+#include "petmoco/rtl/board_core_sim.hpp"
+#include "petmoco/simnet/eth_frame.hpp"
+
+namespace petmoco::test {
+namespace {
+
+using simnet::get16;
+using simnet::get32;
+using simnet::ip4;
+
+const simnet::Mac kHostMac{0x02, 0x00, 0x00, 0x00, 0x00, 0x01};
+constexpr simnet::Ip4 kHostIp = ip4(169, 254, 0, 1);
+constexpr simnet::Ip4 kBoardIp = ip4(169, 254, 0, 100);
+constexpr int kBoardId = 3;
+
+std::vector<std::uint8_t> fw(const std::uint8_t* p, std::size_t n) { return {p, p + n}; }
+
+std::vector<std::uint8_t> quadRead(std::uint16_t addr, std::uint8_t tl, std::uint8_t node = kBoardId) {
+  std::uint8_t buf[64];
+  proto::RequestHeader h;
+  h.fw_flags = proto::kFwCtrlNoForward;
+  h.node = node;
+  h.tl = tl;
+  h.address = addr;
+  auto r = proto::encodeQuadRead(buf, sizeof buf, h);
+  return fw(buf, r.size);
+}
+
+std::vector<std::uint8_t> quadWrite(std::uint16_t addr, std::uint32_t v, std::uint8_t tl) {
+  std::uint8_t buf[64];
+  proto::RequestHeader h;
+  h.fw_flags = proto::kFwCtrlNoForward;
+  h.node = kBoardId;
+  h.tl = tl;
+  h.address = addr;
+  auto r = proto::encodeQuadWrite(buf, sizeof buf, h, v);
+  return fw(buf, r.size);
+}
+
+std::vector<std::uint8_t> blockRead(std::uint16_t addr, std::size_t nbytes, std::uint8_t tl) {
+  std::uint8_t buf[64];
+  proto::RequestHeader h;
+  h.fw_flags = proto::kFwCtrlNoForward;
+  h.node = kBoardId;
+  h.tl = tl;
+  h.address = addr;
+  auto r = proto::encodeBlockRead(buf, sizeof buf, h, nbytes);
+  return fw(buf, r.size);
+}
+
+std::vector<std::uint8_t> udpTo(const std::vector<std::uint8_t>& payload, std::uint16_t dport = 1394) {
+  return simnet::udpFrame(simnet::boardMac(kBoardId), kHostMac, kHostIp, kBoardIp, 40000, dport, payload);
+}
+
+class CoreTest : public ::testing::Test {
+ protected:
+  rtl::BoardCoreSim core{42, kBoardId};
+
+  /// Sends a frame, runs until idle, and returns the replies it produced.
+  std::vector<std::vector<std::uint8_t>> exchange(const std::vector<std::uint8_t>& frame) {
+    core.send(frame);
+    EXPECT_TRUE(core.runUntilIdle());
+    std::vector<std::vector<std::uint8_t>> out;
+    while (!core.replies().empty()) {
+      out.push_back(core.replies().front().bytes);
+      core.replies().pop_front();
+    }
+    return out;
+  }
+
+  std::uint32_t readQuad(std::uint16_t addr) {
+    auto r = exchange(simnet::padded(udpTo(quadRead(addr, 5))));
+    EXPECT_EQ(r.size(), 1u);
+    if (r.size() != 1) return 0xDEADBEEF;
+    auto p = simnet::udpPayload(r[0]);
+    EXPECT_EQ(p.size(), 28u);
+    return p.size() == 28 ? get32(&p[12]) : 0xDEADBEEF;
+  }
+};
+
+TEST_F(CoreTest, AnswersArpWhileUnassignedAndAdoptsTheAddress) {
+  auto r = exchange(simnet::padded(simnet::arpRequest(kHostMac, kHostIp, kBoardIp)));
+  ASSERT_EQ(r.size(), 1u);
+  const auto& f = r[0];
+  ASSERT_EQ(f.size(), 42u);
+  EXPECT_EQ(get16(&f[12]), 0x0806u);
+  EXPECT_EQ(get16(&f[20]), 2u);  // reply
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(f[static_cast<std::size_t>(i)], kHostMac[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(f[static_cast<std::size_t>(22 + i)], simnet::boardMac(kBoardId)[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(f[static_cast<std::size_t>(32 + i)], kHostMac[static_cast<std::size_t>(i)]);
+  }
+  EXPECT_EQ(get32(&f[28]), kBoardIp);
+  EXPECT_EQ(get32(&f[38]), kHostIp);
+  // IPADDR now holds 169.254.0.100 with the first octet in [7:0].
+  EXPECT_EQ(readQuad(11), 0x6400FEA9u);
+}
+
+TEST_F(CoreTest, AnswersPingWithValidChecksums) {
+  std::vector<std::uint8_t> data(56);
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<std::uint8_t>(i * 7);
+  auto r = exchange(simnet::pingFrame(simnet::boardMac(kBoardId), kHostMac, kHostIp, kBoardIp, 0x1234, 9, data));
+  ASSERT_EQ(r.size(), 1u);
+  const auto& f = r[0];
+  ASSERT_EQ(f.size(), 14u + 20 + 8 + 56);
+  EXPECT_EQ(simnet::onesSum(&f[14], 20), 0xFFFFu);          // IPv4 header checksum verifies
+  EXPECT_EQ(simnet::onesSum(&f[34], 8 + 56), 0xFFFFu);      // ICMP checksum verifies
+  EXPECT_EQ(f[34], 0u);                                      // echo reply
+  EXPECT_EQ(get16(&f[38]), 0x1234u);
+  EXPECT_EQ(get16(&f[40]), 9u);
+  for (std::size_t i = 0; i < data.size(); ++i) EXPECT_EQ(f[42 + i], data[i]);
+  EXPECT_EQ(get32(&f[26]), kBoardIp);  // the first unicast assigned our address
+  EXPECT_EQ(get32(&f[30]), kHostIp);
+}
+
+TEST_F(CoreTest, QuadletReadsOfIdentificationRegisters) {
+  EXPECT_EQ(readQuad(4), 0x44514C41u);   // "DQLA"
+  EXPECT_EQ(readQuad(7), 7u);            // firmware version
+  EXPECT_EQ(readQuad(2), 5u);            // PHY gap count
+  EXPECT_EQ(readQuad(0) >> 24, 0x83u);   // 8 channels, board 3
+  EXPECT_EQ(readQuad(3), 0x1680u);       // watchdog period 30 ms
+  EXPECT_EQ(readQuad(0x15), 0x00800000u);  // ch1 ENC_DATA after reset
+  EXPECT_EQ(readQuad(12) >> 31, 1u);     // ETHRES: FPGA V2
+}
+
+TEST_F(CoreTest, QuadletReplyHasTheRev7HeaderAndExtraData) {
+  auto r = exchange(simnet::padded(udpTo(quadRead(4, 0x2A))));
+  ASSERT_EQ(r.size(), 1u);
+  const auto& f = r[0];
+  EXPECT_EQ(get16(&f[34]), 1394u);   // from port 1394
+  EXPECT_EQ(get16(&f[36]), 40000u);  // to the requester's port
+  EXPECT_EQ(simnet::onesSum(&f[14], 20), 0xFFFFu);
+  auto p = simnet::udpPayload(f);
+  ASSERT_EQ(p.size(), 28u);
+  EXPECT_EQ(get32(&p[0]), (0xFFD0u << 16) | (0x2Au << 10) | (6u << 4));
+  EXPECT_EQ(get32(&p[4]), (0xFFC0u | kBoardId) << 16);
+  EXPECT_EQ(get32(&p[8]), 0u);
+  EXPECT_EQ(get32(&p[12]), 0x44514C41u);
+  EXPECT_EQ(get32(&p[16]), 0u);
+  proto::Reply reply;
+  EXPECT_EQ(proto::decodeReply(p.data(), p.size(), reply), proto::CodecError::kOk);
+}
+
+TEST_F(CoreTest, RealTimeBlockReadHasSixtyQuadlets) {
+  auto r = exchange(udpTo(blockRead(0, 240, 7)));
+  ASSERT_EQ(r.size(), 1u);
+  auto p = simnet::udpPayload(r[0]);
+  ASSERT_EQ(p.size(), 240u + 32);
+  EXPECT_EQ(get32(&p[0]) & 0xF0u, 0x70u);  // block response
+  EXPECT_EQ(get32(&p[12]) >> 16, 240u);
+  const std::uint8_t* q = &p[20];
+  EXPECT_EQ(get32(q + 4) >> 24, 0x83u);                     // STATUS
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(get32(q + 4 * (12 + k)), 0x00800000u) << k;   // ENC_DATA
+    EXPECT_EQ(get32(q + 4 * (36 + k)), 0x83FFFFFFu) << k;   // QTR5 at reset
+    EXPECT_EQ(get32(q + 4 * (52 + k)), 0u) << k;            // INDEX_LATCH
+  }
+}
+
+TEST_F(CoreTest, WritesAreSilentAndTakeEffect) {
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(0x14, 0x123456, 1)))).empty());  // ch1 preload
+  EXPECT_EQ(readQuad(0x15), 0x00123456u);
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(0, 0x000C0000, 2)))).empty());  // power on
+  EXPECT_EQ((readQuad(0) >> 18) & 1u, 1u);
+}
+
+TEST_F(CoreTest, DropsAndCountsFramesToAnotherPort) {
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadRead(4, 1), 1395))).empty());
+  EXPECT_EQ(readQuad(0x4100 + 14), 1u);  // kDropUdpPort
+  EXPECT_EQ(readQuad(12) & 0xFFFFu, 1u);  // ETHRES: one dropped frame
+}
+
+TEST_F(CoreTest, RefusesTooLongBlockReadWithExtraDataOnly) {
+  auto r = exchange(udpTo(blockRead(0x10, 1444, 3)));
+  ASSERT_EQ(r.size(), 1u);
+  auto p = simnet::udpPayload(r[0]);
+  ASSERT_EQ(p.size(), 8u);
+  EXPECT_EQ(p[0], 0x02u);  // packet dropped
+}
+
+}  // namespace
+}  // namespace petmoco::test
