@@ -74,9 +74,16 @@ void reportIterations(benchmark::State& state, double iterations, double failure
   state.counters["failures"] = failures;
 }
 
+/// Argument 1: report the exact condition number (the default); 0: skip it.
+petmoco::kin::FkOptions optionsFor(const benchmark::State& state) {
+  petmoco::kin::FkOptions options;
+  options.compute_condition = state.range(0) != 0;
+  return options;
+}
+
 void BM_FkWarm1kHzTrajectory(benchmark::State& state) {
   const std::vector<Vector6>& l = trajectoryLengths();
-  ForwardKinematicsTracker tracker(platform(), {}, headPose(0.0));
+  ForwardKinematicsTracker tracker(platform(), optionsFor(state), headPose(0.0));
   std::size_t k = 0;
   double iterations = 0, failures = 0;
   for (auto _ : state) {
@@ -88,14 +95,16 @@ void BM_FkWarm1kHzTrajectory(benchmark::State& state) {
   }
   reportIterations(state, iterations, failures);
 }
-BENCHMARK(BM_FkWarm1kHzTrajectory);
+BENCHMARK(BM_FkWarm1kHzTrajectory)->ArgName("condition")->Arg(1)->Arg(0);
 
 void BM_FkColdFromNominal(benchmark::State& state) {
   const std::vector<Vector6>& l = envelopeLengths();
+  const petmoco::kin::FkOptions options = optionsFor(state);
   std::size_t k = 0;
   double iterations = 0, failures = 0;
   for (auto _ : state) {
-    const FkResult r = petmoco::kin::solveForwardKinematics(platform(), l[k], Pose::identity());
+    const FkResult r =
+        petmoco::kin::solveForwardKinematics(platform(), l[k], Pose::identity(), options);
     benchmark::DoNotOptimize(r);
     iterations += r.iterations;
     failures += r.status != FkStatus::kConverged;
@@ -103,7 +112,7 @@ void BM_FkColdFromNominal(benchmark::State& state) {
   }
   reportIterations(state, iterations, failures);
 }
-BENCHMARK(BM_FkColdFromNominal);
+BENCHMARK(BM_FkColdFromNominal)->ArgName("condition")->Arg(1)->Arg(0);
 
 /// The same least-squares problem for Eigen's unsupported LevenbergMarquardt (MINPACK lmder):
 /// unknowns x = [t; w] with R = exp([w]x) R0, residual l(x) - l_meas, analytic Jacobian

@@ -197,6 +197,35 @@ TEST(ForwardKinematics, NearSingularGeometryUsesDampedLeastSquaresAndSaysSo) {
   EXPECT_GT(r.condition, options.max_condition);
   // The lengths still fix the translation well.
   EXPECT_LT(translationError(r.T_ring_helmet, truth), 1e-3);
+
+  // Without the condition number the LU pivot ratio still flags it.
+  options.compute_condition = false;
+  const FkResult fast =
+      solveForwardKinematics(platform, platform.lengths(truth), Pose::identity(), options);
+  EXPECT_EQ(fast.status, FkStatus::kNearSingular);
+  EXPECT_TRUE(std::isnan(fast.condition));
+}
+
+TEST(ForwardKinematics, SkippingTheConditionNumberGivesTheSamePose) {
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  FkOptions fast;
+  fast.compute_condition = false;
+  std::mt19937_64 rng(17);
+  for (int k = 0; k < 500; ++k) {
+    const Pose truth = randomEnvelopePose(rng);
+    const Vector6 l = platform.lengths(truth);
+    const FkResult a = solveForwardKinematics(platform, l, Pose::identity());
+    const FkResult b = solveForwardKinematics(platform, l, Pose::identity(), fast);
+    ASSERT_EQ(b.status, FkStatus::kConverged);
+    ASSERT_TRUE(std::isnan(b.condition));
+    ASSERT_EQ(a.iterations, b.iterations);
+    ASSERT_EQ(a.T_ring_helmet.translation_mm, b.T_ring_helmet.translation_mm);
+  }
+  // Already at the solution: no step is taken, and the pivot test still runs.
+  const FkResult at =
+      solveForwardKinematics(platform, platform.lengths(Pose::identity()), Pose::identity(), fast);
+  EXPECT_EQ(at.status, FkStatus::kConverged);
+  EXPECT_EQ(at.iterations, 0);
 }
 
 TEST(ForwardKinematics, IterationCapAndNonFiniteInputReportNotConverged) {

@@ -118,10 +118,11 @@ CalibrationResult calibrate(const StringPlatform& initial,
         if (mu > 1e12) break;
       }
     }
-    // Near the optimum the step shrinks below rounding; a tiny cost change also counts.
+    // At the optimum rounding can make every trial step "worse" before the step tolerance is
+    // met; accept when the undamped Gauss-Newton step is within 1000x the tolerance (1e-7 mm
+    // by default), i.e. far below any parameter uncertainty.
     if (!q.converged) {
-      Matrix7 damped = normal;
-      const Vector7 step = -damped.ldlt().solve(gradient);
+      const Vector7 step = -normal.ldlt().solve(gradient);
       q.converged = step.allFinite() && step.norm() < 1e3 * options.step_tolerance_mm;
     }
     all_converged = all_converged && q.converged;

@@ -61,27 +61,38 @@ double scaledCondition(const Matrix6& jacobian) noexcept {
 
 namespace detail {
 
-void tridiagonalize(Matrix6 a, Vector6& d, Eigen::Matrix<double, 5, 1>& e) noexcept {
-  // Symmetric Householder reduction (Golub & Van Loan, Algorithm 8.3.1), unblocked and on
-  // full-size vectors whose leading entries are zero, so every operation stays fixed-size.
-  for (int k = 0; k < 4; ++k) {
-    Vector6 v = a.col(k);
-    v.head(k + 1).setZero();
-    const double sigma = v.norm();
-    d(k) = a(k, k);
-    if (sigma == 0.0) {
-      e(k) = 0.0;
-      continue;
-    }
-    const double alpha = v(k + 1) > 0.0 ? -sigma : sigma;
-    e(k) = alpha;
-    v(k + 1) -= alpha;
-    const double beta = 2.0 / v.squaredNorm();
-    Vector6 p = beta * (a * v);
-    p.head(k + 1).setZero();
-    const Vector6 w = p - (0.5 * beta * p.dot(v)) * v;
-    a.noalias() -= v * w.transpose() + w * v.transpose();
+namespace {
+
+/// Householder step K of the symmetric tridiagonal reduction (Golub & Van Loan, Algorithm
+/// 8.3.1) on the trailing (5-K)x(5-K) block, with compile-time sizes throughout.
+template <int K>
+void householderStep(Matrix6& a, Vector6& d, Eigen::Matrix<double, 5, 1>& e) noexcept {
+  constexpr int kM = 5 - K;
+  using VectorM = Eigen::Matrix<double, kM, 1>;
+  VectorM v = a.template block<kM, 1>(K + 1, K);
+  d(K) = a(K, K);
+  const double sigma = v.norm();
+  if (sigma == 0.0) {
+    e(K) = 0.0;
+    return;
   }
+  const double alpha = v(0) > 0.0 ? -sigma : sigma;
+  e(K) = alpha;
+  v(0) -= alpha;
+  const double beta = 2.0 / v.squaredNorm();
+  auto block = a.template block<kM, kM>(K + 1, K + 1);
+  const VectorM p = beta * (block * v);
+  const VectorM w = p - (0.5 * beta * p.dot(v)) * v;
+  block.noalias() -= v * w.transpose() + w * v.transpose();
+}
+
+}  // namespace
+
+void tridiagonalize(Matrix6 a, Vector6& d, Eigen::Matrix<double, 5, 1>& e) noexcept {
+  householderStep<0>(a, d, e);
+  householderStep<1>(a, d, e);
+  householderStep<2>(a, d, e);
+  householderStep<3>(a, d, e);
   d(4) = a(4, 4);
   d(5) = a(5, 5);
   e(4) = a(5, 4);
@@ -100,7 +111,11 @@ void extremeEigenvalues(const Vector6& d, const Eigen::Matrix<double, 5, 1>& e, 
     lo = std::min(lo, d(i) - r);
     hi = std::max(hi, d(i) + r);
   }
-  const double tolerance = 1e-13 * std::max(std::abs(lo), std::abs(hi));
+  // Laguerre converges cubically: once a step is below 1e-6 of the current value, the relative
+  // error left after it is of order 1e-18, so that step is the last.
+  constexpr double kRelativeTolerance = 1e-6;
+  // A = Js^T Js is positive semi-definite, so 0 is a closer lower start than a negative bound.
+  lo = std::max(lo, 0.0);
   std::array<double, 2> x = {lo, hi};
   std::array<bool, 2> done = {false, false};
   for (int iteration = 0; iteration < 30 && !(done[0] && done[1]); ++iteration) {
@@ -134,7 +149,7 @@ void extremeEigenvalues(const Vector6& d, const Eigen::Matrix<double, 5, 1>& e, 
       const double denominator = g >= 0.0 ? g + root : g - root;
       const double step = denominator != 0.0 ? kN / denominator : 0.0;
       x[s] -= step;
-      done[s] = !(std::abs(step) > tolerance);
+      done[s] = !(std::abs(step) > kRelativeTolerance * std::abs(x[s]));
     }
   }
   smallest = x[0];
@@ -152,6 +167,7 @@ FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& l
   Matrix6 j;
   Eigen::PartialPivLU<Matrix6> lu;
   bool converged = false;
+  bool pivots_ok = false;  // LU pivot test of the latest step
   for (int iteration = 0;; ++iteration) {
     platform.lengthsAndJacobian(x, l, j);
     const Vector6 f = l - lengths_mm;
@@ -170,7 +186,8 @@ FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& l
     // Cheap near-singularity test on the LU pivots (smallest/largest |U_ii|); the reported
     // condition number is the exact 2-norm one, computed once at the solution.
     const Vector6 pivots = lu.matrixLU().diagonal().cwiseAbs();
-    if (!(pivots.minCoeff() * options.max_condition > pivots.maxCoeff())) {
+    pivots_ok = pivots.minCoeff() * options.max_condition > pivots.maxCoeff();
+    if (!pivots_ok) {
       Matrix6 normal = js.transpose() * js;
       normal.diagonal().array() += options.damping_per_mm * f.norm();
       step_scaled = -Eigen::LLT<Matrix6>(normal).solve(js.transpose() * f);
@@ -183,7 +200,20 @@ FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& l
     ++result.iterations;
   }
   // j and l now belong to the returned pose.
-  result.condition = scaledCondition(j);
+  bool near_singular = false;
+  if (options.compute_condition) {
+    result.condition = scaledCondition(j);
+    near_singular = result.condition > options.max_condition;
+  } else {
+    // The pivot test of the last step (a pose within the final step of the solution).
+    result.condition = std::numeric_limits<double>::quiet_NaN();
+    if (result.iterations == 0) {
+      const Eigen::PartialPivLU<Matrix6> final_lu(scaleRotationColumns(j));
+      const Vector6 pivots = final_lu.matrixLU().diagonal().cwiseAbs();
+      pivots_ok = pivots.minCoeff() * options.max_condition > pivots.maxCoeff();
+    }
+    near_singular = !pivots_ok;
+  }
 
   if (!converged) {
     result.status = FkStatus::kNotConverged;
@@ -208,8 +238,7 @@ FkResult solveForwardKinematics(const StringPlatform& platform, const Vector6& l
       return result;
     }
   }
-  result.status =
-      result.condition > options.max_condition ? FkStatus::kNearSingular : FkStatus::kConverged;
+  result.status = near_singular ? FkStatus::kNearSingular : FkStatus::kConverged;
   return result;
 }
 

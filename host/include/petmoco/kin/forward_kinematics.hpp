@@ -31,12 +31,18 @@ struct FkOptions {
   /// (about |J^-1| times the residual) below 1e-9 mm; Newton's quadratic convergence makes the
   /// tight value cost at most one extra iteration over the 1e-6 mm of reference 2.3.
   double tolerance_mm = 1e-10;
-  double max_condition = 30.0;  ///< cond(J scaled) above this is near-singular: flagged, and
-                                ///< the step uses damped least squares.
+  /// Near-singular limit. The result is kNearSingular when cond(J scaled) at the solution
+  /// exceeds it; a step is damped least squares when the LU pivots of J scaled differ by more
+  /// than this factor (a cheap per-iteration proxy). The envelope of the proposed geometry
+  /// stays below 6.7 (reference kinematics.md 2.3).
+  double max_condition = 30.0;
   /// Damped least-squares step (Js^T Js + lambda^2 I) delta = -Js^T f with
   /// lambda^2 = damping_per_mm * |f|_2 (Yamashita-Fukushima): damping fades as the residual
   /// shrinks, so the fallback still converges superlinearly where J has full rank.
   double damping_per_mm = 0.01;
+  /// Compute FkResult::condition (exact 2-norm, ~0.45 us, about 40 % of a warm solve).
+  /// When false, condition is NaN and kNearSingular comes from the LU pivot ratio alone.
+  bool compute_condition = true;
   bool check_plausibility = true;  ///< Reject mirror branches (u_i.z >= 0 or helmet above ring).
   /// Largest accepted distance (mm) and rotation angle (deg) between the initial guess and the
   /// solution; streaming callers set them from the sample period and the head speed limits
@@ -50,7 +56,8 @@ struct FkResult {
   FkStatus status = FkStatus::kNotConverged;
   int iterations = 0;        ///< Newton updates applied.
   double residual_mm = 0.0;  ///< max_i |l_i(pose) - l_meas_i| at the returned pose.
-  double condition = 0.0;    ///< 2-norm condition number of J scaled at the returned pose.
+  double condition = 0.0;    ///< 2-norm condition number of J scaled at the returned pose
+                             ///< (NaN if FkOptions::compute_condition is false).
   bool damped = false;       ///< At least one step used damped least squares.
   Pose T_ring_helmet;        ///< The solution (or the last iterate if not converged).
 };
