@@ -1,2 +1,15 @@
 # SPDX-License-Identifier: MIT
-# (placeholder: filled in by its owner)
+# The Verilated FPGA1394 board top, with the chip's reset and wait times shortened so that tests
+# reach an initialized board in thousands of cycles instead of 2.6 million (the top's defaults,
+# 10 ms + 42.7 ms, stay those of the reference firmware; lint and synthesis use them).
+# The model is fpga1394_board: fpga1394_top without its SD pads, because Verilator 5.006 does not
+# take an outside value on a top-level inout (the BFM drives sd_i and sees sd_o/sd_oe).
+petmoco_verilate(TARGET petmoco_rtl_board_top TOP fpga1394_board
+                 FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f
+                 ARGS -GEthResetCycles=2000 -GEthWaitCycles=3000)
+target_link_libraries(petmoco_rtl_board_top PUBLIC petmoco_rtl_harness)
+
+# The KSZ8851 bus-functional model, until sim/CMakeLists.txt adds it itself.
+if(NOT TARGET petmoco_sim_ksz8851)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/sim/ksz8851 ${CMAKE_CURRENT_BINARY_DIR}/ksz8851)
+endif()

@@ -1,0 +1,10 @@
+// File list of the FPGA1394 Rev 2.1 board top (fpga1394_top); paths relative to this file.
+// TEMPORARY: until rtl/core.f and board/board_core.v land, board_core is the echo stand-in of
+// the board tests.
+../tests/board/stand_in/board_core.v
+board/ksz8851_bus.v
+board/ksz8851_tx_ram.v
+board/ksz8851_if.v
+board/fpga1394_reset.v
+board/fpga1394_board.v
+board/fpga1394_top.v
