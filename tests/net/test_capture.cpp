@@ -10,10 +10,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "petmoco/net/client.hpp"
+#include "petmoco/net/udp_transport.hpp"
 #include "petmoco/proto/packet.hpp"
 #include "petmoco/proto/registers.hpp"
+#include "udp_responder.hpp"
 
 namespace petmoco::net {
 namespace {
@@ -352,6 +356,59 @@ TEST(Dissector, TsharkDecodesTheFieldsOfEveryRequest) {
   std::istringstream ms(malformed);
   for (std::string l; std::getline(ms, l);) n += !l.empty() && l.rfind("Running as user", 0) != 0;
   EXPECT_EQ(n, e.malformed);
+}
+
+TEST(Capture, LiveOnLoopbackPairsARealUdpSession) {
+  test::UdpResponder responder(INADDR_LOOPBACK);
+  const std::string port = std::to_string(responder.port());
+  const std::string pcap = outputDir() + "/capture_live.pcap";
+  // 30 reads (60 frames) and 5 writes; the capture stops after 65 frames or 10 s.
+  const std::string command = std::string(PETMOCO_CAPTURE_EXE) + " -i lo --port " + port +
+                              " -c 65 -d 4 -q --format jsonl -w " + pcap + " 2>&1";
+  FILE* p = popen(command.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  // Wait until the capture is active (the tool says so on stderr) before making traffic.
+  std::string out;
+  char line[512];
+  bool listening = false;
+  while (!listening && std::fgets(line, sizeof line, p) != nullptr) {
+    out += line;
+    listening = std::string(line).find("listening on lo") != std::string::npos;
+  }
+  UdpConfig config;
+  config.server_ip = "127.0.0.1";
+  config.server_port = responder.port();
+  config.local_ip = "127.0.0.1";
+  UdpTransport transport(config);
+  Client client(transport);
+  client.setTimeout(std::chrono::microseconds(200000));
+  int ok = 0;
+  for (int i = 0; i < 30; ++i) {
+    std::uint32_t v;
+    ok += client.readQuadlet(0, static_cast<std::uint64_t>(i), v) == Status::kOk;
+    if (i % 6 == 0) client.writeQuadlet(0, 6, static_cast<std::uint32_t>(i));
+  }
+  char b[4096];
+  std::size_t n;
+  while ((n = fread(b, 1, sizeof b, p)) > 0) out.append(b, n);
+  const int rc = pclose(p);
+  const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  if (status == 1 && out.find("cannot capture") != std::string::npos) {
+    GTEST_SKIP() << "live capture on lo is not permitted here: " << out;
+  }
+  ASSERT_EQ(status, 0) << out;
+  ASSERT_TRUE(listening) << out;
+  ASSERT_EQ(ok, 30);
+  EXPECT_EQ(jsonNumber(out, "frames"), 65) << out;
+  EXPECT_EQ(jsonNumber(out, "reads"), 30);
+  EXPECT_EQ(jsonNumber(out, "writes"), 5);
+  EXPECT_EQ(jsonNumber(out, "answered"), 30);
+  EXPECT_EQ(jsonNumber(out, "lost"), 0);
+  EXPECT_GT(jsonNumber(out, "rtt_mean_us"), 0.0);
+  // The saved file reads back with the same figures.
+  const std::string again = run(std::string(PETMOCO_CAPTURE_EXE) + " -r " + pcap + " --port " +
+                                port + " -q --format jsonl");
+  EXPECT_EQ(jsonNumber(again, "answered"), 30);
 }
 
 }  // namespace

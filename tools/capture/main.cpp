@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 // petmoco-capture: capture or read dVRK 1394-over-UDP traffic, decode it and summarize the session.
 #include <pcap/pcap.h>
+#include <poll.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -16,8 +18,10 @@
 namespace {
 
 pcap_t* g_handle = nullptr;
+volatile std::sig_atomic_t g_stop = 0;
 
 void onSignal(int) {
+  g_stop = 1;
   if (g_handle != nullptr) pcap_breakloop(g_handle);
 }
 
@@ -50,7 +54,9 @@ int main(int argc, char** argv) {
   std::string filter;
   int port = petmoco::proto::kUdpPort;
   int count = 0;
+  int snaplen = 4096;
   double timeout_ms = 20.0;
+  double duration_s = 0.0;
   bool quiet = false;
   auto* opt_i = app.add_option("-i,--interface", iface, "Capture live on this interface (root)");
   auto* opt_r = app.add_option("-r,--read", read_file, "Read this pcap file (no root needed)");
@@ -64,8 +70,13 @@ int main(int argc, char** argv) {
   app.add_option("--port", port, "The protocol's UDP port")->check(CLI::Range(1, 65535));
   app.add_option("-c,--count", count, "Stop after this many frames (0 = no limit)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("-d,--duration", duration_s,
+                 "Stop a live capture after this many seconds (0 = at Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--timeout", timeout_ms, "Replies later than this (ms) are counted late")
       ->check(CLI::PositiveNumber);
+  app.add_option("--snaplen", snaplen, "Bytes kept of each live frame")
+      ->check(CLI::Range(64, 262144));
   app.add_flag("-q,--summary-only", quiet, "Print only the summary");
   app.set_version_flag("--version", std::string(petmoco::versionString()));
   try {
@@ -94,7 +105,9 @@ int main(int argc, char** argv) {
       std::cerr << "petmoco-capture: " << iface << ": " << err << '\n';
       return 1;
     }
-    pcap_set_snaplen(handle, 65535);
+    // A small snap length keeps many frames in the kernel ring (the largest datagram is 2056 B).
+    pcap_set_snaplen(handle, snaplen);
+    pcap_set_buffer_size(handle, 16 << 20);
     pcap_set_timeout(handle, 100);
     pcap_set_immediate_mode(handle, 1);
     const int rc = pcap_activate(handle);
@@ -113,6 +126,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   pcap_freecode(&program);
+  if (read_file.empty()) {
+    std::cerr << "petmoco-capture: listening on " << iface << " (filter '" << filter << "')"
+              << std::endl;
+  }
 
   pcap_dumper_t* dumper = nullptr;
   if (!write_file.empty()) {
@@ -142,13 +159,43 @@ int main(int argc, char** argv) {
   g_handle = handle;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  const int rc =
-      pcap_loop(handle, count > 0 ? count : -1, onPacket, reinterpret_cast<unsigned char*>(&state));
-  g_handle = nullptr;
+  // A live capture is non-blocking and polled every 100 ms, so that the duration and Ctrl-C are
+  // honoured even when no packet arrives.
+  const bool live = read_file.empty();
+  const int fd = live ? pcap_get_selectable_fd(handle) : -1;
+  if (live) pcap_setnonblock(handle, 1, err);
+  const auto start = std::chrono::steady_clock::now();
   int status = 0;
-  if (rc == PCAP_ERROR) {
-    std::cerr << "petmoco-capture: " << pcap_geterr(handle) << '\n';
-    status = 1;
+  long long seen = 0;
+  for (;;) {
+    if (fd >= 0) {
+      pollfd pfd{fd, POLLIN, 0};
+      ::poll(&pfd, 1, 100);
+    }
+    const int want = count > 0 ? static_cast<int>(count - seen) : -1;
+    const int n = pcap_dispatch(handle, want, onPacket, reinterpret_cast<unsigned char*>(&state));
+    if (n == PCAP_ERROR) {
+      std::cerr << "petmoco-capture: " << pcap_geterr(handle) << '\n';
+      status = 1;
+      break;
+    }
+    if (n == PCAP_ERROR_BREAK || g_stop) break;
+    seen += n;
+    if (count > 0 && seen >= count) break;
+    if (!live && n == 0) break;  // end of file
+    if (live && duration_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+            duration_s) {
+      break;
+    }
+  }
+  g_handle = nullptr;
+  if (live) {
+    pcap_stat stats{};
+    if (pcap_stats(handle, &stats) == 0 && stats.ps_drop > 0) {
+      std::cerr << "petmoco-capture: the kernel dropped " << stats.ps_drop
+                << " frames (capture buffer full)\n";
+    }
   }
   analyzer.finish();
   out.flush();
