@@ -31,14 +31,15 @@ module eth_rx (
   output wire         done_o,        // one cycle: the last byte was taken in the previous cycle
   output wire [11:0]  len_o,         // bytes, saturating at 4095
   output wire         mac_err_o,     // tuser on the last byte
-  output wire [511:0] hdr_o,         // bytes 0..63, byte k at [511-8k -: 8]
+  output wire [511:0] hdr_o,         // bytes 0..63, byte k at [511-8k -: 8]; bytes past the
+                                     // frame's end hold older data (the decision checks lengths)
   output wire [15:0]  ip_sum_o,      // folded one's-complement sum of bytes 14..33
   output wire [15:0]  l4_sum_o,      // folded sum of bytes 34 .. 14+total length-1
   output wire [15:0]  rx_time_o      // cycles from the first byte to the last, saturating
 );
 
   reg [11:0]  len_q, len_d;
-  reg [511:0] hdr_q, hdr_d;
+  reg [511:0] hdr_q;       // datapath: byte registers with enables, not reset
   reg [25:0]  ip_acc_q, ip_acc_d;
   reg [25:0]  l4_acc_q, l4_acc_d;
   reg         mac_err_q, mac_err_d;
@@ -55,7 +56,6 @@ module eth_rx (
 
   always @* begin
     len_d     = len_q;
-    hdr_d     = hdr_q;
     ip_acc_d  = ip_acc_q;
     l4_acc_d  = l4_acc_q;
     mac_err_d = mac_err_q;
@@ -72,15 +72,11 @@ module eth_rx (
         // first byte of a frame: start afresh
         busy_d    = 1'b1;
         time_d    = 16'd0;
-        hdr_d     = 512'd0;
         ip_acc_d  = 26'd0;
         l4_acc_d  = 26'd0;
         ip_tot_d  = 16'd0;
         len_d     = 12'd0;
         mac_err_d = 1'b0;
-      end
-      if (idx < 12'd64) begin
-        hdr_d[511 - 8*idx[5:0] -: 8] = s_rx_tdata;
       end
       if (idx == 12'd16) begin
         ip_tot_d[15:8] = s_rx_tdata;
@@ -108,7 +104,6 @@ module eth_rx (
   always @(posedge clk_i) begin
     if (rst_i) begin
       len_q     <= 12'd0;
-      hdr_q     <= 512'd0;
       ip_acc_q  <= 26'd0;
       l4_acc_q  <= 26'd0;
       mac_err_q <= 1'b0;
@@ -118,7 +113,6 @@ module eth_rx (
       ip_tot_q  <= 16'd0;
     end else begin
       len_q     <= len_d;
-      hdr_q     <= hdr_d;
       ip_acc_q  <= ip_acc_d;
       l4_acc_q  <= l4_acc_d;
       mac_err_q <= mac_err_d;
@@ -128,6 +122,18 @@ module eth_rx (
       ip_tot_q  <= ip_tot_d;
     end
   end
+
+  // The first 64 bytes, each a clock-enabled byte register (one enable decode, no data muxes).
+  genvar k;
+  generate
+    for (k = 0; k < 64; k = k + 1) begin : g_hdr
+      always @(posedge clk_i) begin
+        if (take && idx == k) begin
+          hdr_q[511 - 8*k -: 8] <= s_rx_tdata;
+        end
+      end
+    end
+  endgenerate
 
   // One's-complement folding of the 26-bit accumulators (two end-around carries suffice).
   function [15:0] fold;
