@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: MIT
+// Frame-level reference model of the board core (docs/board.md): network, 1394 requests, registers.
+//
+// The model sees one received frame at a time and answers it as `board_core` does: it decides
+// (drop, reply or apply), counts, and returns the reply frame. It knows no cycles except the ones
+// the caller gives it in CoreContext (docs/board.md section 8 says why that is exact).
+//
+// How the encoder bank is shared with the caller (the RTL-vs-model harness):
+//  - `CoreContext::enc` points to the EncBank model in the state of the decision cycle (the bank
+//    has taken the edge that took the frame's last byte). The model only READS it: quadlet and
+//    block reads of channel registers use EncBank::readMux, the real-time block takes the six
+//    fields of every channel from EncBank::channel(k) (the values of that cycle, which is what a
+//    snapshot strobed in that cycle holds). `process` never steps or changes the bank.
+//  - Channel-register writes of the frame (every write to an address 0x0010..0x00FF: [15:8] = 0
+//    and channel [7:4] != 0, any offset) are returned, in request order, in
+//    `CoreResult::enc_writes`. The caller applies them to its bank: one EncBank::step per write
+//    with reg_wen = 1, reg_waddr = addr, reg_wdata = data (applyEncWrite does exactly that with
+//    the given line levels), or merged into the bank step of whatever cycle it wants. With idle
+//    encoder lines the result does not depend on that cycle except for RUN.
+//  - Writes to the board registers (channel 0) are applied by `process` itself, in request order.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "petmoco/model/enc_bank.hpp"
+
+namespace petmoco::model {
+
+/// Why a frame was dropped; the value is the index of its counter (0x4100 + value).
+enum class Drop : int {
+  kNone = 0,
+  kMacError = 2,
+  kShort,
+  kLong,
+  kNotOurMac,
+  kEtherType,
+  kArp,
+  kIpHeader,
+  kIpChecksum,
+  kIpProtocol,
+  kIcmp,
+  kUdpHeader,
+  kUdpChecksum,
+  kUdpPort,
+  kFwShort,
+  kFwTcode,
+  kFwLength,
+  kFwDestBus,
+  kFwNotOurNode,
+  kFwBusGen,
+  kFwTooLong
+};
+/// "kDropShort" style name ("kNone" for kNone, "?" for a value outside the enum).
+const char* dropName(Drop d) noexcept;
+
+inline constexpr int kNumCounters = 22;  ///< 0x4100 .. 0x4115
+inline constexpr int kCounterFramesReceived = 0;
+inline constexpr int kCounterFramesSent = 1;
+inline constexpr std::size_t kMaxFrameBytes = 1518;      ///< longer frames are kLong
+inline constexpr std::size_t kMaxBlockReadBytes = 1440;  ///< longer BREADs are kFwTooLong
+inline constexpr std::size_t kRtBlockQuadlets = 60;      ///< the real-time block
+inline constexpr std::uint32_t kIpUnassigned = 0xFFFFFFFFu;
+inline constexpr std::uint16_t kTimeoutReset = 0x1680;  ///< TIMEOUT reset value (30 ms)
+inline constexpr std::uint32_t kPhyDataValue = 5;       ///< PHYDATA: a gap count
+inline constexpr std::uint16_t kCounterBase = 0x4100;
+
+/// The board's MAC address FA:61:0E:13:94:0N (N = board id).
+std::array<std::uint8_t, 6> boardMac(int board_id) noexcept;
+
+/// What the harness knows about the cycle in which a frame is decided.
+struct CoreContext {
+  std::uint64_t decision_cycle = 0;  ///< docs/board.md section 8: the cycle after the last beat
+  std::uint16_t rx_time = 0;         ///< cycles from the first to the last byte beat (saturated)
+  /// The encoder bank model in the decision cycle's state; only read (see the file comment).
+  /// nullptr: channel registers and the encoder fields of the real-time block read 0.
+  EncBank* enc = nullptr;
+  std::uint32_t digin = 0;  ///< DIGIN value in the decision cycle (returned as given)
+  bool eth_init_ok = true;  ///< eth_init_ok_i (ETHRES [29])
+  bool eth_link = true;     ///< eth_link_i (ETHRES [19])
+};
+
+/// One channel-register write for the encoder bank (reg_waddr_i, reg_wdata_i).
+struct EncWrite {
+  std::uint8_t addr = 0;  ///< [7:4] channel 1..15, [3:0] offset
+  std::uint32_t data = 0;
+};
+
+struct CoreResult {
+  Drop drop = Drop::kNone;
+  bool replied = false;
+  /// The reply frame (destination MAC to the last byte; no FCS, not padded). Extra-data bytes 6-7
+  /// (total time) are 0: the harness masks them (docs/board.md section 8).
+  std::vector<std::uint8_t> reply;
+  int reply_total_time_offset = -1;  ///< index of extra byte 6 in `reply`, or -1 (no extra data)
+  bool applied = false;              ///< an accepted write frame (QWRITE/BWRITE): applied
+  std::vector<EncWrite> enc_writes;  ///< channel-register writes, in request order
+  bool rt_snapshot = false;          ///< a real-time block read took a snapshot
+};
+
+/// One bank edge carrying a channel-register write, with the raw lines at the given levels.
+void applyEncWrite(EncBank& bank, const EncWrite& w, std::uint32_t a = 0, std::uint32_t b = 0,
+                   std::uint32_t index = 0);
+
+/// The board core, frame by frame.
+class BoardCore {
+ public:
+  /// State after a reset that ended at cycle 0.
+  /// @throws petmoco::ConfigError if board_id is outside 0..15.
+  explicit BoardCore(int board_id);
+
+  /// Every register and counter to its reset value. `cycle` plays the role of the decision cycle of
+  /// a previous write and real-time read: the first real-time read at decision cycle d reports a
+  /// timestamp of d - cycle - 1, and the watchdog has counted d - cycle cycles at d.
+  void reset(std::uint64_t cycle);
+
+  /// Takes one whole received frame (`mac_error` = tuser on its last byte) and decides it at
+  /// `ctx.decision_cycle`. Calls must come in frame order with non-decreasing decision cycles.
+  CoreResult process(const std::uint8_t* frame, std::size_t len, bool mac_error,
+                     const CoreContext& ctx);
+
+  /// What a bus read of `addr` (16 bits) returns in the state after the last processed frame, at
+  /// cycle ctx.decision_cycle (watchdog bit), with ctx.enc and ctx.digin.
+  std::uint32_t readRegister(std::uint16_t addr, const CoreContext& ctx) const;
+  std::uint16_t counter(int k) const;              ///< 0x4100 + k (0 outside 0..21)
+  std::uint32_t ipAddress() const { return ip_; }  ///< IPADDR (first octet in [7:0])
+  /// STATUS [23] at `cycle` (with no write between the last frame and `cycle`).
+  bool watchdogTimeout(std::uint64_t cycle) const;
+  bool powerEnabled() const { return pwr_; }
+  bool relayOn() const { return relay_; }
+  std::uint8_t ampEnables(std::uint64_t cycle) const;  ///< [3:0], forced 0 while timed out
+  std::uint16_t timeout() const { return timeout_; }
+  int boardId() const { return board_id_; }
+
+ private:
+  struct Rx;
+  Drop receive(const Rx& rx, const CoreContext& ctx, CoreResult& res);
+  Drop receiveArp(const Rx& rx, CoreResult& res);
+  Drop receiveIpv4(const Rx& rx, const CoreContext& ctx, CoreResult& res);
+  Drop receive1394(const Rx& rx, const std::uint8_t* payload, std::size_t payload_len,
+                   const CoreContext& ctx, CoreResult& res);
+  void countDrop(Drop d);
+  void writeRegister(std::uint16_t addr, std::uint32_t data, std::uint64_t cycle, CoreResult& res);
+  void writeStatus(std::uint32_t value, std::uint64_t cycle);
+  void realTimeWrite(const std::uint8_t* data, std::size_t nbytes, bool broadcast,
+                     std::uint64_t cycle);
+  void refreshWatchdog(std::uint64_t cycle);
+  std::uint32_t status(std::uint64_t cycle) const;
+  std::uint32_t ethres(const CoreContext& ctx) const;
+  std::uint8_t droppedMod256() const { return static_cast<std::uint8_t>(dropped_total_); }
+  void finishReply(const Rx& rx, const std::vector<std::uint8_t>& payload, int extra_offset,
+                   CoreResult& res);
+
+  int board_id_;
+  std::array<std::uint8_t, 6> mac_;
+  std::uint32_t ip_ = kIpUnassigned;
+  std::uint32_t phyctrl_ = 0;
+  std::uint16_t timeout_ = kTimeoutReset;
+  bool pwr_ = false;
+  bool relay_ = false;
+  std::uint8_t amp_ = 0;
+  bool wdog_latched_ = false;     ///< STATUS [23] as of the last update
+  std::uint64_t wdog_start_ = 0;  ///< r: the cycle the watchdog counter last restarted
+  std::uint64_t rt_prev_ = 0;     ///< decision cycle of the previous real-time read (or reset)
+  std::array<std::uint16_t, kNumCounters> counters_{};
+  std::uint64_t dropped_total_ = 0;  ///< every dropped frame (extra byte 3 = this mod 256)
+  std::uint8_t eth_errors_ = 0;      ///< ETHRES [28:25] as bits [3:0]
+  bool last_udp_ = false;            ///< ETHRES [20]
+};
+
+}  // namespace petmoco::model

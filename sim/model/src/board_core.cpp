@@ -1,0 +1,633 @@
+// SPDX-License-Identifier: MIT
+// Board core reference model: receive rules, ARP/ICMP, 1394 requests, registers and watchdog.
+#include "petmoco/model/board_core.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "petmoco/error.hpp"
+#include "petmoco/proto/bytes.hpp"
+
+namespace petmoco::model {
+namespace {
+
+using proto::loadBe16;
+using proto::loadBe32;
+
+constexpr std::uint16_t kEtherArp = 0x0806;
+constexpr std::uint16_t kEtherIpv4 = 0x0800;
+constexpr std::uint16_t kUdpPort1394 = 1394;
+constexpr std::size_t kEthHeader = 14;
+constexpr std::size_t kIpHeader = 20;
+constexpr std::size_t kUdpHeader = 8;
+constexpr std::uint64_t kWdogMax = (1u << 24) - 1u;
+
+int checkedBoardId(int id) {
+  if (id < 0 || id > 15) {
+    throw ConfigError("BoardCore: board id " + std::to_string(id) + " (the switch has 4 bits)");
+  }
+  return id;
+}
+
+// One's-complement sum of 16-bit big-endian words (an odd last byte is padded with 0), folded.
+std::uint32_t onesSum(const std::uint8_t* p, std::size_t n, std::uint32_t acc = 0) {
+  for (std::size_t i = 0; i + 1 < n; i += 2) acc += loadBe16(p + i);
+  if (n & 1u) acc += static_cast<std::uint32_t>(p[n - 1]) << 8;
+  while (acc >> 16) acc = (acc & 0xFFFFu) + (acc >> 16);
+  return acc;
+}
+
+void put16(std::vector<std::uint8_t>& v, std::uint16_t x) {
+  v.push_back(static_cast<std::uint8_t>(x >> 8));
+  v.push_back(static_cast<std::uint8_t>(x));
+}
+void put32(std::vector<std::uint8_t>& v, std::uint32_t x) {
+  put16(v, static_cast<std::uint16_t>(x >> 16));
+  put16(v, static_cast<std::uint16_t>(x));
+}
+// IPADDR holds the first octet in [7:0]: its wire bytes are [7:0], [15:8], ...
+void putIp(std::vector<std::uint8_t>& v, std::uint32_t ip) {
+  for (int k = 0; k < 4; ++k) v.push_back(static_cast<std::uint8_t>(ip >> (8 * k)));
+}
+std::uint32_t loadIp(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+
+void putExtra(std::vector<std::uint8_t>& v, std::uint8_t flags, std::uint8_t dropped,
+              std::uint16_t rx_time) {
+  v.push_back(flags);
+  v.push_back(0);  // our bus generation
+  v.push_back(0);
+  v.push_back(dropped);
+  put16(v, rx_time);
+  put16(v, 0);  // total time: left to the test
+}
+
+bool isDropMacLength(Drop d) {
+  return d == Drop::kMacError || d == Drop::kShort || d == Drop::kLong;
+}
+bool isDropIpv4(Drop d) {
+  return d == Drop::kIpHeader || d == Drop::kIpChecksum || d == Drop::kIpProtocol;
+}
+bool isDropUdp(Drop d) {
+  return d == Drop::kUdpHeader || d == Drop::kUdpChecksum || d == Drop::kUdpPort;
+}
+
+}  // namespace
+
+const char* dropName(Drop d) noexcept {
+  switch (d) {
+    case Drop::kNone:
+      return "kNone";
+    case Drop::kMacError:
+      return "kDropMacError";
+    case Drop::kShort:
+      return "kDropShort";
+    case Drop::kLong:
+      return "kDropLong";
+    case Drop::kNotOurMac:
+      return "kDropNotOurMac";
+    case Drop::kEtherType:
+      return "kDropEtherType";
+    case Drop::kArp:
+      return "kDropArp";
+    case Drop::kIpHeader:
+      return "kDropIpHeader";
+    case Drop::kIpChecksum:
+      return "kDropIpChecksum";
+    case Drop::kIpProtocol:
+      return "kDropIpProtocol";
+    case Drop::kIcmp:
+      return "kDropIcmp";
+    case Drop::kUdpHeader:
+      return "kDropUdpHeader";
+    case Drop::kUdpChecksum:
+      return "kDropUdpChecksum";
+    case Drop::kUdpPort:
+      return "kDropUdpPort";
+    case Drop::kFwShort:
+      return "kDropFwShort";
+    case Drop::kFwTcode:
+      return "kDropFwTcode";
+    case Drop::kFwLength:
+      return "kDropFwLength";
+    case Drop::kFwDestBus:
+      return "kDropFwDestBus";
+    case Drop::kFwNotOurNode:
+      return "kDropFwNotOurNode";
+    case Drop::kFwBusGen:
+      return "kDropFwBusGen";
+    case Drop::kFwTooLong:
+      return "kDropFwTooLong";
+  }
+  return "?";
+}
+
+std::array<std::uint8_t, 6> boardMac(int board_id) noexcept {
+  return {0xFA, 0x61, 0x0E, 0x13, 0x94, static_cast<std::uint8_t>(board_id & 0xF)};
+}
+
+void applyEncWrite(EncBank& bank, const EncWrite& w, std::uint32_t a, std::uint32_t b,
+                   std::uint32_t index) {
+  EncBankInputs in;
+  in.a = a;
+  in.b = b;
+  in.index = index;
+  in.reg_wen = true;
+  in.reg_waddr = w.addr;
+  in.reg_wdata = w.data;
+  bank.step(in);
+}
+
+/// What the receive path keeps about the frame for the reply.
+struct BoardCore::Rx {
+  const std::uint8_t* f = nullptr;
+  std::size_t len = 0;
+  bool udp = false;  ///< the 1394 request came by UDP (else raw)
+};
+
+BoardCore::BoardCore(int board_id) : board_id_(checkedBoardId(board_id)), mac_(boardMac(board_id)) {
+  reset(0);
+}
+
+void BoardCore::reset(std::uint64_t cycle) {
+  ip_ = kIpUnassigned;
+  phyctrl_ = 0;
+  timeout_ = kTimeoutReset;
+  pwr_ = relay_ = false;
+  amp_ = 0;
+  wdog_latched_ = false;
+  wdog_start_ = cycle;
+  rt_prev_ = cycle;
+  counters_.fill(0);
+  dropped_total_ = 0;
+  eth_errors_ = 0;
+  last_udp_ = false;
+}
+
+std::uint16_t BoardCore::counter(int k) const {
+  return (k >= 0 && k < kNumCounters) ? counters_[static_cast<std::size_t>(k)] : std::uint16_t{0};
+}
+
+bool BoardCore::watchdogTimeout(std::uint64_t cycle) const {
+  if (wdog_latched_) return true;
+  if (timeout_ == 0) return false;
+  const std::uint64_t count = cycle > wdog_start_ ? std::min(cycle - wdog_start_, kWdogMax) : 0;
+  return (count >> 8) >= timeout_;
+}
+
+std::uint8_t BoardCore::ampEnables(std::uint64_t cycle) const {
+  return watchdogTimeout(cycle) ? std::uint8_t{0} : amp_;
+}
+
+std::uint32_t BoardCore::status(std::uint64_t cycle) const {
+  const std::uint32_t amp = ampEnables(cycle);
+  const std::uint32_t pwr = pwr_ ? 1u : 0u;
+  const std::uint32_t relay = relay_ ? 1u : 0u;
+  return (8u << 28) | (static_cast<std::uint32_t>(board_id_) << 24) |
+         (static_cast<std::uint32_t>(watchdogTimeout(cycle)) << 23) | (pwr << 19) | (pwr << 18) |
+         (relay << 17) | (relay << 16) | (amp << 8) | amp;
+}
+
+std::uint32_t BoardCore::ethres(const CoreContext& ctx) const {
+  std::uint32_t sum = 0;
+  for (int k = 2; k < kNumCounters; ++k) sum += counters_[static_cast<std::size_t>(k)];
+  sum = std::min<std::uint32_t>(sum, 0xFFFFu);
+  return (1u << 31) | (static_cast<std::uint32_t>(ctx.eth_init_ok) << 29) |
+         (static_cast<std::uint32_t>(eth_errors_ & 0xFu) << 25) |
+         (static_cast<std::uint32_t>(last_udp_) << 20) |
+         (static_cast<std::uint32_t>(ctx.eth_link) << 19) | sum;
+}
+
+std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx) const {
+  if ((addr & 0xFF00u) == 0) {
+    const int ch = (addr >> 4) & 0xF;
+    if (ch != 0) return ctx.enc != nullptr ? ctx.enc->readMux(static_cast<std::uint8_t>(addr)) : 0u;
+    switch (addr & 0xF) {
+      case 0:
+        return status(ctx.decision_cycle);
+      case 1:
+        return phyctrl_;
+      case 2:
+        return kPhyDataValue;
+      case 3:
+        return timeout_;
+      case 4:
+        return 0x44514C41u;  // "DQLA"
+      case 7:
+        return 7u;
+      case 10:
+        return ctx.digin;
+      case 11:
+        return ip_;
+      case 12:
+        return ethres(ctx);
+      default:
+        return 0u;  // 5 TEMPSNS, 6, 8, 9, 13, 14, 15 DEBUG
+    }
+  }
+  if (addr >= kCounterBase && addr < kCounterBase + kNumCounters) {
+    return counters_[static_cast<std::size_t>(addr - kCounterBase)];
+  }
+  return 0u;
+}
+
+void BoardCore::refreshWatchdog(std::uint64_t cycle) {
+  if (watchdogTimeout(cycle)) {
+    wdog_latched_ = true;
+    amp_ = 0;  // forced off while latched; a power-up command has to enable them again
+  }
+  wdog_start_ = cycle;
+}
+
+void BoardCore::writeStatus(std::uint32_t v, std::uint64_t cycle) {
+  const bool powerup = ((v >> 18) & 3u) == 3u || (v & 0xF00u) != 0;
+  if (powerup) {
+    wdog_latched_ = false;
+    wdog_start_ = cycle;
+  }
+  const bool pwr_before = pwr_;
+  if (v & (1u << 19)) pwr_ = (v >> 18) & 1u;
+  if (v & (1u << 17)) relay_ = (v >> 16) & 1u;
+  for (unsigned k = 0; k < 4; ++k) {
+    if ((v >> (8 + k)) & 1u) {
+      const bool on = ((v >> k) & 1u) && pwr_before;
+      amp_ = static_cast<std::uint8_t>(on ? (amp_ | (1u << k)) : (amp_ & ~(1u << k)));
+    }
+  }
+  // [21:20] = 11 (reboot) is ignored.
+}
+
+void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint64_t cycle,
+                              CoreResult& res) {
+  if ((addr & 0xFF00u) != 0) return;  // other spaces: ignored
+  if ((addr & 0xF0u) != 0) {
+    res.enc_writes.push_back(EncWrite{static_cast<std::uint8_t>(addr), data});
+    return;
+  }
+  switch (addr & 0xF) {
+    case 0:
+      writeStatus(data, cycle);
+      break;
+    case 1:
+      phyctrl_ = data;
+      break;
+    case 3:
+      timeout_ = static_cast<std::uint16_t>(data);
+      break;
+    case 11:
+      ip_ = data;
+      break;
+    case 12:
+      eth_errors_ = 0;
+      break;
+    default:
+      break;
+  }
+}
+
+void BoardCore::realTimeWrite(const std::uint8_t* data, std::size_t nbytes, bool broadcast,
+                              std::uint64_t cycle) {
+  constexpr std::size_t kGroupBytes = 9 * 4;
+  const std::uint8_t* group = nullptr;
+  if (!broadcast) {
+    if (nbytes >= kGroupBytes) group = data;
+  } else {
+    for (std::size_t off = 0; off + kGroupBytes <= nbytes; off += kGroupBytes) {
+      if (((loadBe32(data + off) >> 24) & 0xFu) == static_cast<std::uint32_t>(board_id_)) {
+        group = data + off;
+        break;
+      }
+    }
+  }
+  if (group == nullptr) return;
+  bool any_valid = false;
+  for (std::size_t k = 0; k < 8; ++k) any_valid = any_valid || (loadBe32(group + 4 * k) >> 31);
+  const std::uint32_t ctrl = loadBe32(group + 32) & 0xFFFFFu;
+  if (ctrl != 0 || !any_valid) writeStatus(ctrl, cycle);
+}
+
+void BoardCore::countDrop(Drop d) {
+  std::uint16_t& c = counters_[static_cast<std::size_t>(d)];
+  if (c != 0xFFFFu) ++c;
+  ++dropped_total_;
+  if (isDropMacLength(d)) eth_errors_ |= 0x8u;     // [28]
+  if (isDropIpv4(d)) eth_errors_ |= 0x4u;          // [27]
+  if (isDropUdp(d)) eth_errors_ |= 0x2u;           // [26]
+  if (d == Drop::kFwDestBus) eth_errors_ |= 0x1u;  // [25]
+}
+
+CoreResult BoardCore::process(const std::uint8_t* frame, std::size_t len, bool mac_error,
+                              const CoreContext& ctx) {
+  CoreResult res;
+  if (counters_[kCounterFramesReceived] != 0xFFFFu) ++counters_[kCounterFramesReceived];
+  Drop d;
+  if (mac_error) {
+    d = Drop::kMacError;
+  } else if (len < kEthHeader) {
+    d = Drop::kShort;
+  } else if (len > kMaxFrameBytes) {
+    d = Drop::kLong;
+  } else {
+    Rx rx;
+    rx.f = frame;
+    rx.len = len;
+    d = receive(rx, ctx, res);
+  }
+  res.drop = d;
+  // receive() counts its own drops before it builds an extra-only reply; count the rest here.
+  if (d == Drop::kMacError || d == Drop::kShort || d == Drop::kLong) countDrop(d);
+  if (res.replied && counters_[kCounterFramesSent] != 0xFFFFu) ++counters_[kCounterFramesSent];
+  return res;
+}
+
+Drop BoardCore::receive(const Rx& rx, const CoreContext& ctx, CoreResult& res) {
+  Drop d;
+  const std::uint8_t* f = rx.f;
+  const bool ours = std::equal(mac_.begin(), mac_.end(), f);
+  const bool bcast = std::all_of(f, f + 6, [](std::uint8_t b) { return b == 0xFF; });
+  const std::uint16_t type = loadBe16(f + 12);
+  if (!ours && !bcast) {
+    d = Drop::kNotOurMac;
+  } else if (type < 1024) {
+    Rx raw = rx;
+    raw.udp = false;
+    return receive1394(raw, f + kEthHeader, rx.len - kEthHeader, ctx, res);
+  } else if (type == kEtherArp) {
+    d = receiveArp(rx, res);
+  } else if (type == kEtherIpv4) {
+    return receiveIpv4(rx, ctx, res);
+  } else {
+    d = Drop::kEtherType;
+  }
+  if (d != Drop::kNone) countDrop(d);
+  return d;
+}
+
+Drop BoardCore::receiveArp(const Rx& rx, CoreResult& res) {
+  const std::uint8_t* f = rx.f;
+  if (rx.len < 42 || loadBe16(f + 14) != 1 || loadBe16(f + 16) != kEtherIpv4 || f[18] != 6 ||
+      f[19] != 4 || loadBe16(f + 20) != 1) {
+    return Drop::kArp;
+  }
+  const std::uint32_t target = loadIp(f + 38);
+  if (ip_ == kIpUnassigned) ip_ = target;  // Rev 7: "will be removed"
+  if (target != ip_) return Drop::kArp;
+  std::vector<std::uint8_t>& r = res.reply;
+  r.reserve(42);
+  r.insert(r.end(), f + 6, f + 12);  // to the sender's (Ethernet source) MAC
+  r.insert(r.end(), mac_.begin(), mac_.end());
+  put16(r, kEtherArp);
+  put16(r, 1);
+  put16(r, kEtherIpv4);
+  r.push_back(6);
+  r.push_back(4);
+  put16(r, 2);
+  r.insert(r.end(), mac_.begin(), mac_.end());
+  putIp(r, ip_);
+  r.insert(r.end(), f + 22, f + 28);  // requester MAC (ARP sender hardware address)
+  r.insert(r.end(), f + 28, f + 32);  // requester IP (ARP sender protocol address)
+  res.replied = true;
+  return Drop::kNone;
+}
+
+namespace {
+
+// The IPv4 header of a reply (docs/board.md section 5), checksum computed.
+void putIpHeader(std::vector<std::uint8_t>& r, std::size_t total_len, std::uint8_t protocol,
+                 std::uint32_t src_ip, const std::uint8_t* dst_ip_wire) {
+  const std::size_t start = r.size();
+  r.push_back(0x45);
+  r.push_back(0x00);
+  put16(r, static_cast<std::uint16_t>(total_len));
+  put16(r, 0);       // identification
+  put16(r, 0x4000);  // DF
+  r.push_back(64);   // TTL
+  r.push_back(protocol);
+  put16(r, 0);  // checksum, below
+  putIp(r, src_ip);
+  r.insert(r.end(), dst_ip_wire, dst_ip_wire + 4);
+  const auto ck = static_cast<std::uint16_t>(~onesSum(r.data() + start, kIpHeader));
+  r[start + 10] = static_cast<std::uint8_t>(ck >> 8);
+  r[start + 11] = static_cast<std::uint8_t>(ck);
+}
+
+}  // namespace
+
+Drop BoardCore::receiveIpv4(const Rx& rx, const CoreContext& ctx, CoreResult& res) {
+  const std::uint8_t* f = rx.f;
+  const std::size_t ip_avail = rx.len - kEthHeader;
+  Drop d = Drop::kNone;
+  std::size_t total = 0;
+  if (rx.len < kEthHeader + kIpHeader || (f[14] >> 4) != 4 || (f[14] & 0xF) != 5) {
+    d = Drop::kIpHeader;
+  } else {
+    total = loadBe16(f + 16);
+    const std::uint16_t frag = loadBe16(f + 20);
+    if (total < kIpHeader || total > ip_avail || (frag & 0x2000u) != 0 || (frag & 0x1FFFu) != 0) {
+      d = Drop::kIpHeader;
+    } else if (onesSum(f + 14, kIpHeader) != 0xFFFFu) {
+      d = Drop::kIpChecksum;
+    }
+  }
+  if (d != Drop::kNone) {
+    countDrop(d);
+    return d;
+  }
+  if (ip_ == kIpUnassigned && f[33] != 255) ip_ = loadIp(f + 30);
+  const std::uint8_t protocol = f[23];
+  const std::uint8_t* l4 = f + kEthHeader + kIpHeader;
+  const std::size_t l4_len = total - kIpHeader;
+  if (protocol == 1) {
+    if (l4_len < 8 || onesSum(l4, l4_len) != 0xFFFFu || l4[0] != 8 || l4[1] != 0) {
+      countDrop(Drop::kIcmp);
+      return Drop::kIcmp;
+    }
+    std::vector<std::uint8_t>& r = res.reply;
+    r.reserve(kEthHeader + total);
+    r.insert(r.end(), f + 6, f + 12);
+    r.insert(r.end(), mac_.begin(), mac_.end());
+    put16(r, kEtherIpv4);
+    putIpHeader(r, total, 1, ip_, f + 26);
+    r.insert(r.end(), l4, l4 + l4_len);
+    std::uint8_t* icmp = r.data() + kEthHeader + kIpHeader;
+    icmp[0] = 0;  // echo reply
+    // RFC 1624 eqn. 3: HC' = ~(~HC + ~m + m'), m = 0x0800 (type 8 code 0), m' = 0x0000.
+    const std::uint32_t hc = loadBe16(icmp + 2);
+    std::uint32_t sum = (~hc & 0xFFFFu) + (~0x0800u & 0xFFFFu) + 0x0000u;
+    while (sum >> 16) sum = (sum & 0xFFFFu) + (sum >> 16);
+    const auto hc2 = static_cast<std::uint16_t>(~sum);
+    icmp[2] = static_cast<std::uint8_t>(hc2 >> 8);
+    icmp[3] = static_cast<std::uint8_t>(hc2);
+    res.replied = true;
+    return Drop::kNone;
+  }
+  if (protocol == 17) {
+    if (l4_len < kUdpHeader || loadBe16(l4 + 4) != l4_len) {
+      d = Drop::kUdpHeader;
+    } else if (loadBe16(l4 + 6) != 0) {
+      // Pseudo-header: source IP, destination IP, 0, 17, UDP length.
+      std::uint32_t acc = onesSum(f + 26, 8);
+      acc += 17u + static_cast<std::uint32_t>(l4_len);
+      if (onesSum(l4, l4_len, acc) != 0xFFFFu) d = Drop::kUdpChecksum;
+    }
+    if (d == Drop::kNone && loadBe16(l4 + 2) != kUdpPort1394) d = Drop::kUdpPort;
+    if (d != Drop::kNone) {
+      countDrop(d);
+      return d;
+    }
+    Rx udp = rx;
+    udp.udp = true;
+    return receive1394(udp, l4 + kUdpHeader, l4_len - kUdpHeader, ctx, res);
+  }
+  countDrop(Drop::kIpProtocol);
+  return Drop::kIpProtocol;
+}
+
+Drop BoardCore::receive1394(const Rx& rx, const std::uint8_t* payload, std::size_t payload_len,
+                            const CoreContext& ctx, CoreResult& res) {
+  last_udp_ = rx.udp;
+  const std::uint64_t cycle = ctx.decision_cycle;
+  const std::size_t pkt_len = payload_len >= 2 ? payload_len - 2 : 0;
+  const std::uint8_t* p = payload + 2;
+  Drop d = Drop::kNone;
+  std::uint32_t q0 = 0, q1 = 0, q2 = 0, q3 = 0;
+  unsigned tcode = 0;
+  std::size_t n = 0;
+  if (pkt_len < 16) {
+    d = Drop::kFwShort;
+  } else {
+    q0 = loadBe32(p);
+    q1 = loadBe32(p + 4);
+    q2 = loadBe32(p + 8);
+    q3 = loadBe32(p + 12);
+    tcode = (q0 >> 4) & 0xFu;
+    n = q3 >> 16;
+    if (tcode != 0 && tcode != 1 && tcode != 4 && tcode != 5) {
+      d = Drop::kFwTcode;
+    } else if ((tcode == 0 && pkt_len < 20) || (tcode == 5 && pkt_len < 20) ||
+               (tcode == 1 && pkt_len < 20 + n) ||
+               ((tcode == 1 || tcode == 5) && (n == 0 || (n % 4) != 0))) {
+      d = Drop::kFwLength;
+    }
+  }
+  const std::uint32_t dest = q0 >> 16;
+  const std::uint32_t node = dest & 0x3Fu;
+  const bool broadcast = node == 0x3Fu;
+  const bool read = tcode == 4 || tcode == 5;
+  bool extra_only = false;
+  if (d == Drop::kNone) {
+    if ((dest >> 6) != 0x3FFu) {
+      d = Drop::kFwDestBus;
+    } else if (node != static_cast<std::uint32_t>(board_id_) && !broadcast) {
+      d = Drop::kFwNotOurNode;
+    } else if (payload[1] != 0 && !broadcast) {
+      d = Drop::kFwBusGen;
+      extra_only = read;
+    } else if (tcode == 5 && n > kMaxBlockReadBytes) {
+      d = Drop::kFwTooLong;
+      extra_only = true;
+    }
+  }
+  if (d != Drop::kNone) {
+    countDrop(d);
+    if (extra_only) {
+      std::vector<std::uint8_t> pl;
+      putExtra(pl, 0x02, droppedMod256(), ctx.rx_time);
+      finishReply(rx, pl, 6, res);
+    }
+    return d;
+  }
+
+  const auto addr = static_cast<std::uint16_t>(q2);
+  if (!read) {
+    res.applied = true;
+    refreshWatchdog(cycle);
+    if (tcode == 0) {
+      writeRegister(addr, q3, cycle, res);
+    } else if (addr == 0) {
+      realTimeWrite(p + 20, n, broadcast, cycle);
+    } else {
+      for (std::size_t k = 0; k < n / 4; ++k) {
+        writeRegister(static_cast<std::uint16_t>(addr + k), loadBe32(p + 20 + 4 * k), cycle, res);
+      }
+    }
+    return Drop::kNone;
+  }
+
+  // Reply payload: 1394 header (CRCs 0), data, extra data.
+  std::vector<std::uint8_t> pl;
+  const std::uint32_t src = q1 >> 16;
+  const std::uint32_t tl = (q0 >> 10) & 0x3Fu;
+  put32(pl, (src << 16) | (tl << 10) | ((tcode == 4 ? 6u : 7u) << 4));
+  put32(pl, (0x3FFu << 22) | (static_cast<std::uint32_t>(board_id_) << 16));
+  put32(pl, 0);
+  if (tcode == 4) {
+    put32(pl, readRegister(addr, ctx));
+    put32(pl, 0);
+  } else {
+    put32(pl, static_cast<std::uint32_t>(n) << 16);
+    put32(pl, 0);
+    const std::size_t nq = n / 4;
+    if (addr == 0) {
+      std::array<std::uint32_t, kRtBlockQuadlets> q{};
+      const std::uint64_t dt = cycle > rt_prev_ ? cycle - rt_prev_ - 1 : 0;
+      q[0] = static_cast<std::uint32_t>(std::min<std::uint64_t>(dt, 0xFFFFFFFFu));
+      rt_prev_ = cycle;
+      res.rt_snapshot = true;
+      q[1] = status(cycle);
+      q[2] = ctx.digin;
+      if (ctx.enc != nullptr) {
+        const int ne = std::min(ctx.enc->numEnc(), 8);
+        for (int k = 0; k < ne; ++k) {
+          const EncChannel& c = ctx.enc->channel(k + 1);
+          const auto i = static_cast<std::size_t>(k);
+          q[12 + i] = c.encData();
+          q[20 + i] = c.period();
+          q[28 + i] = c.qtr1();
+          q[36 + i] = c.qtr5();
+          q[44 + i] = c.run();
+          q[52 + i] = c.indexLatch();
+        }
+      }
+      for (std::size_t k = 0; k < nq; ++k) put32(pl, k < q.size() ? q[k] : 0u);
+    } else {
+      for (std::size_t k = 0; k < nq; ++k) {
+        put32(pl, readRegister(static_cast<std::uint16_t>(addr + k), ctx));
+      }
+    }
+    put32(pl, 0);  // data CRC
+  }
+  const int extra_at = static_cast<int>(pl.size());
+  putExtra(pl, 0, droppedMod256(), ctx.rx_time);
+  finishReply(rx, pl, extra_at + 6, res);
+  return Drop::kNone;
+}
+
+void BoardCore::finishReply(const Rx& rx, const std::vector<std::uint8_t>& payload,
+                            int total_time_at, CoreResult& res) {
+  const std::uint8_t* f = rx.f;
+  std::vector<std::uint8_t>& r = res.reply;
+  r.clear();
+  r.reserve(kEthHeader + kIpHeader + kUdpHeader + payload.size());
+  r.insert(r.end(), f + 6, f + 12);
+  r.insert(r.end(), mac_.begin(), mac_.end());
+  if (rx.udp) {
+    put16(r, kEtherIpv4);
+    const std::size_t udp_len = kUdpHeader + payload.size();
+    putIpHeader(r, kIpHeader + udp_len, 17, ip_, f + 26);
+    put16(r, kUdpPort1394);
+    r.push_back(f[34]);  // the request's source port
+    r.push_back(f[35]);
+    put16(r, static_cast<std::uint16_t>(udp_len));
+    put16(r, 0);
+  } else {
+    put16(r, static_cast<std::uint16_t>(payload.size()));
+  }
+  res.reply_total_time_offset = static_cast<int>(r.size()) + total_time_at;
+  r.insert(r.end(), payload.begin(), payload.end());
+  res.replied = true;
+}
+
+}  // namespace petmoco::model
