@@ -156,5 +156,13 @@ TEST(WriteBlock, DacQuadletAndRoundTrip) {
   EXPECT_EQ(decodeRev7WriteBlock(buf, r.size - 4, 8, back), CodecError::kTooShort);
 }
 
+TEST(Registers, IpAddressRegisterHoldsTheFirstOctetInTheLowByte) {
+  // dvrk-firmware.md 2.2: 169.254.0.100 is stored as 0x6400FEA9.
+  EXPECT_EQ(ipAddressRegisterValue(0xA9FE0064u), 0x6400FEA9u);
+  EXPECT_EQ(ipAddressRegisterValue(0x7F000001u), 0x0100007Fu);
+  EXPECT_EQ(channelAddress(1, enc_reg::kData), 0x0015);
+  EXPECT_EQ(channelAddress(8, enc_reg::kPeriod), 0x0086);
+}
+
 }  // namespace
 }  // namespace petmoco::proto

@@ -54,4 +54,29 @@ inline constexpr std::uint32_t kHardwareVersionQla1 = 0x514C4131;  ///< "QLA1"
 inline constexpr std::uint32_t kHardwareVersionDqla = 0x44514C41;  ///< "DQLA"
 inline constexpr std::uint32_t kFirmwareVersion = 7;
 
+// Further address spaces ([15:12]) of the dVRK scheme.
+inline constexpr std::uint16_t kSpacePromM25P16 = 0x2000;
+inline constexpr std::uint16_t kSpacePromQla = 0x3000;
+inline constexpr std::uint16_t kSpaceFwDebug = 0x5000;
+inline constexpr std::uint16_t kSpaceDallas = 0x6000;
+inline constexpr std::uint16_t kSpaceDataBuffer = 0x7000;
+inline constexpr std::uint16_t kSpaceWaveform = 0x8000;
+
+/// Broadcast read (Rev 7 hub): quadlet write {seq[15:0], board_mask[15:0]} to node 0x3F here.
+inline constexpr std::uint16_t kBroadcastQueryAddress = 0x1800;
+/// Broadcast read: hub data, block-read from the Ethernet-attached board.
+inline constexpr std::uint16_t kHubDataAddress = 0x1000;
+
+/// Other hardware versions the stock host accepts in discovery.
+inline constexpr std::uint32_t kHardwareVersionDra1 = 0x64524131;  ///< "dRA1"
+inline constexpr std::uint32_t kHardwareVersionBcfg = 0x42434647;  ///< "BCFG"
+inline constexpr std::uint32_t kHardwareVersionTest = 0x54455354;  ///< "TEST"
+
+/// IPADDR register value for an IPv4 address in host byte order: the first octet goes in [7:0]
+/// (the stock host writes sin_addr.s_addr), so 169.254.0.100 is 0x6400FEA9.
+constexpr std::uint32_t ipAddressRegisterValue(std::uint32_t ip) noexcept {
+  return ((ip >> 24) & 0xFFu) | (((ip >> 16) & 0xFFu) << 8) | (((ip >> 8) & 0xFFu) << 16) |
+         ((ip & 0xFFu) << 24);
+}
+
 }  // namespace petmoco::proto
