@@ -4,7 +4,7 @@
 // A running counter times sysclk cycles since the last A/B event; every event pushes it, with its
 // flags, into a five-entry queue of quarter cycles. Field formats (bit 31 down):
 //
-//   PERIOD  ovf | dir(q1) | dir changed in q1..q4 | error in q1..q4 | partial | 0 | sum q1..q4 [25:0]
+//   PERIOD  ovf | dir(q1) | dir changed in q1..q5 | error in q1..q4 | partial | 0 | sum q1..q4 [25:0]
 //   QTR1    ovf | dir | mask {a_up,b_up,a_dn,b_dn} [29:26] | q1 [25:0]
 //   QTR5    ovf | dir | mask [29:26]                       | q5 [25:0]
 //   RUN     run ovf | current dir | 0000                    | cycles since the last event [25:0]
@@ -81,16 +81,18 @@ module enc_period (
   wire [25:0] v5 = val_q[4*26 +: 26];
   // Flags of entry k: {ovf, dir, err, mask[3:0]}.
   wire [FlagBits-1:0] f1 = flags_q[0*FlagBits +: FlagBits];
-  wire [1:0] f5_ovf_dir = flags_q[4*FlagBits+5 +: 2];
+  wire [1:0] f5_ovf_dir = flags_q[4*FlagBits+5 +: 2];  // {ovf, dir}
   wire [3:0] f5_mask    = flags_q[4*FlagBits +: 4];
   wire [3:0] ovf_1to4 = {flags_q[3*FlagBits+6], flags_q[2*FlagBits+6], flags_q[1*FlagBits+6], f1[6]};
-  wire [3:0] dir_1to4 = {flags_q[3*FlagBits+5], flags_q[2*FlagBits+5], flags_q[1*FlagBits+5], f1[5]};
+  wire [4:0] dir_1to5 = {flags_q[4*FlagBits+5], flags_q[3*FlagBits+5], flags_q[2*FlagBits+5],
+                         flags_q[1*FlagBits+5], f1[5]};
   wire [3:0] err_1to4 = {flags_q[3*FlagBits+4], flags_q[2*FlagBits+4], flags_q[1*FlagBits+4], f1[4]};
 
   wire [27:0] sum = {2'b00, v1} + {2'b00, v2} + {2'b00, v3} + {2'b00, v4};
   wire        sum_big = (sum > {2'b00, Max26});
   wire        p_ovf = sum_big | (|ovf_1to4);
-  wire        p_dir_chg = ~((&dir_1to4) | ~(|dir_1to4));
+  // A reversal at the edge that starts the cycle (q5's) also spoils it: check all five.
+  wire        p_dir_chg = ~((&dir_1to5) | ~(|dir_1to5));
   wire        p_err = |err_1to4;
   wire        p_partial = (ev_cnt_q != 3'd5);
   wire [25:0] p_val = sum_big ? Max26 : sum[25:0];

@@ -462,9 +462,10 @@ TEST_F(EncChannelSequence, QtrAndPeriodFieldsAfterKnownForwardEdges) {
   edgeTo(2);
   edgeTo(3);
   edgeTo(4);
-  // Four events: q1..q4 = 99 (mask 1), 99, 99, 32; q5 still reset. sum = 329.
+  // Four events: q1..q4 = 99 (mask 1), 99, 99, 32; q5 still reset (dir 0). sum = 329.
   EXPECT_EQ(d_.ch().qtr1(), 0x40000000u | (0x1u << 26) | 99u);
-  EXPECT_EQ(d_.ch().period(), 0x40000000u | 0x08000000u | 329u);  // partial until 5
+  // partial until 5; dir change, since q5's reset direction 0 differs from q1..q4's 1
+  EXPECT_EQ(d_.ch().period(), 0x40000000u | 0x20000000u | 0x08000000u | 329u);
   EXPECT_EQ(d_.ch().qtr5(), 0x83FFFFFFu);
   // RUN: the event is the 13th of the 100 edges of the move, so RUN = 100 - 13 = 87.
   EXPECT_EQ(d_.ch().run(), 0x40000000u | 87u);
@@ -478,7 +479,10 @@ TEST_F(EncChannelSequence, QtrAndPeriodFieldsAfterKnownForwardEdges) {
   EXPECT_EQ(d_.ch().qtr1(), 0x40000000u | (0x4u << 26) | 99u);
 }
 
-TEST_F(EncChannelSequence, DirChangeBitIsSetForThreeEventsAfterAReversal) {
+// The direction-change bit looks at q1..q5: q5 is the edge the cycle starts on. After a reversal
+// at position 6 the reversed edges 5, 4, 3, 2 all see the forward edge of 6 in q1..q5; edge 2's
+// "cycle" runs from boundary 5|6 (crossed forward, then back) to 2|3: three counts, not four.
+TEST_F(EncChannelSequence, DirChangeBitIsSetForFourEventsAfterAReversal) {
   for (int p = 1; p <= 6; ++p) edgeTo(p);
   ASSERT_EQ(d_.ch().period() >> 29, 0x2u);  // dir 1, no dir change
   // Reversal 6 -> 5 (state 2 -> 1: B falls, mask b_dn = 1, dir 0): q1 dir 0, q2..q4 dir 1.
@@ -489,7 +493,9 @@ TEST_F(EncChannelSequence, DirChangeBitIsSetForThreeEventsAfterAReversal) {
   EXPECT_EQ(d_.ch().period() >> 28, 0x2u);
   edgeTo(3);
   EXPECT_EQ(d_.ch().period() >> 28, 0x2u);
-  edgeTo(2);  // the fourth reversed edge: q1..q4 all dir 0
+  edgeTo(2);  // the fourth reversed edge: q1..q4 dir 0, q5 (edge 6) dir 1
+  EXPECT_EQ(d_.ch().period(), 0x20000000u | 396u);
+  edgeTo(1);  // q1..q5 all dir 0: a clean four-count cycle from boundary 5|6 to 1|2
   EXPECT_EQ(d_.ch().period(), 396u);
 }
 

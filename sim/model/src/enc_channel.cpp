@@ -32,7 +32,9 @@ std::uint32_t EncChannel::period() const {
   const bool any_ovf = q[0].ovf || q[1].ovf || q[2].ovf || q[3].ovf;
   const bool ovf = sum > kMax26 || any_ovf;
   const bool dir = q[0].dir;
-  const bool dir_change = !(q[0].dir == q[1].dir && q[1].dir == q[2].dir && q[2].dir == q[3].dir);
+  // q5's direction counts too: a reversal at the edge that starts the cycle spoils it.
+  const bool dir_change = !(q[0].dir == q[1].dir && q[1].dir == q[2].dir && q[2].dir == q[3].dir &&
+                            q[3].dir == q[4].dir);
   const bool err = q[0].err || q[1].err || q[2].err || q[3].err;
   const bool partial = state_.ev_cnt < 5;
   return (static_cast<std::uint32_t>(ovf) << 31) | (static_cast<std::uint32_t>(dir) << 30) |
