@@ -1,27 +1,36 @@
 // SPDX-License-Identifier: MIT
 // petmoco::proto / ::net benchmarks: 60-quadlet feedback encode/decode (goal < 200 ns), the CRC,
-// reply decode, and a whole block read over the in-process transport, with heap allocations per
-// call counted by replacing the global operator new (goal 0).
+// reply decode, and a whole block read over the in-process transport and loopback UDP, with heap
+// allocations per call counted by replacing the global operator new (goal 0).
+#include <arpa/inet.h>
 #include <benchmark/benchmark.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <thread>
+#include <vector>
 
 #include "petmoco/net/client.hpp"
+#include "petmoco/net/udp_transport.hpp"
 #include "petmoco/proto/crc.hpp"
 #include "petmoco/proto/packet.hpp"
 #include "petmoco/proto/rt_block.hpp"
 
 namespace {
-std::atomic<std::uint64_t> g_allocations{0};
+// Counted per thread, so that the UDP responder thread's own work is not charged to the client.
+thread_local std::uint64_t t_allocations = 0;
 }  // namespace
 
 // GCC cannot see that the replaced operator new below uses malloc, and warns on the matching free.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
 void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
@@ -35,10 +44,9 @@ using namespace petmoco;
 // Reports heap allocations per iteration of the timed loop.
 class AllocationCounter {
  public:
-  explicit AllocationCounter(benchmark::State& state)
-      : state_(state), start_(g_allocations.load(std::memory_order_relaxed)) {}
+  explicit AllocationCounter(benchmark::State& state) : state_(state), start_(t_allocations) {}
   ~AllocationCounter() {
-    const auto n = g_allocations.load(std::memory_order_relaxed) - start_;
+    const auto n = t_allocations - start_;
     state_.counters["allocs_per_call"] =
         benchmark::Counter(static_cast<double>(n) / static_cast<double>(state_.iterations()));
   }
@@ -191,6 +199,81 @@ void BM_ClientReadFeedbackInProcess(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ClientReadFeedbackInProcess);
+
+// The same board on a loopback UDP socket, served by a thread.
+class UdpFeedbackBoard {
+ public:
+  UdpFeedbackBoard() {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~UdpFeedbackBoard() {
+    stop_ = true;
+    thread_.join();
+    ::close(fd_);
+  }
+  std::uint16_t port() const { return port_; }
+
+ private:
+  void loop() {
+    std::vector<std::uint8_t> in(4096), out(4096);
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 10) <= 0) continue;
+      sockaddr_in from{};
+      socklen_t len = sizeof(from);
+      const ssize_t n =
+          ::recvfrom(fd_, in.data(), in.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+      if (n <= 0) continue;
+      net::ReplyBuffer reply{out.data(), out.size(), 0};
+      board_.handle(in.data(), static_cast<std::size_t>(n), net::Destination::kUnicast, reply);
+      if (reply.size > 0) {
+        ::sendto(fd_, out.data(), reply.size, 0, reinterpret_cast<sockaddr*>(&from), len);
+      }
+    }
+  }
+  FeedbackBoard board_;
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// Real-time read over loopback UDP (two processes' worth of syscalls, thread wake-ups included).
+void BM_ClientReadFeedbackUdpLoopback(benchmark::State& state) {
+  UdpFeedbackBoard board;
+  net::UdpConfig config;
+  config.server_ip = "127.0.0.1";
+  config.server_port = board.port();
+  config.local_ip = "127.0.0.1";
+  net::UdpTransport transport(config);
+  net::ClientConfig cc;
+  cc.timeout = std::chrono::microseconds(20000);
+  net::Client client(transport, cc);
+  proto::FeedbackRaw fb;
+  std::uint64_t failed = 0;
+  {
+    AllocationCounter allocs(state);
+    for (auto _ : state) {
+      const std::uint8_t* data = nullptr;
+      if (client.readBlockRaw(0, 0, proto::kPetmocoBlockBytes, data) != net::Status::kOk) {
+        ++failed;
+        continue;
+      }
+      proto::decodePetmocoBlock(data, proto::kPetmocoBlockBytes, fb);
+      benchmark::DoNotOptimize(fb);
+    }
+  }
+  state.counters["timeouts"] = static_cast<double>(failed);
+}
+BENCHMARK(BM_ClientReadFeedbackUdpLoopback)->UseRealTime();
 
 }  // namespace
 
