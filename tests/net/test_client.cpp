@@ -8,6 +8,7 @@
 
 #include "petmoco/net/client.hpp"
 #include "petmoco/proto/registers.hpp"
+#include "petmoco/proto/rt_block.hpp"
 #include "test_board.hpp"
 
 namespace petmoco::net {
@@ -235,6 +236,57 @@ TEST(InProcessClient, ZeroCrcRepliesAreAcceptedByDefaultAndRefusedWhenRequired) 
   Client client(transport, strict);
   EXPECT_EQ(client.readQuadlet(0, 4, v), Status::kTimeout);
   EXPECT_EQ(client.counters().malformed, 1u);
+}
+
+// A board that answers block reads of address 0 with petmoco's 60-quadlet feedback block.
+class FeedbackBoard final : public DatagramHandler {
+ public:
+  proto::FeedbackRaw feedback;
+  void handle(const std::uint8_t* request, std::size_t size, Destination,
+              ReplyBuffer& reply) noexcept override {
+    reply.size = 0;
+    proto::Request req;
+    if (proto::decodeRequest(request, size, req) != proto::CodecError::kOk ||
+        req.tcode != proto::Tcode::kBlockRead || req.header.address != 0 ||
+        req.length != proto::kPetmocoBlockBytes) {
+      return;
+    }
+    std::uint8_t block[proto::kPetmocoBlockBytes];
+    proto::encodePetmocoBlock(block, sizeof(block), feedback);
+    reply.size =
+        proto::encodeBlockResponse(reply.data, reply.capacity, proto::replyHeaderFor(req, 0), block,
+                                   sizeof(block), proto::ExtraData{})
+            .size;
+  }
+};
+
+TEST(InProcessClient, FeedbackBlockArrivesIntact) {
+  FeedbackBoard board;
+  board.feedback.timestamp = 49152;
+  board.feedback.status = 0x84000000u;
+  for (std::size_t ch = 0; ch < 8; ++ch) {
+    board.feedback.channel[ch].position = 0x00800000u + static_cast<std::uint32_t>(ch);
+    board.feedback.channel[ch].index_latch =
+        proto::encodeIndexLatch({static_cast<std::uint8_t>(ch), true, false, 0x800100u});
+  }
+  InProcessTransport transport(board);
+  Client client(transport);
+  const std::uint8_t* data = nullptr;
+  ASSERT_EQ(client.readBlockRaw(0, 0, proto::kPetmocoBlockBytes, data), Status::kOk);
+  proto::FeedbackRaw fb;
+  ASSERT_EQ(proto::decodePetmocoBlock(data, proto::kPetmocoBlockBytes, fb), proto::CodecError::kOk);
+  EXPECT_EQ(fb.timestamp, 49152u);
+  EXPECT_EQ(fb.status, 0x84000000u);
+  for (std::size_t ch = 0; ch < 8; ++ch) {
+    EXPECT_EQ(proto::positionCounts(fb.channel[ch].position), static_cast<int>(ch));
+    const proto::IndexLatch latch = proto::decodeIndexLatch(fb.channel[ch].index_latch);
+    EXPECT_EQ(latch.index_count, ch);
+    EXPECT_TRUE(latch.direction);
+    EXPECT_EQ(latch.count, 0x800100u);
+  }
+  std::uint32_t too_many[1];
+  EXPECT_EQ(client.readBlock(0, 0, too_many, static_cast<std::size_t>(-1) / 4 + 2),
+            Status::kBadArgument);
 }
 
 TEST(StatusNames, AreDistinct) {

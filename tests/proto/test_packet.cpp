@@ -172,6 +172,9 @@ TEST(RequestEncode, RejectsBadArgumentsAndSmallBuffers) {
   bad.address = 1ull << 48;
   EXPECT_EQ(encodeQuadRead(buf, sizeof(buf), bad).error, CodecError::kBadArgument);
   EXPECT_EQ(encodeQuadRead(buf, 17, h).size, 0u);
+  // A quadlet count whose byte size would overflow is refused, not wrapped.
+  const std::size_t huge = (static_cast<std::size_t>(-1) / 4) + 2;
+  EXPECT_EQ(encodeBlockWriteQuadlets(buf, sizeof(buf), h, q, huge).error, CodecError::kBadArgument);
 }
 
 TEST(RequestDecode, GoldenQuadWriteGivesItsFields) {

@@ -202,7 +202,7 @@ Status Client::readBlockRaw(std::uint8_t node, std::uint64_t address, std::size_
 
 Status Client::readBlock(std::uint8_t node, std::uint64_t address, std::uint32_t* quadlets,
                          std::size_t nquads, Destination dest) noexcept {
-  if (quadlets == nullptr) return Status::kBadArgument;
+  if (quadlets == nullptr || nquads > proto::kMaxBlockBytes / 4) return Status::kBadArgument;
   const std::uint8_t* data = nullptr;
   const Status s = readBlockRaw(node, address, 4 * nquads, data, dest);
   if (s == Status::kOk) {

@@ -160,6 +160,7 @@ EncodeResult encodeBlockWrite(std::uint8_t* out, std::size_t capacity, const Req
 EncodeResult encodeBlockWriteQuadlets(std::uint8_t* out, std::size_t capacity,
                                       const RequestHeader& h, const std::uint32_t* quadlets,
                                       std::size_t nquads) noexcept {
+  if (nquads > kMaxBlockBytes / 4) return {CodecError::kBadArgument, 0};
   const std::size_t nbytes = 4 * nquads;
   if (!validHeader(h) || !validBlockLength(nbytes) || quadlets == nullptr) {
     return {CodecError::kBadArgument, 0};
@@ -322,6 +323,7 @@ EncodeResult encodeBlockResponseQuadlets(std::uint8_t* out, std::size_t capacity
                                          const ReplyHeader& h, const std::uint32_t* quadlets,
                                          std::size_t nquads, const ExtraData& extra,
                                          CrcFill crc) noexcept {
+  if (nquads > kMaxBlockBytes / 4) return {CodecError::kBadArgument, 0};
   const std::size_t nbytes = 4 * nquads;
   if (h.tl > kMaxTl || h.source_node > kBroadcastNode || !validBlockLength(nbytes) ||
       quadlets == nullptr) {
