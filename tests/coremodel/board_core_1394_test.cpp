@@ -207,6 +207,50 @@ TEST_F(FwTest, RealTimeBlockHasTheLayoutAndTheDecisionCycleState) {
   EXPECT_EQ(proto::loadBe32(r.data), 0xFFFFFFFFu);
 }
 
+// Every channel moving with its own irregular edge spacing, with index pulses, so that each slot of
+// the block holds a different value: the block must hold each field of each channel in its place.
+TEST_F(FwTest, RealTimeBlockPutsEveryFieldOfEveryChannelInItsSlot) {
+  assignIp();
+  std::uint64_t phase[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  std::uint64_t next[8] = {};
+  for (std::uint64_t t = 0; t < 20000; ++t) {
+    model::EncBankInputs in;
+    for (unsigned k = 0; k < 8; ++k) {
+      if (t == next[k]) {  // irregular edge spacing, 20 + k .. 30 + 3k cycles
+        ++phase[k];
+        next[k] = t + 20 + k + (phase[k] * 5 % 11) * (k + 3) / 3;
+      }
+      const std::uint64_t s = phase[k] % 4;  // 00, 10, 11, 01: A leads B
+      in.a |= static_cast<std::uint32_t>(s == 1 || s == 2) << k;
+      in.b |= static_cast<std::uint32_t>(s == 2 || s == 3) << k;
+      in.index |= static_cast<std::uint32_t>(phase[k] % 50 < 2) << k;
+    }
+    bank_.step(in);
+  }
+  sendUdp(blockRead(reqHeader(kId, 0), 240));
+  const proto::Reply r = udpReply();
+  ASSERT_EQ(r.length, 240);
+  auto q = [&](int i) { return proto::loadBe32(r.data + 4 * i); };
+  bool qtr_differ = false;
+  for (int k = 0; k < 8; ++k) {
+    const model::EncChannel& c = bank_.channel(k + 1);
+    EXPECT_EQ(q(12 + k), c.encData()) << k;
+    EXPECT_EQ(q(20 + k), c.period()) << k;
+    EXPECT_EQ(q(28 + k), c.qtr1()) << k;
+    EXPECT_EQ(q(36 + k), c.qtr5()) << k;
+    EXPECT_EQ(q(44 + k), c.run()) << k;
+    EXPECT_EQ(q(52 + k), c.indexLatch()) << k;
+    qtr_differ = qtr_differ || c.qtr1() != c.qtr5();
+    // The channels really differ (otherwise the test would not see a swap).
+    if (k > 0) {
+      EXPECT_NE(c.encData(), bank_.channel(k).encData());
+      EXPECT_NE(c.period(), bank_.channel(k).period());
+    }
+    EXPECT_TRUE(c.state().idx_valid) << "no index edge on channel " << k + 1;
+  }
+  EXPECT_TRUE(qtr_differ);
+}
+
 TEST_F(FwTest, ChannelRegisterReadsComeFromTheBankAndWritesAreReturnedInOrder) {
   assignIp();
   model::applyEncWrite(bank_, {0x14, 0x00ABCDEFu});

@@ -269,6 +269,18 @@ TEST_F(NetTest, IcmpEchoIsAnsweredWithSwappedAddressesAndAVerifyingChecksum) {
   EXPECT_EQ(core_.counter(1), 1);
 }
 
+TEST_F(NetTest, IcmpEchoOf1472DataBytesIsAnswered) {
+  assignIp();
+  Bytes data(1472);
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<std::uint8_t>(i ^ 0x5A);
+  send(ethernet(boardMacOf(kId), kHostMac, 0x0800,
+                ipv4(kHostIp, kBoardIp, 1, icmp(8, 0, 0x0101, 0xFFFF, data))));
+  ASSERT_TRUE(last_.replied);
+  EXPECT_EQ(last_.reply, ethernet(kHostMac, boardMacOf(kId), 0x0800,
+                                  ipv4(kBoardIp, kHostIp, 1, icmp(0, 0, 0x0101, 0xFFFF, data))));
+  EXPECT_EQ(last_.reply.size(), 1514u);
+}
+
 TEST_F(NetTest, IcmpEchoFromAPaddedFrameKeepsTheDatagramLength) {
   assignIp();
   const Bytes req =
