@@ -7,6 +7,7 @@ packages=(
   verilator yosys
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libpcap-dev libcli11-dev
   python3-matplotlib python3-numpy
+  tshark
 )
 missing=()
 for p in "${packages[@]}"; do
