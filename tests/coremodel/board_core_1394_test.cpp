@@ -92,7 +92,7 @@ TEST_F(FwTest, QuadletReadsOfTheBoardRegisters) {
   EXPECT_EQ(qread(3), 0x1680u);       // TIMEOUT reset value
   EXPECT_EQ(qread(1), 0u);            // PHYCTRL reset
   for (unsigned a : {5u, 6u, 8u, 9u, 13u, 14u, 15u, 0x1000u, 0x1800u, 0x2000u, 0x4000u, 0x4116u,
-                     0x40FFu, 0x5000u, 0x0100u, 0x0115u}) {
+                     0x40FFu, 0x5000u, 0xF004u}) {
     EXPECT_EQ(qread(a), 0u) << std::hex << a;
   }
   const std::uint32_t e = qread(12);  // ETHRES: V2, init ok, by UDP, link, no drops
@@ -265,20 +265,49 @@ TEST_F(FwTest, ChannelRegisterReadsComeFromTheBankAndWritesAreReturnedInOrder) {
   EXPECT_EQ(bank_.channel(2).encData(), 0x800000u);  // not applied by the model
   model::applyEncWrite(bank_, last_.enc_writes[0]);
   EXPECT_EQ(bank_.channel(2).encData(), 0x123456u);
-  // A block write across board and channel registers: board writes applied, channel ones returned.
-  sendUdp(blockWrite(reqHeader(kId, 0x000F), {0x11u, 0x101u, 0x22u, 0x33u}));
+  // A block write across board and channel registers: board writes applied, channel writes to
+  // ENC_LOAD and INDEX_STATUS returned, the other channel offsets ignored.
+  std::vector<std::uint32_t> data;
+  for (std::uint32_t k = 0; k < 27; ++k) data.push_back(0x100u + k);  // 0x0003 .. 0x001D
+  sendUdp(blockWrite(reqHeader(kId, 0x0003), data));
   EXPECT_TRUE(last_.applied);
-  ASSERT_EQ(last_.enc_writes.size(), 3u);
-  EXPECT_EQ(last_.enc_writes[0].addr, 0x10);
-  EXPECT_EQ(last_.enc_writes[0].data, 0x101u);
-  EXPECT_EQ(last_.enc_writes[1].addr, 0x11);
-  EXPECT_EQ(last_.enc_writes[2].addr, 0x12);
-  EXPECT_EQ(last_.enc_writes[2].data, 0x33u);
-  // Other spaces and [11:8] != 0 are not channel registers.
-  qwrite(0x0114, 1);
+  EXPECT_EQ(core_.timeout(), 0x100);     // 0x0003 TIMEOUT
+  EXPECT_EQ(core_.ipAddress(), 0x108u);  // 0x000B IPADDR
+  ASSERT_EQ(last_.enc_writes.size(), 2u);
+  EXPECT_EQ(last_.enc_writes[0].addr, 0x14);
+  EXPECT_EQ(last_.enc_writes[0].data, 0x100u + 0x11u);
+  EXPECT_EQ(last_.enc_writes[1].addr, 0x1C);
+  EXPECT_EQ(last_.enc_writes[1].data, 0x100u + 0x19u);
+  // Address bits [11:8] are not decoded in the main space (Rev 7): 0x0F24 is 0x0024.
+  qwrite(0x0F24, 0x00654321u);
+  ASSERT_EQ(last_.enc_writes.size(), 1u);
+  EXPECT_EQ(last_.enc_writes[0].addr, 0x24);
+  model::applyEncWrite(bank_, last_.enc_writes[0]);
+  EXPECT_EQ(qread(0x0125), 0x00654321u);  // ENC_DATA ch2 through an alias
+  EXPECT_EQ(qread(0x0115), qread(0x0015));
+  // Channels 9-15, other offsets and other spaces are not written.
+  qwrite(0x0094, 1);
+  EXPECT_TRUE(last_.enc_writes.empty());
+  qwrite(0x0015, 1);
+  EXPECT_TRUE(last_.enc_writes.empty());
+  qwrite(0x1014, 1);
   EXPECT_TRUE(last_.enc_writes.empty());
   qwrite(0x1800, 0x00010001u);
   EXPECT_TRUE(last_.enc_writes.empty());
+}
+
+TEST_F(FwTest, BoardRegistersAreAliasedThroughBits11To8) {
+  assignIp();
+  EXPECT_EQ(qread(0x0104), 0x44514C41u);
+  EXPECT_EQ(qread(0x0A07), 7u);
+  qwrite(0x0F0B, 0x01020304u);
+  EXPECT_EQ(core_.ipAddress(), 0x01020304u);
+  qwrite(0x0503, 0x22);
+  EXPECT_EQ(qread(3), 0x22u);
+  qwrite(0x4103, 9);  // counters are read-only
+  EXPECT_EQ(qread(0x4103), 0u);
+  qwrite(0x3001, 9);  // other spaces are not written
+  EXPECT_EQ(qread(1), 0u);
 }
 
 TEST_F(FwTest, StatusWritesAreMaskValuePairs) {
@@ -485,7 +514,9 @@ TEST_F(FwTest, TooLongBlockReadGetsAnExtraOnlyReply) {
   // A long block write is not limited by that rule.
   sendUdp(blockWrite(reqHeader(kId, 0x20), std::vector<std::uint32_t>(362, 0)));
   EXPECT_TRUE(last_.applied);
-  EXPECT_EQ(last_.enc_writes.size(), 0x100u - 0x20u);  // 0x0100 and up: not channel registers
+  // 0x0020..0x0189: channels 2-8 of 0x00xx (14 writes) and 0x0114..0x0184 (15: 0x018C is past
+  // the end), offsets 4 and 12 only.
+  EXPECT_EQ(last_.enc_writes.size(), 29u);
 }
 
 TEST_F(FwTest, RawEthernetRequestsGetRawReplies) {

@@ -201,9 +201,9 @@ std::uint32_t BoardCore::ethres(const CoreContext& ctx) const {
 }
 
 std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx) const {
-  if ((addr & 0xFF00u) == 0) {
-    const int ch = (addr >> 4) & 0xF;
-    if (ch != 0) return ctx.enc != nullptr ? ctx.enc->readMux(static_cast<std::uint8_t>(addr)) : 0u;
+  if ((addr & 0xF000u) == 0) {  // main space; [11:8] not decoded (as Rev 7)
+    const auto low = static_cast<std::uint8_t>(addr);
+    if ((low >> 4) != 0) return ctx.enc != nullptr ? ctx.enc->readMux(low) : 0u;
     switch (addr & 0xF) {
       case 0:
         return status(ctx.decision_cycle);
@@ -261,9 +261,12 @@ void BoardCore::writeStatus(std::uint32_t v, std::uint64_t cycle) {
 
 void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint64_t cycle,
                               CoreResult& res) {
-  if ((addr & 0xFF00u) != 0) return;  // other spaces: ignored
-  if ((addr & 0xF0u) != 0) {
-    res.enc_writes.push_back(EncWrite{static_cast<std::uint8_t>(addr), data});
+  if ((addr & 0xF000u) != 0) return;  // writes go only to the main space; [11:8] not decoded
+  const auto low = static_cast<std::uint8_t>(addr);
+  const int ch = low >> 4;
+  if (ch != 0) {
+    const int off = low & 0xF;
+    if (ch <= 8 && (off == 4 || off == 12)) res.enc_writes.push_back(EncWrite{low, data});
     return;
   }
   switch (addr & 0xF) {

@@ -11,8 +11,9 @@
 //    block reads of channel registers use EncBank::readMux, the real-time block takes the six
 //    fields of every channel from EncBank::channel(k) (the values of that cycle, which is what a
 //    snapshot strobed in that cycle holds). `process` never steps or changes the bank.
-//  - Channel-register writes of the frame (every write to an address 0x0010..0x00FF: [15:8] = 0
-//    and channel [7:4] != 0, any offset) are returned, in request order, in
+//  - Channel-register writes of the frame (main space [15:12] = 0, [11:8] not decoded, channel
+//    [7:4] = 1..8, offset [3:0] = 4 ENC_LOAD or 12 INDEX_STATUS: the only ones the bank acts on;
+//    `addr` is the low byte, e.g. a write to 0x0124 gives 0x24) are returned, in request order, in
 //    `CoreResult::enc_writes`. The caller applies them to its bank: one EncBank::step per write
 //    with reg_wen = 1, reg_waddr = addr, reg_wdata = data (applyEncWrite does exactly that with
 //    the given line levels), or merged into the bank step of whatever cycle it wants. With idle
