@@ -16,8 +16,12 @@
 //    `addr` is the low byte, e.g. a write to 0x0124 gives 0x24) are returned, in request order, in
 //    `CoreResult::enc_writes`. The caller applies them to its bank: one EncBank::step per write
 //    with reg_wen = 1, reg_waddr = addr, reg_wdata = data (applyEncWrite does exactly that with
-//    the given line levels), or merged into the bank step of whatever cycle it wants. With idle
-//    encoder lines the result does not depend on that cycle except for RUN.
+//    the given line levels: an extra edge, so RUN moves on by one per call), or, to stay in
+//    lockstep with the RTL, set reg_wen/reg_waddr/reg_wdata on the bank step of the cycle in which
+//    the RTL writes. With idle encoder lines the bank state after the writes does not depend on
+//    that cycle (neither write touches RUN), so "apply them at the decision cycle" is exact.
+//  - `CoreResult::rt_snapshot` says the frame was a real-time read: the RTL strobes the bank's
+//    snap_i at the decision edge (only the bank's snapshot registers depend on it).
 //  - Writes to the board registers (channel 0) are applied by `process` itself, in request order.
 #pragma once
 
