@@ -114,7 +114,6 @@ module ksz8851_if #(
   localparam [4:0] StTxSda   = 5'd21;
   localparam [4:0] StTxCtrl  = 5'd22;
   localparam [4:0] StTxLen   = 5'd23;
-  localparam [4:0] StTxFetch = 5'd24;
   localparam [4:0] StTxData  = 5'd25;
   localparam [4:0] StTxNoSda = 5'd26;
   localparam [4:0] StTxEnq   = 5'd27;
@@ -139,7 +138,9 @@ module ksz8851_if #(
   reg [11:0] rx_len_q, rx_len_d;      // byte count with the FCS
   reg [10:0] widx_q, widx_d;          // word index in the RX frame data or in the TX buffer
   reg [1:0]  hdr_q, hdr_d;            // RX pre-data words read (dummy, status, count)
-  reg [15:0] word_q, word_d;
+  reg [15:0] word_q, word_d;          // RX data word being handed out
+  reg [15:0] nxt_word_q, nxt_word_d;  // the next RX word, read ahead while word_q goes out
+  reg        nxt_valid_q, nxt_valid_d;
   reg        tx_ret_q, tx_ret_d;      // a transmit started between RX frames returns to them
   reg [5:0]  fid_q, fid_d;            // TX frame id
   // transmit buffer fill
@@ -226,6 +227,8 @@ module ksz8851_if #(
     widx_d      = widx_q;
     hdr_d       = hdr_q;
     word_d      = word_q;
+    nxt_word_d  = nxt_word_q;
+    nxt_valid_d = nxt_valid_q;
     tx_ret_d    = tx_ret_q;
     fid_d       = fid_q;
     tx_full_d   = tx_full_q;
@@ -395,9 +398,10 @@ module ksz8851_if #(
         bus_addr  = AddrRxqcr;
         bus_wdata = RxqcrBase | RxqcrSda;
         if (bus_done) begin
-          hdr_d   = 2'd0;
-          widx_d  = 11'd0;
-          state_d = StRxHdr;
+          hdr_d       = 2'd0;
+          widx_d      = 11'd0;
+          nxt_valid_d = 1'b0;
+          state_d     = StRxHdr;
         end
       end
       StRxHdr: begin  // dummy word, status word, byte-count word
@@ -407,9 +411,13 @@ module ksz8851_if #(
           if (hdr_q == 2'd2) state_d = StRxWord;
         end
       end
-      StRxWord: begin
+      StRxWord: begin  // the word read ahead, or the read of this state
         bus_kind = DataRd;
-        if (bus_done) begin
+        if (nxt_valid_q) begin
+          word_d      = nxt_word_q;
+          nxt_valid_d = 1'b0;
+          state_d     = StRxLo;
+        end else if (bus_done) begin
           word_d  = bus_rdata;
           state_d = StRxLo;
         end
@@ -464,18 +472,15 @@ module ksz8851_if #(
         bus_wdata = {4'h0, tx_len_q};
         if (bus_done) begin
           widx_d  = 11'd0;
-          state_d = StTxFetch;
+          state_d = StTxData;
         end
       end
-      StTxFetch: begin  // the RAM read of word widx takes this cycle
-        state_d = StTxData;
-      end
-      StTxData: begin
+      StTxData: begin  // the RAM reads word widx_d, so ram_rdata holds word widx_q here
         bus_kind  = DataWr;
         bus_wdata = ram_rdata;
         if (bus_done) begin
           widx_d  = widx_q + 11'd1;
-          state_d = (widx_q + 11'd1 == tx_words) ? StTxNoSda : StTxFetch;
+          if (widx_q + 11'd1 == tx_words) state_d = StTxNoSda;
         end
       end
       StTxNoSda: begin
@@ -503,8 +508,19 @@ module ksz8851_if #(
 
     // Start this state's bus access once; a state that repeats its access (polling) starts it
     // again after each done.
-    if (state_q != StReset && state_q != StWait && state_q != StIdle && state_q != StRxNext &&
-        state_q != StRxLo && state_q != StRxHi && state_q != StTxFetch) begin
+    if (state_q == StRxLo || state_q == StRxHi) begin
+      // Read the next word ahead while this one's bytes go out (kept if it ends before).
+      bus_kind = DataRd;
+      if (!issued_q && !bus_busy && !nxt_valid_q && widx_q + 11'd1 != rx_words) begin
+        bus_start = 1'b1;
+        issued_d  = 1'b1;
+      end else if (bus_done) begin
+        issued_d    = 1'b0;
+        nxt_word_d  = bus_rdata;
+        nxt_valid_d = 1'b1;
+      end
+    end else if (state_q != StReset && state_q != StWait && state_q != StIdle &&
+                 state_q != StRxNext && !(state_q == StRxWord && nxt_valid_q)) begin
       if (!issued_q && !bus_busy) begin
         bus_start = 1'b1;
         issued_d  = 1'b1;
@@ -521,6 +537,7 @@ module ksz8851_if #(
   always @(posedge clk_i) begin
     if (rst_i) begin
       state_q    <= StReset;
+      nxt_valid_q <= 1'b0;
       count_q    <= 22'd0;
       issued_q   <= 1'b0;
       step_q     <= 5'd0;
@@ -535,6 +552,7 @@ module ksz8851_if #(
       irq_sync_q <= 2'b11;
     end else begin
       state_q    <= state_d;
+      nxt_valid_q <= nxt_valid_d;
       count_q    <= count_d;
       issued_q   <= issued_d;
       step_q     <= step_d;
@@ -554,6 +572,7 @@ module ksz8851_if #(
     widx_q      <= widx_d;
     hdr_q       <= hdr_d;
     word_q      <= word_d;
+    nxt_word_q  <= nxt_word_d;
     tx_lo_q     <= tx_lo_d;
     tx_len_q    <= tx_len_d;
   end
@@ -584,7 +603,7 @@ module ksz8851_if #(
     .we_i    (ram_we),
     .waddr_i (ram_waddr),
     .wdata_i (ram_wdata),
-    .raddr_i (widx_q[9:0]),
+    .raddr_i (widx_d[9:0]),
     .rdata_o (ram_rdata)
   );
 

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "board_bench.hpp"
@@ -224,6 +226,53 @@ TEST_F(BoardProtocol, ChipFiltersFramesForOtherBoardsWithTheMacTheDriverSet) {
   bench_.run(10000);
   EXPECT_TRUE(bench_.chip().sentFrames().empty());
   EXPECT_EQ(bench_.chip().rxDropped(), 1u);
+}
+
+/// Where the cycles of one request/reply go: the driver's receive (arrival at the chip until the
+/// chip has dequeued the frame), the core (until the driver's first TX FIFO write), and the
+/// driver's transmit (until the chip sends the frame).
+struct Phases {
+  std::uint64_t rx = 0, core = 0, tx = 0;
+};
+
+Phases measure(BoardBench& bench, const Bytes& frame) {
+  Phases p;
+  bench.chip().receiveFrame(frame);
+  std::uint64_t t = bench.cycles();
+  bench.runUntil([&] { return bench.chip().rxQueued() == 0; }, 100000);
+  p.rx = bench.cycles() - t;
+  t = bench.cycles();
+  const std::uint64_t writes = bench.chip().dataWrites();
+  bench.runUntil([&] { return bench.chip().dataWrites() != writes; }, 100000);
+  p.core = bench.cycles() - t;
+  t = bench.cycles();
+  bench.runUntil([&] { return !bench.chip().sentFrames().empty(); }, 100000);
+  p.tx = bench.cycles() - t;
+  bench.chip().sentFrames().clear();
+  return p;
+}
+
+TEST_F(BoardProtocol, DriverReceiveAndTransmitStayWithinTheAccessBudget) {
+  // docs/board_top.md: a register access costs 12 cycles, a data word 7 (5 on the bus, 1 to
+  // start, 1 to see it done; RX words are read ahead while the previous word's bytes go out).
+  // Receive: 8 register accesses + 3 header words + ceil4(len+4)/2 words, after the 2-cycle IRQ
+  // synchronizer and up to 16 cycles of state changes. Transmit, from its first FIFO write: 2 +
+  // ceil4(len)/2 words + 3 registers.
+  for (std::size_t data : {18, 1472}) {
+    const Bytes req = icmpEcho(data, static_cast<std::uint16_t>(data));
+    const std::size_t len = req.size();
+    const std::uint64_t rx_budget = 2 + 16 + 8 * 12 + 3 * 7 + (len + 4 + 3) / 4 * 2 * 7;
+    const std::uint64_t tx_budget = (2 + (len + 3) / 4 * 2) * 7 + 3 * 12 + 4;
+    const Phases p = measure(bench_, req);
+    std::printf(
+        "%zu-byte frame: driver rx %llu (budget %llu), core %llu, driver tx %llu (budget "
+        "%llu) sysclk cycles\n",
+        len, static_cast<unsigned long long>(p.rx), static_cast<unsigned long long>(rx_budget),
+        static_cast<unsigned long long>(p.core), static_cast<unsigned long long>(p.tx),
+        static_cast<unsigned long long>(tx_budget));
+    EXPECT_LE(p.rx, rx_budget) << "frame of " << len << " bytes";
+    EXPECT_LE(p.tx, tx_budget) << "frame of " << len << " bytes";
+  }
 }
 
 TEST_F(BoardProtocol, QuadletReadOfVersionIsDqla) {
