@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// The virtual board's stimulus: trajectory files, sines, and the per-cycle line driver against
+// the plant evaluated exactly in every cycle.
+#include "stimulus.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "petmoco/error.hpp"
+#include "petmoco/plant/string_encoder.hpp"
+
+namespace petmoco::test {
+namespace {
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const std::string path = std::string(PETMOCO_VBOARD_TEST_OUT) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(VboardTrajectory, InterpolatesLinearlyAndHoldsTheEnds) {
+  const auto path = writeFile("traj_ok.csv",
+                              "t_s,L1,L2,L3,L4,L5,L6,L7,L8\n"
+                              "# comment\n"
+                              "0.0,100,101,102,103,104,105,106,107\n"
+                              "\n"
+                              "0.5,110,101,92,103,104,105,106,107\n"
+                              "1.5, 110 ,121,92,103,104,105,106,-7\n");
+  vboard::TrajectoryStimulus s(path);
+  EXPECT_EQ(s.rows(), 3u);
+  vboard::Lengths l{};
+  s.lengthsAt(-1.0, l);
+  EXPECT_DOUBLE_EQ(l[0], 100.0);
+  s.lengthsAt(0.25, l);  // halfway through the first segment
+  EXPECT_DOUBLE_EQ(l[0], 105.0);
+  EXPECT_DOUBLE_EQ(l[2], 97.0);
+  s.lengthsAt(1.0, l);  // halfway through the second
+  EXPECT_DOUBLE_EQ(l[1], 111.0);
+  EXPECT_DOUBLE_EQ(l[7], 50.0);
+  s.lengthsAt(0.1, l);  // going back in time still works
+  EXPECT_DOUBLE_EQ(l[0], 102.0);
+  s.lengthsAt(9.0, l);
+  EXPECT_DOUBLE_EQ(l[7], -7.0);
+}
+
+TEST(VboardTrajectory, RejectsMalformedRowsNamingTheLine) {
+  const auto few = writeFile("traj_few.csv", "0,1,2,3,4,5,6,7,8\n1,1,2,3\n");
+  try {
+    vboard::TrajectoryStimulus s(few);
+    FAIL() << "accepted a short row";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(":2:"), std::string::npos) << e.what();
+  }
+  const auto back = writeFile("traj_back.csv", "1,1,2,3,4,5,6,7,8\n1,1,2,3,4,5,6,7,8\n");
+  EXPECT_THROW(vboard::TrajectoryStimulus{back}, ConfigError);
+  const auto text = writeFile("traj_text.csv", "0,1,2,3,4,5,6,7,8\n1,a,2,3,4,5,6,7,8\n");
+  EXPECT_THROW(vboard::TrajectoryStimulus{text}, ConfigError);
+  EXPECT_THROW(vboard::TrajectoryStimulus{std::string(PETMOCO_VBOARD_TEST_OUT) + "/none.csv"},
+               ConfigError);
+}
+
+TEST(VboardSine, SpreadsShortListsOverTheChannels) {
+  vboard::SineStimulus s({1, 2}, {3}, 50.0);
+  EXPECT_DOUBLE_EQ(s.amplitudes()[0], 1.0);
+  EXPECT_DOUBLE_EQ(s.amplitudes()[7], 2.0);
+  EXPECT_DOUBLE_EQ(s.frequencies()[5], 3.0);
+  vboard::Lengths l{};
+  s.lengthsAt(1.0 / 12.0, l);  // sin(2 pi 3 / 12) = 1
+  EXPECT_NEAR(l[0], 51.0, 1e-12);
+  EXPECT_NEAR(l[3], 52.0, 1e-12);
+  EXPECT_THROW(vboard::SineStimulus({1, 2, 3, 4, 5, 6, 7, 8, 9}, {1}, 0.0), ConfigError);
+  EXPECT_THROW(vboard::SineStimulus({}, {1}, 0.0), ConfigError);
+}
+
+TEST(VboardLineDriver, MatchesThePlantEvaluatedExactlyEveryCycle) {
+  // Fast strings (up to 16 mm at 50 Hz: ~300k counts/s, a count every ~160 cycles) so that many
+  // edges and index pulses fall inside slices, across slice boundaries and a skipped stretch.
+  auto stim = std::make_shared<vboard::SineStimulus>(
+      std::vector<double>{2, 4, 6, 8, 10, 12, 14, 16},
+      std::vector<double>{50, 40, 30, 20, 50, 40, 30, 50}, 49.3);
+  const plant::StringEncoderConfig cfg{};
+  vboard::LineDriver driver(stim, cfg);
+  const plant::StringEncoder enc(cfg);
+  int edges = 0, mismatches = 0, index_cycles = 0, unexplained = 0;
+  std::uint8_t prev_a = 0;
+  auto check = [&](std::uint64_t n) {
+    std::uint8_t a = 0, b = 0, i = 0;
+    driver.linesAt(n, a, b, i);
+    vboard::Lengths l{};
+    stim->lengthsAt(static_cast<double>(n) / vboard::kSysclkHz, l);
+    for (int k = 0; k < vboard::kChannels; ++k) {
+      const auto lv = enc.levelsFor(l[static_cast<std::size_t>(k)]);
+      const bool ok =
+          ((a >> k) & 1) == lv.a && ((b >> k) & 1) == lv.b && ((i >> k) & 1) == lv.index;
+      if (!ok) {
+        // Allowed only where the exact position is within the interpolation bound of a count
+        // boundary (stimulus.hpp: A (2 pi f)^2 5.3e-14 counts; 5e-6 for the fastest string here).
+        ++mismatches;
+        const double x = l[static_cast<std::size_t>(k)] * cfg.counts_per_mm;
+        if (std::fabs(x - std::round(x)) > 1e-5) ++unexplained;
+      }
+      if (lv.index) ++index_cycles;
+    }
+    if (a != prev_a) ++edges;
+    prev_a = a;
+  };
+  for (std::uint64_t n = 0; n < 200000; ++n) check(n);
+  for (std::uint64_t n = 3000000; n < 3100000; ++n) check(n);  // a jump: re-anchored
+  EXPECT_EQ(unexplained, 0);
+  EXPECT_LE(mismatches,
+            5);  // a cycle now and then at a boundary, out of 2.4 million channel-cycles
+  EXPECT_GT(edges, 500);
+  EXPECT_GT(index_cycles, 0);
+}
+
+}  // namespace
+}  // namespace petmoco::test

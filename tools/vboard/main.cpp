@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// petmoco-vboard: a virtual FPGA1394 Rev 7 board (the Verilated board core, or the C++ model)
+// answering dVRK 1394-over-UDP on loopback, paced to wall time, with encoder stimulus.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "petmoco/error.hpp"
+#include "petmoco/version.hpp"
+#include "vboard.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void onSignal(int) { g_stop.store(true, std::memory_order_relaxed); }
+
+void printSummary(const petmoco::vboard::VirtualBoard& vb) {
+  const auto& s = vb.stats();
+  std::printf(
+      "simulated %.6f s in %.3f s wall: real-time factor %.4f (%.2f Mcycles/s), busy %.1f%%\n",
+      s.simulated_s(), s.wall_s, s.realTimeFactor(),
+      s.wall_s > 0 ? static_cast<double>(s.cycles) / s.wall_s / 1e6 : 0.0,
+      s.wall_s > 0 ? 100.0 * s.busy_s / s.wall_s : 0.0);
+  std::printf(
+      "datagrams in %llu (broadcast %llu), replies out %llu, oversize %llu, ring overflows %llu, "
+      "send errors %llu, non-UDP replies %llu, wedged %llu, pcap frames %llu\n",
+      static_cast<unsigned long long>(s.datagrams_in),
+      static_cast<unsigned long long>(s.broadcasts_in),
+      static_cast<unsigned long long>(s.replies_out),
+      static_cast<unsigned long long>(s.oversize_in),
+      static_cast<unsigned long long>(s.ring_overflows),
+      static_cast<unsigned long long>(s.send_errors),
+      static_cast<unsigned long long>(s.non_udp_replies), static_cast<unsigned long long>(s.wedged),
+      static_cast<unsigned long long>(s.pcap_frames));
+  if (!s.core_counters_valid) {
+    std::printf("core counters: the read of 0x4100..0x4115 got no answer\n");
+    return;
+  }
+  unsigned total = 0;
+  for (int k = 2; k < 22; ++k) total += s.core_counters[static_cast<std::size_t>(k)];
+  std::printf("core counters (0x4100+k): frames received %u, frames sent %u, dropped %u",
+              s.core_counters[0], s.core_counters[1], total);
+  for (int k = 2; k < 22; ++k) {
+    const unsigned v = s.core_counters[static_cast<std::size_t>(k)];
+    if (v != 0) std::printf(", %s %u", petmoco::vboard::coreCounterName(k), v);
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using petmoco::vboard::VboardConfig;
+  CLI::App app{
+      "petmoco-vboard: a virtual FPGA1394 Rev 7 board (8 encoder channels) answering the dVRK "
+      "1394-over-UDP protocol, with the Verilated board core (or the C++ model) inside, paced to "
+      "wall time. Prints its real-time factor and counters on exit (Ctrl-C)."};
+  app.set_version_flag("--version", std::string("petmoco-vboard ") + petmoco::versionString());
+
+  VboardConfig cfg;
+  std::string model = "rtl";
+  std::vector<double> amplitudes{2, 4, 6, 8, 10, 12, 14, 16};
+  std::vector<double> frequencies{2.0};
+  double nominal = 120.0;
+  std::string trajectory, pcap_clock = "sim";
+  int port = 1394;
+  app.add_option("--model", model,
+                 "Firmware backend: rtl (Verilated board core) or ref (C++ model)")
+      ->check(CLI::IsMember({"rtl", "ref"}))
+      ->capture_default_str();
+  app.add_option("--bind", cfg.bind_ip, "Unicast address to bind (0.0.0.0: every interface)")
+      ->capture_default_str();
+  app.add_option("--broadcast", cfg.broadcast_ip,
+                 "Broadcast address to bind as well (default: the dVRK host's guess from --bind, "
+                 "127.255.255.255 for 127.0.0.1; 'none': do not)");
+  app.add_option("--port", port, "UDP port of both sockets (0: an ephemeral port)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--board-id", cfg.board_id, "Board id (rotary switch) = FireWire node")
+      ->check(CLI::Range(0, 15))
+      ->capture_default_str();
+  auto* sine =
+      app.add_option("--sine", amplitudes, "Sine amplitudes per channel, mm (AMP[,AMP...])")
+          ->delimiter(',')
+          ->capture_default_str();
+  auto* freq = app.add_option("--freq", frequencies, "Sine frequency, Hz (one, or one per channel)")
+                   ->delimiter(',')
+                   ->capture_default_str();
+  app.add_option("--nominal", nominal, "String length at t = 0 (sine centre), mm")
+      ->check(CLI::Range(0.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--trajectory", trajectory,
+                 "CSV of string lengths: t_s,L1,...,L8 (mm) per line, times increasing")
+      ->check(CLI::ExistingFile)
+      ->excludes(sine)
+      ->excludes(freq);
+  app.add_option("--counts-per-mm", cfg.encoder.counts_per_mm, "Encoder resolution, x4 counts/mm")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("-w,--write", cfg.pcap_path, "Write every frame in and out to this pcap file");
+  app.add_option("--pcap-clock", pcap_clock,
+                 "pcap timestamps: sim (start time + simulated time) or wall")
+      ->check(CLI::IsMember({"sim", "wall"}))
+      ->capture_default_str();
+  app.add_option("--duration", cfg.duration_s,
+                 "Stop after this many wall-clock seconds (0: at Ctrl-C)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  app.add_option("--seed", cfg.seed, "Seed of the RTL's randomized initial state")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  cfg.port = static_cast<std::uint16_t>(port);
+  cfg.backend =
+      model == "ref" ? petmoco::vboard::BackendKind::kModel : petmoco::vboard::BackendKind::kRtl;
+  cfg.pcap_clock = pcap_clock == "wall" ? petmoco::vboard::PcapClock::kWall
+                                        : petmoco::vboard::PcapClock::kSimulated;
+
+  try {
+    if (!trajectory.empty()) {
+      cfg.stimulus = std::make_shared<petmoco::vboard::TrajectoryStimulus>(trajectory);
+    } else {
+      cfg.stimulus =
+          std::make_shared<petmoco::vboard::SineStimulus>(amplitudes, frequencies, nominal);
+    }
+    petmoco::vboard::VirtualBoard vb(cfg);
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    if (vb.broadcastIp().empty()) {
+      std::printf("petmoco-vboard: board %d (%s) listening on %s:%u\n", cfg.board_id,
+                  vb.backendName(), vb.bindIp().c_str(), vb.port());
+    } else {
+      std::printf("petmoco-vboard: board %d (%s) listening on %s:%u and %s:%u\n", cfg.board_id,
+                  vb.backendName(), vb.bindIp().c_str(), vb.port(), vb.broadcastIp().c_str(),
+                  vb.port());
+    }
+    std::fflush(stdout);
+    vb.run(g_stop);
+    printSummary(vb);
+    std::fflush(stdout);
+  } catch (const petmoco::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,381 @@
+// SPDX-License-Identifier: MIT
+// The virtual FPGA1394 board: sockets, the receive thread and its ring, pacing, pcap, counters.
+#include "vboard.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <pcap/pcap.h>
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "petmoco/error.hpp"
+#include "petmoco/net/udp_transport.hpp"
+#include "petmoco/proto/packet.hpp"
+#include "petmoco/simnet/eth_frame.hpp"
+
+namespace petmoco::vboard {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+/// Source MAC of every frame fed to the core (locally administered).
+constexpr simnet::Mac kHostMac{0x02, 0x50, 0x4D, 0x43, 0x00, 0x01};
+/// The largest UDP payload that fits a 1518-byte Ethernet frame.
+constexpr std::size_t kMaxPayload = 1518 - 14 - 20 - 8;
+/// Receive slots between the socket thread and the simulation.
+constexpr std::size_t kRingSlots = 256;
+/// Longest run of idle cycles between two looks at the wall clock.
+constexpr std::uint64_t kMaxSliceCycles = 4096;
+
+constexpr const char* kCounterNames[22] = {
+    "frames received", "frames sent",    "kDropMacError",  "kDropShort",       "kDropLong",
+    "kDropNotOurMac",  "kDropEtherType", "kDropArp",       "kDropIpHeader",    "kDropIpChecksum",
+    "kDropIpProtocol", "kDropIcmp",      "kDropUdpHeader", "kDropUdpChecksum", "kDropUdpPort",
+    "kDropFwShort",    "kDropFwTcode",   "kDropFwLength",  "kDropFwDestBus",   "kDropFwNotOurNode",
+    "kDropFwBusGen",   "kDropFwTooLong"};
+
+std::string errnoText(const std::string& what, int err) { return what + ": " + std::strerror(err); }
+
+sockaddr_in sockAddr(std::uint32_t ip, std::uint16_t port) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(ip);
+  a.sin_port = htons(port);
+  return a;
+}
+
+/// A UDP socket with IP_PKTINFO, non-blocking, bound to ip:port.
+int openSocket(std::uint32_t ip, std::uint16_t port, bool reuse, const std::string& label) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw NetworkError(errnoText("petmoco-vboard: socket", errno));
+  const int on = 1;
+  auto fail = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    if (err == EADDRINUSE) {
+      throw NetworkError("petmoco-vboard: " + label +
+                         " is already in use (another petmoco-vboard or board responder?); "
+                         "choose another with --port");
+    }
+    throw NetworkError(errnoText("petmoco-vboard: " + what + " " + label, err));
+  };
+  if (::setsockopt(fd, IPPROTO_IP, IP_PKTINFO, &on, sizeof on) != 0) fail("IP_PKTINFO");
+  if (::setsockopt(fd, SOL_SOCKET, SO_BROADCAST, &on, sizeof on) != 0) fail("SO_BROADCAST");
+  if (reuse && ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on) != 0) {
+    fail("SO_REUSEADDR");
+  }
+  const sockaddr_in a = sockAddr(ip, port);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) fail("bind");
+  return fd;
+}
+
+std::uint32_t parseIp(const std::string& text, const char* what) {
+  std::uint32_t ip = 0;
+  if (!net::parseIpv4(text, ip)) {
+    throw ConfigError(std::string("petmoco-vboard: ") + what + " '" + text +
+                      "' is not an IPv4 address");
+  }
+  return ip;
+}
+
+timeval toTimeval(double seconds) {
+  timeval tv{};
+  tv.tv_sec = static_cast<time_t>(std::floor(seconds));
+  tv.tv_usec = static_cast<suseconds_t>(std::llround((seconds - std::floor(seconds)) * 1e6));
+  if (tv.tv_usec >= 1000000) {
+    ++tv.tv_sec;
+    tv.tv_usec -= 1000000;
+  }
+  return tv;
+}
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+const char* coreCounterName(int k) noexcept { return k >= 0 && k < 22 ? kCounterNames[k] : "?"; }
+
+struct VirtualBoard::Impl {
+  /// One received datagram.
+  struct Slot {
+    std::array<std::uint8_t, 2048> data;
+    std::size_t size = 0;
+    std::uint32_t peer_ip = 0, dst_ip = 0;
+    std::uint16_t peer_port = 0;
+    bool broadcast_socket = false;
+    double wall = 0.0;
+  };
+
+  int uni_fd = -1, bc_fd = -1, wake_fd = -1;
+  std::uint32_t bind_ip = 0, bc_ip = 0;
+  pcap_t* pcap = nullptr;
+  pcap_dumper_t* dumper = nullptr;
+
+  // Single-producer single-consumer ring: the socket thread writes slots [tail], the simulation
+  // reads [head]; `pending` tells the simulation (checked every cycle) that something arrived.
+  std::vector<Slot> ring = std::vector<Slot>(kRingSlots);
+  std::atomic<std::size_t> head{0}, tail{0};
+  std::atomic<bool> pending{false};
+  std::atomic<bool> rx_stop{false};
+  std::atomic<std::uint64_t> overflows{0};
+  std::mutex mutex;
+  std::condition_variable cv;
+
+  ~Impl() {
+    if (dumper != nullptr) pcap_dump_close(dumper);
+    if (pcap != nullptr) pcap_close(pcap);
+    for (int fd : {uni_fd, bc_fd, wake_fd}) {
+      if (fd >= 0) ::close(fd);
+    }
+  }
+
+  /// Reads every datagram queued on `fd` into the ring.
+  void drainSocket(int fd, bool broadcast_socket) {
+    while (true) {
+      const std::size_t t = tail.load(std::memory_order_relaxed);
+      const bool full = t - head.load(std::memory_order_acquire) >= kRingSlots;
+      Slot scratch;
+      Slot& s = full ? scratch : ring[t % kRingSlots];
+      sockaddr_in peer{};
+      iovec iov{s.data.data(), s.data.size()};
+      alignas(cmsghdr) char control[64];
+      msghdr msg{};
+      msg.msg_name = &peer;
+      msg.msg_namelen = sizeof peer;
+      msg.msg_iov = &iov;
+      msg.msg_iovlen = 1;
+      msg.msg_control = control;
+      msg.msg_controllen = sizeof control;
+      const ssize_t n = ::recvmsg(fd, &msg, MSG_DONTWAIT | MSG_TRUNC);
+      if (n < 0) return;  // EAGAIN (or an error: nothing to take now)
+      if (full) {
+        overflows.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      s.size = static_cast<std::size_t>(n);  // MSG_TRUNC: the real size, even if cut
+      s.peer_ip = ntohl(peer.sin_addr.s_addr);
+      s.peer_port = ntohs(peer.sin_port);
+      s.dst_ip = broadcast_socket ? bc_ip : bind_ip;
+      for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level == IPPROTO_IP && c->cmsg_type == IP_PKTINFO) {
+          in_pktinfo info{};
+          std::memcpy(&info, CMSG_DATA(c), sizeof info);
+          s.dst_ip = ntohl(info.ipi_addr.s_addr);
+        }
+      }
+      s.broadcast_socket = broadcast_socket;
+      s.wall = wallNow();
+      tail.store(t + 1, std::memory_order_release);
+      pending.store(true, std::memory_order_release);
+      { std::lock_guard<std::mutex> lock(mutex); }
+      cv.notify_one();
+    }
+  }
+
+  void rxLoop() {
+    std::array<pollfd, 3> fds{};
+    nfds_t n = 0;
+    fds[n++] = {wake_fd, POLLIN, 0};
+    fds[n++] = {uni_fd, POLLIN, 0};
+    if (bc_fd >= 0) fds[n++] = {bc_fd, POLLIN, 0};
+    while (!rx_stop.load(std::memory_order_acquire)) {
+      if (::poll(fds.data(), n, -1) < 0) {
+        if (errno == EINTR) continue;
+        return;
+      }
+      if (fds[1].revents & POLLIN) drainSocket(uni_fd, false);
+      if (n > 2 && (fds[2].revents & POLLIN)) drainSocket(bc_fd, true);
+    }
+  }
+
+  void dump(const std::vector<std::uint8_t>& frame, double t) {
+    if (dumper == nullptr) return;
+    pcap_pkthdr h{};
+    h.ts = toTimeval(t);
+    h.caplen = static_cast<bpf_u_int32>(frame.size());
+    h.len = h.caplen;
+    pcap_dump(reinterpret_cast<u_char*>(dumper), &h, frame.data());
+  }
+};
+
+VirtualBoard::VirtualBoard(const VboardConfig& config)
+    : config_(config),
+      backend_(makeBackend(config.backend, config.board_id, config.seed)),
+      impl_(std::make_unique<Impl>()) {
+  if (!config_.stimulus) {
+    config_.stimulus =
+        std::make_shared<SineStimulus>(std::vector<double>{0.0}, std::vector<double>{1.0}, 120.0);
+  }
+  impl_->bind_ip = parseIp(config_.bind_ip, "--bind");
+  if (config_.broadcast_ip != "none" && impl_->bind_ip != 0) {
+    broadcast_ip_ = config_.broadcast_ip.empty()
+                        ? net::formatIpv4(proto::dvrkBroadcastAddress(impl_->bind_ip))
+                        : config_.broadcast_ip;
+    impl_->bc_ip = parseIp(broadcast_ip_, "--broadcast");
+  }
+  impl_->uni_fd = openSocket(impl_->bind_ip, config_.port, false,
+                             config_.bind_ip + ":" + std::to_string(config_.port));
+  sockaddr_in local{};
+  socklen_t len = sizeof local;
+  ::getsockname(impl_->uni_fd, reinterpret_cast<sockaddr*>(&local), &len);
+  port_ = ntohs(local.sin_port);
+  if (!broadcast_ip_.empty()) {
+    impl_->bc_fd =
+        openSocket(impl_->bc_ip, port_, true, broadcast_ip_ + ":" + std::to_string(port_));
+  }
+  impl_->wake_fd = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  if (impl_->wake_fd < 0) throw NetworkError(errnoText("petmoco-vboard: eventfd", errno));
+  if (!config_.pcap_path.empty()) {
+    impl_->pcap = pcap_open_dead(DLT_EN10MB, 65535);
+    if (impl_->pcap == nullptr) throw ConfigError("petmoco-vboard: pcap_open_dead failed");
+    impl_->dumper = pcap_dump_open(impl_->pcap, config_.pcap_path.c_str());
+    if (impl_->dumper == nullptr) {
+      throw ConfigError("petmoco-vboard: cannot write pcap " + config_.pcap_path + ": " +
+                        pcap_geterr(impl_->pcap));
+    }
+  }
+}
+
+VirtualBoard::~VirtualBoard() = default;
+
+void VirtualBoard::run(const std::atomic<bool>& stop) {
+  Impl& im = *impl_;
+  LineDriver lines(config_.stimulus, config_.encoder);
+  std::thread rx([&im] { im.rxLoop(); });
+
+  const auto t0 = SteadyClock::now();
+  const double wall0 = wallNow();
+  const std::uint64_t c0 = backend_->cycle();
+  std::vector<CoreFrame> replies;
+  replies.reserve(4);
+  auto simTime = [&](std::uint64_t cycle) {  // pcap timestamp of a frame at a backend cycle
+    return wall0 + static_cast<double>(cycle - c0) / kSysclkHz;
+  };
+
+  auto handle = [&](const Impl::Slot& s) {
+    if (s.size > kMaxPayload) {
+      ++stats_.oversize_in;
+      return;
+    }
+    const bool bcast = s.broadcast_socket || s.dst_ip == im.bc_ip || s.dst_ip == 0xFFFFFFFFu;
+    const std::vector<std::uint8_t> payload(s.data.begin(),
+                                            s.data.begin() + static_cast<std::ptrdiff_t>(s.size));
+    // The core's UDP port is 1394 whatever port the socket listens on.
+    const auto frame = simnet::padded(
+        simnet::udpFrame(bcast ? simnet::kBroadcastMac : simnet::boardMac(config_.board_id),
+                         kHostMac, s.peer_ip, s.dst_ip, s.peer_port, proto::kUdpPort, payload));
+    ++stats_.datagrams_in;
+    if (s.broadcast_socket) ++stats_.broadcasts_in;
+    const std::uint64_t cycle_in = backend_->cycle();
+    const auto busy0 = SteadyClock::now();
+    replies.clear();
+    if (!backend_->exchange(frame.data(), frame.size(), lines, replies)) ++stats_.wedged;
+    std::vector<double> sent_at(replies.size(), 0.0);
+    for (std::size_t i = 0; i < replies.size(); ++i) {
+      const auto& f = replies[i].bytes;
+      const auto udp = simnet::udpPayload(f);
+      if (udp.empty()) {
+        ++stats_.non_udp_replies;
+        continue;
+      }
+      const sockaddr_in to =
+          sockAddr(simnet::get32(&f[30]), static_cast<std::uint16_t>(simnet::get16(&f[36])));
+      const ssize_t n = ::sendto(im.uni_fd, udp.data(), udp.size(), 0,
+                                 reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      if (n == static_cast<ssize_t>(udp.size())) {
+        ++stats_.replies_out;
+      } else {
+        ++stats_.send_errors;
+      }
+      sent_at[i] = wallNow();
+    }
+    stats_.busy_s += std::chrono::duration<double>(SteadyClock::now() - busy0).count();
+    if (im.dumper != nullptr) {
+      const bool sim_clock = config_.pcap_clock == PcapClock::kSimulated;
+      im.dump(frame, sim_clock ? simTime(cycle_in + c0) : s.wall);
+      ++stats_.pcap_frames;
+      for (std::size_t i = 0; i < replies.size(); ++i) {
+        im.dump(replies[i].bytes, sim_clock ? simTime(replies[i].cycle + c0) : sent_at[i]);
+        ++stats_.pcap_frames;
+      }
+    }
+  };
+
+  while (true) {
+    const auto now = SteadyClock::now();
+    const double wall = std::chrono::duration<double>(now - t0).count();
+    if (stop.load(std::memory_order_relaxed)) break;
+    if (config_.duration_s > 0 && wall >= config_.duration_s) break;
+    if (im.pending.exchange(false, std::memory_order_acq_rel)) {
+      while (im.head.load(std::memory_order_relaxed) != im.tail.load(std::memory_order_acquire)) {
+        const std::size_t h = im.head.load(std::memory_order_relaxed);
+        handle(im.ring[h % kRingSlots]);
+        im.head.store(h + 1, std::memory_order_release);
+      }
+      continue;
+    }
+    const double sim = static_cast<double>(backend_->cycle() - c0) / kSysclkHz;
+    if (sim > wall) {  // ahead of wall time: wait for a datagram or for the wall clock
+      const double wait = std::min(sim - wall, 0.01);
+      std::unique_lock<std::mutex> lock(im.mutex);
+      im.cv.wait_for(lock, std::chrono::duration<double>(wait),
+                     [&] { return im.pending.load(std::memory_order_acquire); });
+      continue;
+    }
+    const auto behind = static_cast<std::uint64_t>((wall - sim) * kSysclkHz) + 1;
+    backend_->advance(std::min(behind, kMaxSliceCycles), lines, im.pending);
+  }
+  const auto t1 = SteadyClock::now();
+  stats_.cycles = backend_->cycle() - c0;
+  stats_.wall_s = std::chrono::duration<double>(t1 - t0).count();
+
+  im.rx_stop.store(true, std::memory_order_release);
+  const std::uint64_t one = 1;
+  if (::write(im.wake_fd, &one, sizeof one) < 0) {
+    // The eventfd cannot fail to take one increment; nothing else to do.
+  }
+  rx.join();
+  stats_.ring_overflows = im.overflows.load();
+
+  // The core's counters, by a raw-1394 block read of 0x4100..0x4115 (not written to the pcap).
+  std::array<std::uint8_t, 64> req{};
+  proto::RequestHeader h;
+  h.node = static_cast<std::uint8_t>(config_.board_id);
+  h.address = 0x4100;  // docs/board.md section 7
+  const auto enc = proto::encodeBlockRead(req.data(), req.size(), h, 22 * 4);
+  auto frame = simnet::ethHeader(simnet::boardMac(config_.board_id), kHostMac,
+                                 static_cast<std::uint16_t>(enc.size));
+  frame.insert(frame.end(), req.begin(), req.begin() + static_cast<std::ptrdiff_t>(enc.size));
+  frame = simnet::padded(frame);
+  replies.clear();
+  backend_->exchange(frame.data(), frame.size(), lines, replies);
+  for (const auto& r : replies) {
+    const auto& f = r.bytes;
+    if (f.size() >= 14 + 20 + 88 && simnet::get16(&f[12]) < 1024 &&
+        ((simnet::get32(&f[14]) >> 4) & 0xF) == 7 && (simnet::get32(&f[26]) >> 16) == 88) {
+      for (std::size_t k = 0; k < stats_.core_counters.size(); ++k) {
+        stats_.core_counters[k] = static_cast<std::uint16_t>(simnet::get32(&f[34 + 4 * k]));
+      }
+      // The read itself was received (and counted) before the registers were read.
+      if (stats_.core_counters[0] > 0) --stats_.core_counters[0];
+      stats_.core_counters_valid = true;
+    }
+  }
+  if (im.dumper != nullptr) pcap_dump_flush(im.dumper);
+}
+
+}  // namespace petmoco::vboard
