@@ -275,6 +275,31 @@ TEST_F(BoardProtocol, DriverReceiveAndTransmitStayWithinTheAccessBudget) {
   }
 }
 
+TEST_F(BoardProtocol, InvalidFrameIsReleasedUnreadAndTheNextOneAnswered) {
+  const Bytes bad = icmpEcho(30, 1);
+  const Bytes good = icmpEcho(31, 2);
+  bench_.chip().receiveInvalidFrame(bad);
+  bench_.chip().receiveFrame(good);
+  expectEchoOf(bench_.awaitSent(30000), good);
+  EXPECT_EQ(bench_.chip().rxReleased(), 1u);
+  EXPECT_TRUE(bench_.chip().sentFrames().empty());
+}
+
+TEST_F(BoardProtocol, DriverWaitsForTxMemoryWhileTheChipCannotSend) {
+  // Eight 1042-byte replies do not fit the 6 KB TX memory: the driver must wait on TXMIR (the
+  // BFM flags a frame written over the free memory) and send the rest once the chip drains.
+  bench_.chip().setTxPaused(true);
+  std::vector<Bytes> reqs;
+  for (std::uint16_t k = 0; k < 8; ++k) reqs.push_back(icmpEcho(1000, k));
+  for (const auto& r : reqs) bench_.chip().receiveFrame(r);
+  bench_.run(150000);
+  EXPECT_TRUE(bench_.chip().sentFrames().empty());
+  EXPECT_LT(bench_.chip().reg(ksz8851::reg::kTxmir), 1042 + 4);  // memory full: driver waits
+  bench_.chip().setTxPaused(false);
+  for (const auto& r : reqs) expectEchoOf(bench_.awaitSent(100000), r);
+  EXPECT_EQ(bench_.chip().rxQueued(), 0u);
+}
+
 TEST_F(BoardProtocol, QuadletReadOfVersionIsDqla) {
   EXPECT_EQ(readQuadlet(4, 9), 0x44514C41u);  // "DQLA"
 }

@@ -145,6 +145,13 @@ void Ksz8851Bfm::receiveFrame(const std::vector<std::uint8_t>& frame, std::uint1
   if (!count_mode || rx_queue_.size() >= threshold) isr_ |= bits::kIrqRxi;
 }
 
+void Ksz8851Bfm::receiveInvalidFrame(const std::vector<std::uint8_t>& frame) {
+  const std::size_t before = rx_queue_.size();
+  receiveFrame(frame);
+  if (rx_queue_.size() > before)
+    rx_queue_.back().status &= static_cast<std::uint16_t>(~bits::kRxfhsrValid);
+}
+
 std::uint16_t Ksz8851Bfm::readRegister(std::uint8_t addr) { return reg(addr); }
 
 void Ksz8851Bfm::writeRegister(std::uint8_t addr, std::uint16_t value) {
@@ -169,6 +176,7 @@ void Ksz8851Bfm::writeRegister(std::uint8_t addr, std::uint16_t value) {
           violation("RXQCR.RRXEF with no frame in the RX queue");
         } else {
           rx_queue_.pop_front();
+          ++rx_released_;
         }
         rx_word_ = 0;
       }
@@ -444,7 +452,7 @@ Drive Ksz8851Bfm::step(const Pins& p) {
 
   // ---- chip side ----
   if (metfe_ && cycle_ >= metfe_until_) metfe_ = false;
-  if (rst_n_ && !tx_queue_.empty() && cycle_ >= tx_busy_until_ &&
+  if (rst_n_ && !tx_paused_ && !tx_queue_.empty() && cycle_ >= tx_busy_until_ &&
       (regs_[reg::kTxcr / 2] & bits::kTxcrTxe) != 0) {
     std::vector<std::uint8_t> f = std::move(tx_queue_.front());
     tx_queue_.pop_front();

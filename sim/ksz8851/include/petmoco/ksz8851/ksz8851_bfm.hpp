@@ -106,6 +106,11 @@ class Ksz8851Bfm {
   /// appends the FCS. `error_status` adds RXFHSR error bits (CRC, runt, ...). The frame is
   /// dropped (and counted) if the receiver is off, in reset, or the MAC filter rejects it.
   void receiveFrame(const std::vector<std::uint8_t>& frame, std::uint16_t error_status = 0);
+  /// A frame the chip's queue holds but marks not valid (RXFHSR[15] clear): to be released.
+  void receiveInvalidFrame(const std::vector<std::uint8_t>& frame);
+  /// Holds transmission (as a PAUSE from the link partner would): enqueued frames stay in the
+  /// TX memory and TXMIR shrinks until resumed.
+  void setTxPaused(bool paused) { tx_paused_ = paused; }
   /// Link state: sets P1MBSR[2] and raises the link-change interrupt.
   void setLink(bool up);
   /// The chip id CIDER reads (e.g. a wrong one to test the driver's retry).
@@ -120,6 +125,8 @@ class Ksz8851Bfm {
   bool inReset() const { return !rst_n_; }
   std::size_t rxQueued() const { return rx_queue_.size(); }
   std::size_t rxDropped() const { return rx_dropped_; }
+  /// Frames released unread with RXQCR.RRXEF.
+  std::size_t rxReleased() const { return rx_released_; }
   std::uint64_t resetPulses() const { return reset_pulses_; }
   std::uint64_t cycle() const { return cycle_; }
   std::uint64_t dataReads() const { return data_reads_; }
@@ -190,6 +197,8 @@ class Ksz8851Bfm {
   std::deque<std::vector<std::uint8_t>> tx_queue_;  // enqueued, waiting for the wire
   std::size_t tx_queued_bytes_ = 0;
   std::uint64_t tx_busy_until_ = 0;
+  bool tx_paused_ = false;
+  std::size_t rx_released_ = 0;
   std::deque<std::vector<std::uint8_t>> sent_;
 
   std::vector<Violation> violations_;
