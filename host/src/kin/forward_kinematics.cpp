@@ -3,7 +3,6 @@
 #include "petmoco/kin/forward_kinematics.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
