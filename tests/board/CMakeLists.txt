@@ -8,6 +8,14 @@ target_link_libraries(petmoco_test_board PRIVATE petmoco_rtl_board_top petmoco::
                       petmoco::host GTest::gtest_main petmoco::options)
 gtest_discover_tests(petmoco_test_board DISCOVERY_TIMEOUT 60 PROPERTIES LABELS board)
 
+# The reference timing (2.6 million cycles to init_ok) on the top built with its defaults: its own
+# executable, since both Verilated models are classes named Vfpga1394_board.
+add_executable(petmoco_test_board_timing board_reference_timing_test.cpp)
+target_compile_definitions(petmoco_test_board_timing PRIVATE PETMOCO_BOARD_REFERENCE_TIMING=1)
+target_link_libraries(petmoco_test_board_timing PRIVATE petmoco_rtl_board_top_reference
+                      petmoco::sim_ksz8851 GTest::gtest_main petmoco::options)
+gtest_discover_tests(petmoco_test_board_timing DISCOVERY_TIMEOUT 60 PROPERTIES LABELS board)
+
 petmoco_add_rtl_lint(NAME rtl_lint_board TOP fpga1394_top FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f)
 petmoco_add_rtl_synth(NAME rtl_synth_board TOP fpga1394_top FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f
                       ARGS --lut-budget 6822)

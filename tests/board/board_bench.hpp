@@ -22,9 +22,15 @@
 
 namespace petmoco::test {
 
-/// Chip reset/wait lengths the Verilated top was built with (sim/verilator/board/CMakeLists.txt).
+/// Chip reset/wait lengths the Verilated top was built with (sim/verilator/board/CMakeLists.txt):
+/// shortened, or the top's defaults (the reference's) for the reference-timing test.
+#ifdef PETMOCO_BOARD_REFERENCE_TIMING
+inline constexpr std::uint64_t kEthResetCycles = 491'520;
+inline constexpr std::uint64_t kEthWaitCycles = 2'097'152;
+#else
 inline constexpr std::uint64_t kEthResetCycles = 2000;
 inline constexpr std::uint64_t kEthWaitCycles = 3000;
+#endif
 
 /// BFM timing matching the shortened top: the reset must be as long as the top's, and no access
 /// may come before the top's wait has passed.

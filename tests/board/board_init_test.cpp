@@ -78,6 +78,7 @@ TEST(BoardInit, WrongChipIdKeepsInitLowAndRetriesUntilTheChipAnswers) {
     ASSERT_FALSE(bench.initOk()) << "cycle " << i;
   }
   EXPECT_GE(bench.chip().resetPulses(), 3u);
+  EXPECT_EQ(bench.chip().lastResetLowCycles(), kEthResetCycles);  // a retry's reset pulse
   // A chip that answers later is taken: the driver did not wedge.
   bench.chip().setChipId(0x8872);
   EXPECT_TRUE(bench.runUntil([&] { return bench.initOk(); }, BoardBench::kInitBudget));

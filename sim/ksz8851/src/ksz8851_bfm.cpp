@@ -325,6 +325,7 @@ void Ksz8851Bfm::transmit(std::vector<std::uint8_t> f) {
 void Ksz8851Bfm::onStrobeFall(bool read, const Pins& p) {
   strobe_cmd_ = p.cmd;
   strobe_sd_ = p.sd_out;
+  if (first_access_ == 0) first_access_ = cycle_;
   access_ok_ = true;
   if (!rst_n_ || !ever_reset_ || cycle_ < ready_at_) {
     violation(std::string(read ? "RDn" : "WRn") + " strobe before the chip reset has completed");
@@ -407,6 +408,9 @@ Drive Ksz8851Bfm::step(const Pins& p) {
   } else if (!rst_n_) {
     rst_n_ = true;
     ++reset_pulses_;
+    last_reset_low_ = reset_low_cycles_;
+    reset_end_ = cycle_;
+    first_access_ = 0;
     if (cycle_ > 1 && reset_low_cycles_ < timing_.min_reset_cycles) {
       violation("RSTn low for " + std::to_string(reset_low_cycles_) +
                 " cycles, under the chip's minimum");

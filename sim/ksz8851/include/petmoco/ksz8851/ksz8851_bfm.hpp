@@ -128,6 +128,12 @@ class Ksz8851Bfm {
   /// Frames released unread with RXQCR.RRXEF.
   std::size_t rxReleased() const { return rx_released_; }
   std::uint64_t resetPulses() const { return reset_pulses_; }
+  /// Length of the last completed RSTn low pulse, in cycles.
+  std::uint64_t lastResetLowCycles() const { return last_reset_low_; }
+  /// Cycle of the first strobe after the last reset (0: none yet).
+  std::uint64_t firstAccessCycle() const { return first_access_; }
+  /// Cycle at which the last reset pulse ended.
+  std::uint64_t resetEndCycle() const { return reset_end_; }
   std::uint64_t cycle() const { return cycle_; }
   std::uint64_t dataReads() const { return data_reads_; }
   std::uint64_t dataWrites() const { return data_writes_; }
@@ -164,6 +170,9 @@ class Ksz8851Bfm {
   std::uint64_t reset_low_cycles_ = 0;
   std::uint64_t ready_at_ = 0;
   std::uint64_t reset_pulses_ = 0;
+  std::uint64_t last_reset_low_ = 0;
+  std::uint64_t first_access_ = 0;
+  std::uint64_t reset_end_ = 0;
 
   // bus
   Pins prev_;
