@@ -114,8 +114,12 @@ std::uint32_t expectQuadReply(const std::vector<std::uint8_t>& r, std::uint8_t t
   return getBe(r, 12);
 }
 
-TEST(Vboard, AnswersTheStockDvrkDiscoverySequenceByteForByte) {
-  VboardProcess vb({"--board-id", std::to_string(kBoardId), "--duration", "30"});
+/// The end-to-end tests run on both backends: --model rtl (Verilated) and --model ref (C++ model).
+class VboardBackend : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VboardBackend, AnswersTheStockDvrkDiscoverySequenceByteForByte) {
+  VboardProcess vb(
+      {"--model", GetParam(), "--board-id", std::to_string(kBoardId), "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
   ASSERT_NE(vb.out().find("127.255.255.255"), std::string::npos) << vb.out();
@@ -182,12 +186,13 @@ TEST(Vboard, AnswersTheStockDvrkDiscoverySequenceByteForByte) {
   EXPECT_NE(vb.out().find("real-time factor"), std::string::npos) << vb.out();
 }
 
-TEST(Vboard, RealTimeBlockPositionsFollowTheSineStimulus) {
+TEST_P(VboardBackend, RealTimeBlockPositionsFollowTheSineStimulus) {
   // Channel k: L = 120 + A_k sin(2 pi f t) mm, 60 counts/mm, so (the count starts at 0x800000 for
   // the length at t = 0) position_k(t) = floor(60 (120 + A_k sin(2 pi f t))) - 7200.
   const std::vector<double> amp{2, 4, 6, 8, 10, 12, 14, 16};
   const double f = 10.0;
-  VboardProcess vb({"--sine", "2,4,6,8,10,12,14,16", "--freq", "10", "--duration", "30"});
+  VboardProcess vb(
+      {"--model", GetParam(), "--sine", "2,4,6,8,10,12,14,16", "--freq", "10", "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
 
@@ -236,10 +241,11 @@ TEST(Vboard, RealTimeBlockPositionsFollowTheSineStimulus) {
   EXPECT_EQ(vb.finish(), 0) << vb.err();
 }
 
-TEST(Vboard, PcapHoldsEveryFrameInAndOut) {
-  const std::string path = std::string(PETMOCO_VBOARD_TEST_OUT) + "/vboard_test.pcap";
+TEST_P(VboardBackend, PcapHoldsEveryFrameInAndOut) {
+  const std::string path =
+      std::string(PETMOCO_VBOARD_TEST_OUT) + "/vboard_test_" + GetParam() + ".pcap";
   std::remove(path.c_str());
-  VboardProcess vb({"-w", path, "--duration", "30"});
+  VboardProcess vb({"--model", GetParam(), "-w", path, "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
   UdpSocket host;
@@ -336,11 +342,10 @@ TEST(Vboard, FollowsTheExitCodeContract) {
   }
 }
 
-TEST(Vboard, RefModelUnavailableFailsWithAClearMessage) {
-  VboardProcess vb({"--model", "ref", "--duration", "1"});
-  EXPECT_EQ(vb.finish(false), 1);
-  EXPECT_NE(vb.err().find("--model ref"), std::string::npos) << vb.err();
-}
+INSTANTIATE_TEST_SUITE_P(Models, VboardBackend, ::testing::Values("rtl", "ref"),
+                         [](const ::testing::TestParamInfo<const char*>& param_info) {
+                           return std::string(param_info.param);
+                         });
 
 }  // namespace
 }  // namespace petmoco::test

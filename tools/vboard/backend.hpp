@@ -3,7 +3,6 @@
 // cycle by cycle with the encoder lines of the stimulus.
 #pragma once
 
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -26,10 +25,8 @@ class Backend {
   virtual const char* name() const = 0;
   /// Cycles since the end of reset (simulated time x 49.152 MHz).
   virtual std::uint64_t cycle() const = 0;
-  /// Runs up to `n` idle cycles; stops after the cycle in which `interrupt` was seen set.
-  /// Returns the cycles run.
-  virtual std::uint64_t advance(std::uint64_t n, LineDriver& lines,
-                                const std::atomic<bool>& interrupt) = 0;
+  /// Runs `n` cycles with no frame coming in.
+  virtual void advance(std::uint64_t n, LineDriver& lines) = 0;
   /// Feeds one whole frame (byte stream from the destination MAC, no FCS) and runs until the core
   /// is idle again; appends the frames it sent to `replies`. False if the core did not become
   /// idle within a bound (a wedged core: the frame's fate is unknown).

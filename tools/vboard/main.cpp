@@ -28,13 +28,13 @@ void printSummary(const petmoco::vboard::VirtualBoard& vb) {
       s.wall_s > 0 ? static_cast<double>(s.cycles) / s.wall_s / 1e6 : 0.0,
       s.wall_s > 0 ? 100.0 * s.busy_s / s.wall_s : 0.0);
   std::printf(
-      "datagrams in %llu (broadcast %llu), replies out %llu, oversize %llu, ring overflows %llu, "
+      "datagrams in %llu (broadcast %llu), replies out %llu, oversize %llu, socket drops %llu, "
       "send errors %llu, non-UDP replies %llu, wedged %llu, pcap frames %llu\n",
       static_cast<unsigned long long>(s.datagrams_in),
       static_cast<unsigned long long>(s.broadcasts_in),
       static_cast<unsigned long long>(s.replies_out),
       static_cast<unsigned long long>(s.oversize_in),
-      static_cast<unsigned long long>(s.ring_overflows),
+      static_cast<unsigned long long>(s.socket_drops),
       static_cast<unsigned long long>(s.send_errors),
       static_cast<unsigned long long>(s.non_udp_replies), static_cast<unsigned long long>(s.wedged),
       static_cast<unsigned long long>(s.pcap_frames));

@@ -123,8 +123,15 @@ LineDriver::LineDriver(std::shared_ptr<const Stimulus> stimulus,
 
 void LineDriver::anchor(std::uint64_t n) {
   Lengths l0{}, l1{};
-  stimulus_->lengthsAt(static_cast<double>(n) / kSysclkHz, l0);
+  if (have_end_ && n == end_cycle_) {
+    l0 = end_len_;  // contiguous slices: the end of the last one is the start of this one
+  } else {
+    stimulus_->lengthsAt(static_cast<double>(n) / kSysclkHz, l0);
+  }
   stimulus_->lengthsAt(static_cast<double>(n + kSliceCycles) / kSysclkHz, l1);
+  end_len_ = l1;
+  end_cycle_ = n + kSliceCycles;
+  have_end_ = true;
   const auto& cfg = encoder_.config();
   for (std::size_t k = 0; k < x_.size(); ++k) {
     const double x0 = (l0[k] - cfg.zero_length_mm) * cfg.counts_per_mm;

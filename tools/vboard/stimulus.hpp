@@ -105,6 +105,9 @@ class LineDriver {
   plant::StringEncoder encoder_;
   std::int64_t counts_per_rev_;
   std::uint64_t next_ = ~0ull, slice_end_ = 0;
+  Lengths end_len_{};  // the stimulus at end_cycle_, the end of the last slice
+  std::uint64_t end_cycle_ = 0;
+  bool have_end_ = false;
   std::array<double, kChannels> x_{}, dx_{};  // position (counts, real) and its step per cycle
   std::array<std::int64_t, kChannels> pos_{};
   std::array<std::uint8_t, kChannels> lines_{};

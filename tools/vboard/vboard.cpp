@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
-// The virtual FPGA1394 board: sockets, the receive thread and its ring, pacing, pcap, counters.
+// The virtual FPGA1394 board: sockets, pacing, pcap, counters.
 #include "vboard.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <pcap/pcap.h>
 #include <poll.h>
-#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -14,10 +13,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstring>
-#include <mutex>
-#include <thread>
+#include <memory>
 #include <vector>
 
 #include "petmoco/error.hpp"
@@ -34,10 +31,11 @@ using SteadyClock = std::chrono::steady_clock;
 constexpr simnet::Mac kHostMac{0x02, 0x50, 0x4D, 0x43, 0x00, 0x01};
 /// The largest UDP payload that fits a 1518-byte Ethernet frame.
 constexpr std::size_t kMaxPayload = 1518 - 14 - 20 - 8;
-/// Receive slots between the socket thread and the simulation.
-constexpr std::size_t kRingSlots = 256;
-/// Longest run of idle cycles between two looks at the wall clock.
-constexpr std::uint64_t kMaxSliceCycles = 4096;
+/// Idle cycles between two looks at the sockets and the wall clock: adapted so that a look comes
+/// every kPollInterval of wall time (a poll costs about 1 us), within these bounds.
+constexpr double kPollInterval = 20e-6;
+constexpr std::uint64_t kMinPollCycles = 16;
+constexpr std::uint64_t kMaxPollCycles = 8192;
 
 constexpr const char* kCounterNames[22] = {
     "frames received", "frames sent",    "kDropMacError",  "kDropShort",       "kDropLong",
@@ -73,6 +71,7 @@ int openSocket(std::uint32_t ip, std::uint16_t port, bool reuse, const std::stri
   };
   if (::setsockopt(fd, IPPROTO_IP, IP_PKTINFO, &on, sizeof on) != 0) fail("IP_PKTINFO");
   if (::setsockopt(fd, SOL_SOCKET, SO_BROADCAST, &on, sizeof on) != 0) fail("SO_BROADCAST");
+  if (::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0) fail("SO_RXQ_OVFL");
   if (reuse && ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on) != 0) {
     fail("SO_REUSEADDR");
   }
@@ -120,39 +119,38 @@ struct VirtualBoard::Impl {
     double wall = 0.0;
   };
 
-  int uni_fd = -1, bc_fd = -1, wake_fd = -1;
+  int uni_fd = -1, bc_fd = -1;
   std::uint32_t bind_ip = 0, bc_ip = 0;
+  std::array<std::uint32_t, 2> kernel_drops{};  // SO_RXQ_OVFL of each socket
   pcap_t* pcap = nullptr;
   pcap_dumper_t* dumper = nullptr;
-
-  // Single-producer single-consumer ring: the socket thread writes slots [tail], the simulation
-  // reads [head]; `pending` tells the simulation (checked every cycle) that something arrived.
-  std::vector<Slot> ring = std::vector<Slot>(kRingSlots);
-  std::atomic<std::size_t> head{0}, tail{0};
-  std::atomic<bool> pending{false};
-  std::atomic<bool> rx_stop{false};
-  std::atomic<std::uint64_t> overflows{0};
-  std::mutex mutex;
-  std::condition_variable cv;
 
   ~Impl() {
     if (dumper != nullptr) pcap_dump_close(dumper);
     if (pcap != nullptr) pcap_close(pcap);
-    for (int fd : {uni_fd, bc_fd, wake_fd}) {
+    for (int fd : {uni_fd, bc_fd}) {
       if (fd >= 0) ::close(fd);
     }
   }
 
-  /// Reads every datagram queued on `fd` into the ring.
-  void drainSocket(int fd, bool broadcast_socket) {
-    while (true) {
-      const std::size_t t = tail.load(std::memory_order_relaxed);
-      const bool full = t - head.load(std::memory_order_acquire) >= kRingSlots;
-      Slot scratch;
-      Slot& s = full ? scratch : ring[t % kRingSlots];
+  /// Waits up to `timeout_s` (0: just looks) for a datagram on either socket.
+  bool readable(double timeout_s) {
+    std::array<pollfd, 2> fds{{{uni_fd, POLLIN, 0}, {bc_fd, POLLIN, 0}}};
+    const nfds_t n = bc_fd >= 0 ? 2 : 1;
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(timeout_s);
+    ts.tv_nsec = static_cast<long>((timeout_s - static_cast<double>(ts.tv_sec)) * 1e9);
+    return ::ppoll(fds.data(), n, &ts, nullptr) > 0;
+  }
+
+  /// Takes one datagram from either socket (unicast first); false if none is queued.
+  bool receive(Slot& s) {
+    for (int which = 0; which < 2; ++which) {
+      const int fd = which == 0 ? uni_fd : bc_fd;
+      if (fd < 0) continue;
       sockaddr_in peer{};
       iovec iov{s.data.data(), s.data.size()};
-      alignas(cmsghdr) char control[64];
+      alignas(cmsghdr) char control[128];
       msghdr msg{};
       msg.msg_name = &peer;
       msg.msg_namelen = sizeof peer;
@@ -161,45 +159,26 @@ struct VirtualBoard::Impl {
       msg.msg_control = control;
       msg.msg_controllen = sizeof control;
       const ssize_t n = ::recvmsg(fd, &msg, MSG_DONTWAIT | MSG_TRUNC);
-      if (n < 0) return;  // EAGAIN (or an error: nothing to take now)
-      if (full) {
-        overflows.fetch_add(1, std::memory_order_relaxed);
-        continue;
-      }
+      if (n < 0) continue;                   // EAGAIN (or an error: nothing to take now)
       s.size = static_cast<std::size_t>(n);  // MSG_TRUNC: the real size, even if cut
       s.peer_ip = ntohl(peer.sin_addr.s_addr);
       s.peer_port = ntohs(peer.sin_port);
-      s.dst_ip = broadcast_socket ? bc_ip : bind_ip;
+      s.dst_ip = which == 1 ? bc_ip : bind_ip;
       for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
         if (c->cmsg_level == IPPROTO_IP && c->cmsg_type == IP_PKTINFO) {
           in_pktinfo info{};
           std::memcpy(&info, CMSG_DATA(c), sizeof info);
           s.dst_ip = ntohl(info.ipi_addr.s_addr);
+        } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+          std::memcpy(&kernel_drops[static_cast<std::size_t>(which)], CMSG_DATA(c),
+                      sizeof(std::uint32_t));
         }
       }
-      s.broadcast_socket = broadcast_socket;
+      s.broadcast_socket = which == 1;
       s.wall = wallNow();
-      tail.store(t + 1, std::memory_order_release);
-      pending.store(true, std::memory_order_release);
-      { std::lock_guard<std::mutex> lock(mutex); }
-      cv.notify_one();
+      return true;
     }
-  }
-
-  void rxLoop() {
-    std::array<pollfd, 3> fds{};
-    nfds_t n = 0;
-    fds[n++] = {wake_fd, POLLIN, 0};
-    fds[n++] = {uni_fd, POLLIN, 0};
-    if (bc_fd >= 0) fds[n++] = {bc_fd, POLLIN, 0};
-    while (!rx_stop.load(std::memory_order_acquire)) {
-      if (::poll(fds.data(), n, -1) < 0) {
-        if (errno == EINTR) continue;
-        return;
-      }
-      if (fds[1].revents & POLLIN) drainSocket(uni_fd, false);
-      if (n > 2 && (fds[2].revents & POLLIN)) drainSocket(bc_fd, true);
-    }
+    return false;
   }
 
   void dump(const std::vector<std::uint8_t>& frame, double t) {
@@ -237,8 +216,6 @@ VirtualBoard::VirtualBoard(const VboardConfig& config)
     impl_->bc_fd =
         openSocket(impl_->bc_ip, port_, true, broadcast_ip_ + ":" + std::to_string(port_));
   }
-  impl_->wake_fd = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
-  if (impl_->wake_fd < 0) throw NetworkError(errnoText("petmoco-vboard: eventfd", errno));
   if (!config_.pcap_path.empty()) {
     impl_->pcap = pcap_open_dead(DLT_EN10MB, 65535);
     if (impl_->pcap == nullptr) throw ConfigError("petmoco-vboard: pcap_open_dead failed");
@@ -255,7 +232,8 @@ VirtualBoard::~VirtualBoard() = default;
 void VirtualBoard::run(const std::atomic<bool>& stop) {
   Impl& im = *impl_;
   LineDriver lines(config_.stimulus, config_.encoder);
-  std::thread rx([&im] { im.rxLoop(); });
+  auto slot = std::make_unique<Impl::Slot>();
+  std::uint64_t poll_cycles = kMinPollCycles;
 
   const auto t0 = SteadyClock::now();
   const double wall0 = wallNow();
@@ -306,50 +284,43 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
     stats_.busy_s += std::chrono::duration<double>(SteadyClock::now() - busy0).count();
     if (im.dumper != nullptr) {
       const bool sim_clock = config_.pcap_clock == PcapClock::kSimulated;
-      im.dump(frame, sim_clock ? simTime(cycle_in + c0) : s.wall);
+      im.dump(frame, sim_clock ? simTime(cycle_in) : s.wall);
       ++stats_.pcap_frames;
       for (std::size_t i = 0; i < replies.size(); ++i) {
-        im.dump(replies[i].bytes, sim_clock ? simTime(replies[i].cycle + c0) : sent_at[i]);
+        im.dump(replies[i].bytes, sim_clock ? simTime(replies[i].cycle) : sent_at[i]);
         ++stats_.pcap_frames;
       }
     }
   };
 
   while (true) {
-    const auto now = SteadyClock::now();
-    const double wall = std::chrono::duration<double>(now - t0).count();
+    const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
     if (stop.load(std::memory_order_relaxed)) break;
     if (config_.duration_s > 0 && wall >= config_.duration_s) break;
-    if (im.pending.exchange(false, std::memory_order_acq_rel)) {
-      while (im.head.load(std::memory_order_relaxed) != im.tail.load(std::memory_order_acquire)) {
-        const std::size_t h = im.head.load(std::memory_order_relaxed);
-        handle(im.ring[h % kRingSlots]);
-        im.head.store(h + 1, std::memory_order_release);
-      }
-      continue;
-    }
     const double sim = static_cast<double>(backend_->cycle() - c0) / kSysclkHz;
-    if (sim > wall) {  // ahead of wall time: wait for a datagram or for the wall clock
-      const double wait = std::min(sim - wall, 0.01);
-      std::unique_lock<std::mutex> lock(im.mutex);
-      im.cv.wait_for(lock, std::chrono::duration<double>(wait),
-                     [&] { return im.pending.load(std::memory_order_acquire); });
+    // Ahead of wall time: wait for a datagram or for the wall clock (at most 10 ms, to see stop).
+    const double wait = sim > wall ? std::min(sim - wall, 0.01) : 0.0;
+    if (im.readable(wait)) {
+      while (im.receive(*slot)) handle(*slot);  // at once, each run until the core is idle
       continue;
     }
+    if (sim > wall) continue;
     const auto behind = static_cast<std::uint64_t>((wall - sim) * kSysclkHz) + 1;
-    backend_->advance(std::min(behind, kMaxSliceCycles), lines, im.pending);
+    const std::uint64_t n = std::min(behind, poll_cycles);
+    const auto a0 = SteadyClock::now();
+    backend_->advance(n, lines);
+    if (n == poll_cycles) {  // adapt the slice to the backend's speed
+      const double took = std::chrono::duration<double>(SteadyClock::now() - a0).count();
+      const double want =
+          took > 0 ? static_cast<double>(n) * kPollInterval / took : 2.0 * static_cast<double>(n);
+      poll_cycles = std::clamp<std::uint64_t>(
+          static_cast<std::uint64_t>(0.5 * static_cast<double>(poll_cycles) + 0.5 * want),
+          kMinPollCycles, kMaxPollCycles);
+    }
   }
-  const auto t1 = SteadyClock::now();
   stats_.cycles = backend_->cycle() - c0;
-  stats_.wall_s = std::chrono::duration<double>(t1 - t0).count();
-
-  im.rx_stop.store(true, std::memory_order_release);
-  const std::uint64_t one = 1;
-  if (::write(im.wake_fd, &one, sizeof one) < 0) {
-    // The eventfd cannot fail to take one increment; nothing else to do.
-  }
-  rx.join();
-  stats_.ring_overflows = im.overflows.load();
+  stats_.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  stats_.socket_drops = static_cast<std::uint64_t>(im.kernel_drops[0]) + im.kernel_drops[1];
 
   // The core's counters, by a raw-1394 block read of 0x4100..0x4115 (not written to the pcap).
   std::array<std::uint8_t, 64> req{};

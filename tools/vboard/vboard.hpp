@@ -48,7 +48,7 @@ struct VboardStats {
   std::uint64_t broadcasts_in = 0;    ///< of which arrived on the broadcast socket
   std::uint64_t replies_out = 0;      ///< reply datagrams sent
   std::uint64_t oversize_in = 0;      ///< datagrams too large for a 1518-byte frame: not fed
-  std::uint64_t ring_overflows = 0;   ///< datagrams lost because the receive ring was full
+  std::uint64_t socket_drops = 0;     ///< datagrams the kernel dropped (socket buffer full)
   std::uint64_t send_errors = 0;      ///< sendto failures
   std::uint64_t non_udp_replies = 0;  ///< core frames that were not IPv4/UDP (not sent)
   std::uint64_t wedged = 0;           ///< frames after which the core did not become idle
@@ -79,7 +79,7 @@ class VirtualBoard {
   /// The broadcast address bound, or "" if none.
   const std::string& broadcastIp() const { return broadcast_ip_; }
   const char* backendName() const { return backend_->name(); }
-  /// Valid after run(); while running only `cycles` is updated (relaxed) for progress displays.
+  /// Valid after run().
   const VboardStats& stats() const { return stats_; }
 
  private:
