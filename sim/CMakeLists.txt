@@ -3,6 +3,7 @@
 add_subdirectory(model)
 add_subdirectory(plant)
 add_subdirectory(net)
+add_subdirectory(ksz8851)
 if(PETMOCO_BUILD_RTL_SIM)
   add_subdirectory(verilator)
 endif()

@@ -87,7 +87,7 @@ module board_regs (
       amp_q       <= 4'd0;
       phyctrl_q   <= 32'd0;
       timeout_q   <= TimeoutReset;
-      wdog_cnt_q  <= 24'd0;
+      wdog_cnt_q  <= 24'd1;   // as after a refresh: the end of reset counts as a write
       wdog_flag_q <= 1'b0;
       dig_s1_q    <= 24'd0;
       dig_s2_q    <= 24'd0;

@@ -460,6 +460,9 @@ module net_engine (
       STrail: begin
         txb_we_d    = 1'b1;
         txb_wdata_d = tbyte;
+        if (tx_pos == 4'd10) begin
+          elapsed_d = elapsed_q;  // hold it while its two bytes are written (no torn value)
+        end
         b_d         = b_q + 11'd1;
         tcnt_d      = tcnt_q + 4'd1;
         if ({7'd0, tcnt_q} + 11'd1 >= trail_len) begin

@@ -65,7 +65,7 @@ module net_regs (
         5'd2, 5'd3, 5'd4:    err_mac_d  = 1'b1;
         5'd8, 5'd9, 5'd10:   err_ip_d   = 1'b1;
         5'd12, 5'd13, 5'd14: err_udp_d  = 1'b1;
-        5'd18, 5'd19:        err_dest_d = 1'b1;
+        5'd18:               err_dest_d = 1'b1;  // destination bus (another node is no error)
         default: ;
       endcase
     end

@@ -17,7 +17,8 @@ namespace petmoco::rtl {
 
 /// A Verilated top with ports `clk_i` and `rst_i`. The initial state of every register is
 /// randomized from `seed` (as on an FPGA where nothing is known before reset). If the build has
-/// PETMOCO_RTL_TRACE and the environment variable PETMOCO_FST names a file, every edge is traced.
+/// PETMOCO_RTL_TRACE and the environment variable PETMOCO_FST names a file, every edge is traced
+/// (from cycle PETMOCO_FST_FROM on, if set).
 template <class Top>
 class RtlSim {
  public:
@@ -34,6 +35,10 @@ class RtlSim {
       trace_ = std::make_unique<VerilatedFstC>();
       top_->trace(trace_.get(), 99);
       trace_->open(path);
+      // PETMOCO_FST_FROM=N: dump only from cycle N on (long runs).
+      if (const char* from = std::getenv("PETMOCO_FST_FROM"); from != nullptr && *from != '\0') {
+        trace_from_ = std::strtoull(from, nullptr, 10);
+      }
     }
 #endif
     top_->eval();
@@ -76,7 +81,7 @@ class RtlSim {
  private:
   void dump() {
 #ifdef PETMOCO_RTL_TRACE
-    if (trace_) trace_->dump(context_->time());
+    if (trace_ && cycles_ >= trace_from_) trace_->dump(context_->time());
 #endif
     context_->timeInc(1);
   }
@@ -85,6 +90,7 @@ class RtlSim {
   std::unique_ptr<Top> top_;
 #ifdef PETMOCO_RTL_TRACE
   std::unique_ptr<VerilatedFstC> trace_;
+  std::uint64_t trace_from_ = 0;
 #endif
   std::uint64_t cycles_ = 0;
 };

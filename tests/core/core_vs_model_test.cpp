@@ -1,0 +1,306 @@
+// SPDX-License-Identifier: MIT
+// The board core RTL against its frame-level reference model: every packet type and register,
+// then a fuzz of random and mutated frames after each of which a valid read must be answered
+// correctly and the counters must agree.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core_frames.hpp"
+#include "core_harness.hpp"
+
+namespace petmoco::test {
+namespace {
+
+constexpr int kBoard = 5;
+using Mask = std::vector<std::pair<std::size_t, std::size_t>>;
+
+/// Reply bytes of a quadlet or block read at `addr` (n quadlets) that hold RUN registers.
+Mask runMask(std::size_t payload_at, bool block, std::uint16_t addr, std::size_t n) {
+  Mask m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (freeRunning(static_cast<std::uint16_t>(addr + i))) {
+      const std::size_t at = payload_at + (block ? 20 : 12) + 4 * i;
+      m.push_back({at, at + 4});
+    }
+  }
+  return m;
+}
+
+class CoreVsModel : public ::testing::Test {
+ protected:
+  CoreHarness h{2026, kBoard, 0x5A, 0x33, 0x00};
+  Fw fw{kBoard, 0, 0, proto::kFwCtrlNoForward};
+
+  std::uint8_t nextTl() { return fw.tl = static_cast<std::uint8_t>((fw.tl + 1) & 0x3F); }
+
+  void readAndCompare(std::uint16_t addr, const char* what) {
+    nextTl();
+    h.send(viaUdp(kBoard, quadReadReq(fw, addr)));
+    ASSERT_TRUE(settle(what, runMask(42, false, addr, 1)));
+  }
+
+  bool settle(const char* what, const Mask& mask = {}) {
+    for (std::uint64_t n = 0; n < 400000; ++n) {
+      h.tick();
+      if (n >= 2 && h.rtl().idle()) break;
+    }
+    return h.compareReplies(what, mask);
+  }
+
+  /// Every register of the board (channel 0), every channel register, every counter.
+  void compareAllRegisters(const char* what) {
+    for (std::uint16_t a = 0; a < 16; ++a) readAndCompare(a, what);
+    for (std::uint16_t ch = 1; ch <= 9; ++ch) {
+      for (std::uint16_t off = 0; off < 16; ++off) readAndCompare(static_cast<std::uint16_t>(ch << 4 | off), what);
+    }
+    for (std::uint16_t k = 0; k < 24; ++k) readAndCompare(static_cast<std::uint16_t>(0x4100 + k), what);
+  }
+};
+
+TEST_F(CoreVsModel, ArpPingAndIpAssignmentAgree) {
+  h.send(simnet::padded(simnet::arpRequest(kHostMac, kHostIp, simnet::ip4(10, 0, 0, 7))));
+  ASSERT_TRUE(settle("ARP while unassigned"));
+  h.send(simnet::padded(simnet::arpRequest(kHostMac, kHostIp, simnet::ip4(10, 0, 0, 8))));
+  ASSERT_TRUE(settle("ARP for another address"));
+  for (std::size_t n : {0u, 1u, 2u, 3u, 17u, 56u, 100u, 1000u, 1472u - 8u}) {
+    std::vector<std::uint8_t> data(n);
+    for (std::size_t i = 0; i < n; ++i) data[i] = static_cast<std::uint8_t>(i * 31 + n);
+    h.send(simnet::padded(simnet::pingFrame(simnet::boardMac(kBoard), kHostMac, kHostIp, simnet::ip4(10, 0, 0, 7),
+                                            static_cast<std::uint16_t>(n), 1, data)));
+    ASSERT_TRUE(settle("ping"));
+  }
+  readAndCompare(11, "IPADDR after ARP");
+}
+
+TEST_F(CoreVsModel, EveryRegisterReadsTheSame) { compareAllRegisters("register dump after reset"); }
+
+TEST_F(CoreVsModel, WritesThenEveryRegisterReadsTheSame) {
+  const std::pair<std::uint16_t, std::uint32_t> writes[] = {
+      {0, 0x000C0000}, {0, 0x00000F0F}, {0, 0x00030000}, {0, 0x00000A05}, {1, 0x12345678}, {3, 0x0000},
+      {11, 0x0100A8C0}, {12, 0}, {0x14, 0xFFFFFE}, {0x24, 0x000001}, {0x8C, 0x100}, {0x9C, 0x101},
+      {0x1C, 0x1}, {0x15, 0xDEAD}, {7, 0x99}, {0x4100, 5}};
+  for (const auto& w : writes) {
+    nextTl();
+    h.send(viaUdp(kBoard, quadWriteReq(fw, w.first, w.second)));
+    ASSERT_TRUE(settle("quadlet write"));
+  }
+  compareAllRegisters("register dump after writes");
+}
+
+TEST_F(CoreVsModel, BlockReadsOfEveryLengthAgree) {
+  for (std::size_t nq : {1u, 2u, 7u, 51u, 52u, 59u, 60u, 61u, 64u, 100u, 360u}) {
+    nextTl();
+    h.send(viaUdp(kBoard, blockReadReq(fw, 0, 4 * nq)));
+    ASSERT_TRUE(settle("real-time block read")) << nq;
+  }
+  for (std::uint16_t addr : {std::uint16_t{0x0001}, std::uint16_t{0x0010}, std::uint16_t{0x0013},
+                             std::uint16_t{0x00F8}, std::uint16_t{0x4100}, std::uint16_t{0x2000}}) {
+    for (std::size_t nq : {1u, 16u, 40u}) {
+      nextTl();
+      h.send(viaUdp(kBoard, blockReadReq(fw, addr, 4 * nq)));
+      ASSERT_TRUE(settle("register block read", runMask(42, true, addr, nq))) << addr << " " << nq;
+    }
+  }
+  // Too long: an extra-data-only reply.
+  nextTl();
+  h.send(viaUdp(kBoard, blockReadReq(fw, 0x10, 1444)));
+  ASSERT_TRUE(settle("too-long block read"));
+}
+
+TEST_F(CoreVsModel, BlockAndRealTimeWritesAgree) {
+  nextTl();
+  h.send(viaUdp(kBoard, blockWriteReq(fw, 0x14, {0x111111, 0x0, 0x0, 0x0})));
+  ASSERT_TRUE(settle("block write"));
+  // Unicast real-time write: 8 DAC quadlets (none valid) and the control quadlet: power on.
+  std::vector<std::uint32_t> rt(9, 0);
+  rt[8] = 0x000C0000;
+  nextTl();
+  h.send(viaUdp(kBoard, blockWriteReq(fw, 0, rt)));
+  ASSERT_TRUE(settle("real-time write"));
+  // Broadcast: two groups, the second one ours, with valid DAC quadlets and control 0 (no write).
+  std::vector<std::uint32_t> bc(18, 0);
+  bc[0] = 0x80000000u | (2u << 24);
+  bc[9] = 0x80000000u | (static_cast<std::uint32_t>(kBoard) << 24);
+  bc[17] = 0x00030000;  // relay on
+  Fw b = fw;
+  b.node = 0x3F;
+  nextTl();
+  h.send(viaUdp(kBoard, blockWriteReq(b, 0, bc)));
+  ASSERT_TRUE(settle("broadcast real-time write"));
+  compareAllRegisters("register dump after block writes");
+}
+
+TEST_F(CoreVsModel, RawEthernetBusGenerationAndNodeRulesAgree) {
+  nextTl();
+  h.send(viaRaw(kBoard, quadReadReq(fw, 4)));
+  ASSERT_TRUE(settle("raw quadlet read"));
+  nextTl();
+  h.send(viaRaw(kBoard, blockReadReq(fw, 0, 208)));
+  ASSERT_TRUE(settle("raw block read"));
+  Fw g = fw;
+  g.gen = 3;
+  h.send(viaUdp(kBoard, quadReadReq(g, 4)));
+  ASSERT_TRUE(settle("wrong bus generation"));
+  g.node = 0x3F;
+  h.send(viaUdp(kBoard, quadReadReq(g, 4)));
+  ASSERT_TRUE(settle("wrong bus generation, broadcast"));
+  Fw other = fw;
+  other.node = 2;
+  h.send(viaUdp(kBoard, quadReadReq(other, 4)));
+  ASSERT_TRUE(settle("another node"));
+  compareAllRegisters("counters after the node rules");
+}
+
+/// One random frame: a valid request of some kind, often mutated.
+std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, Fw fw, bool& bad) {
+  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  fw.tl = static_cast<std::uint8_t>(pick(64));
+  if (pick(8) == 0) fw.node = static_cast<std::uint8_t>(pick(64));
+  if (pick(16) == 0) fw.gen = static_cast<std::uint8_t>(pick(256));
+  // Writes stay away from TIMEOUT (3): the watchdog is off for the fuzz (see below).
+  static constexpr std::uint16_t kAddrs[] = {0, 1, 2, 4, 7, 10, 11, 12, 15, 0x14, 0x15, 0x16, 0x1C,
+                                             0x24, 0x4C, 0x8C, 0x8A, 0x4100, 0x4105, 0x1800, 0x2000};
+  const std::uint16_t addr = kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])];
+  std::vector<std::uint8_t> req;
+  switch (pick(6)) {
+    case 0: req = quadReadReq(fw, addr); break;
+    case 1: req = quadWriteReq(fw, addr == 3 ? 4 : addr, static_cast<std::uint32_t>(rng())); break;
+    case 2: req = blockReadReq(fw, pick(2) ? 0 : addr, 4 * static_cast<std::size_t>(1 + pick(80))); break;
+    case 3: {
+      std::vector<std::uint32_t> q(static_cast<std::size_t>(1 + pick(20)));
+      for (auto& v : q) v = static_cast<std::uint32_t>(rng());
+      req = blockWriteReq(fw, pick(2) ? 0 : static_cast<std::uint16_t>(0x14 + 16 * pick(8)), q);
+      break;
+    }
+    case 4: {
+      std::vector<std::uint8_t> data(static_cast<std::size_t>(pick(64)));
+      for (auto& v : data) v = static_cast<std::uint8_t>(rng());
+      return simnet::padded(simnet::pingFrame(simnet::boardMac(fw.node & 0xF), kHostMac, kHostIp, kBoardIp,
+                                              static_cast<std::uint16_t>(rng()), 1, data));
+    }
+    default: req = quadReadReq(fw, addr); break;
+  }
+  std::vector<std::uint8_t> f = pick(4) == 0 ? viaRaw(kBoard, req) : viaUdp(kBoard, req, 40000, pick(16) ? 1394 : 1395);
+  // Mutations: bit flips, truncation, junk tails, wrong length fields, wrong tcodes, huge lengths.
+  switch (pick(10)) {
+    case 0: break;  // valid
+    case 1:
+      for (int k = 1 + pick(4); k > 0; --k) f[static_cast<std::size_t>(pick(static_cast<int>(f.size())))] ^= static_cast<std::uint8_t>(1 << pick(8));
+      break;
+    case 2: f.resize(static_cast<std::size_t>(pick(static_cast<int>(f.size()) + 1))); break;
+    case 3:
+      for (int k = pick(40); k > 0; --k) f.push_back(static_cast<std::uint8_t>(rng()));
+      break;
+    case 4:  // wrong IPv4 or UDP length field (checksums left as they were)
+      if (f.size() > 40) f[static_cast<std::size_t>(pick(2) ? 17 : 39)] ^= static_cast<std::uint8_t>(1 + pick(255));
+      break;
+    case 5:  // wrong tcode in the 1394 header (UDP: byte 47, raw: 19)
+      if (f.size() > 47) f[f[12] == 0x08 ? 47 : 19] = static_cast<std::uint8_t>(pick(16) << 4);
+      break;
+    case 6:  // a huge block length
+      if (f.size() > 57) {
+        f[f[12] == 0x08 ? 56 : 28] = static_cast<std::uint8_t>(rng());
+        f[f[12] == 0x08 ? 57 : 29] = static_cast<std::uint8_t>(rng() & 0xFC);
+      }
+      break;
+    case 7: {  // pure junk of any length up to 1600
+      f.resize(static_cast<std::size_t>(pick(1600)));
+      for (auto& v : f) v = static_cast<std::uint8_t>(rng());
+      if (f.size() >= 6 && pick(2)) {
+        const auto mac = simnet::boardMac(kBoard);
+        for (int i = 0; i < 6; ++i) f[static_cast<std::size_t>(i)] = mac[static_cast<std::size_t>(i)];
+      }
+      break;
+    }
+    case 8: bad = true; break;  // the MAC saw a bad FCS
+    default:  // destination bus
+      if (f.size() > 44) f[f[12] == 0x08 ? 44 : 16] ^= 0x80;
+      break;
+  }
+  if (f.empty()) f.push_back(0);
+  return f;
+}
+
+std::uint64_t fuzzFrames() {
+  if (const char* v = std::getenv("PETMOCO_FUZZ_FRAMES"); v != nullptr && *v != '\0') return std::strtoull(v, nullptr, 10);
+  return 100000;
+}
+
+TEST_F(CoreVsModel, FuzzedFramesNeverWedgeTheCoreAndCountersAgree) {
+  // The watchdog is switched off first: its bit in STATUS moves by itself (docs/board.md §8).
+  nextTl();
+  h.send(viaUdp(kBoard, quadWriteReq(fw, 3, 0)));
+  ASSERT_TRUE(settle("TIMEOUT = 0"));
+  h.setGaps(0.05);
+  h.setBackPressure(0.2);
+  std::mt19937_64 rng(0xF022);
+  const std::uint64_t n = fuzzFrames();
+  std::uint64_t replies_checked = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    bool bad = false;
+    auto f = fuzzFrame(rng, fw, bad);
+    h.send(f, bad);
+    // The follow-up: a valid quadlet read of a register that does not move by itself.
+    static constexpr std::uint16_t kProbe[] = {0, 4, 7, 11, 12, 0x15, 0x14, 0x1C, 0x4100, 0x4102, 0x410E};
+    const std::uint16_t probe = kProbe[rng() % (sizeof kProbe / sizeof kProbe[0])];
+    nextTl();
+    h.send(viaUdp(kBoard, quadReadReq(fw, probe)));
+    const bool ok = settle("fuzz frame and probe", {});
+    if (!ok) {
+      std::string hexdump;
+      for (auto v : f) {
+        char buf[4];
+        std::snprintf(buf, sizeof buf, "%02x", v);
+        hexdump += buf;
+      }
+      ADD_FAILURE() << "at fuzz frame " << i << " (" << f.size() << " bytes, bad " << bad << "): " << hexdump;
+      return;
+    }
+    replies_checked += 1;
+    if (i % 20000 == 19999) compareAllRegisters("register dump during the fuzz");
+  }
+  compareAllRegisters("register dump after the fuzz");
+  // Every drop class the fuzz should reach was reached (counters read from the model, which
+  // the RTL matched above).
+  for (int k : {3, 5, 6, 9, 13, 14, 15, 16, 17, 18, 19, 20}) {
+    EXPECT_GT(h.core().counter(k), 0u) << model::dropName(static_cast<model::Drop>(k));
+  }
+  std::printf("fuzz: %llu frames, %llu probes answered; received %u, sent %u\n",
+              static_cast<unsigned long long>(n), static_cast<unsigned long long>(replies_checked),
+              h.core().counter(0), h.core().counter(1));
+}
+
+}  // namespace
+}  // namespace petmoco::test
+
+namespace petmoco::test {
+namespace {
+
+std::vector<std::uint8_t> fromHex(const char* hex) {
+  std::vector<std::uint8_t> v;
+  for (const char* p = hex; p[0] && p[1]; p += 2) {
+    v.push_back(static_cast<std::uint8_t>(std::stoi(std::string(p, 2), nullptr, 16)));
+  }
+  return v;
+}
+
+// Found by the fuzz: a raw real-time read in a frame cut to 50 bytes. (What it found was the
+// total-time field torn across 255 -> 256 between its two bytes; any such read covers it.)
+TEST_F(CoreVsModel, RawRealTimeReadInATruncatedFrameAgrees) {
+  h.setGaps(0.05);
+  h.setBackPressure(0.2);
+  for (int k = 0; k < 3; ++k) {
+    h.send(fromHex("fa610e13940502000000000100160100ffc57450ffd0000000000000008000006d80f578"
+                   "0000000000000000000000000000"));
+    ASSERT_TRUE(settle("raw real-time read, truncated frame")) << k;
+  }
+}
+
+}  // namespace
+}  // namespace petmoco::test
