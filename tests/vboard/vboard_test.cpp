@@ -195,6 +195,7 @@ TEST_P(VboardBackend, RealTimeBlockPositionsFollowTheSineStimulus) {
       {"--model", GetParam(), "--sine", "2,4,6,8,10,12,14,16", "--freq", "10", "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
+  const auto ready = std::chrono::steady_clock::now();  // the run starts after this line
 
   net::UdpConfig ucfg;
   ucfg.server_ip = kServer;
@@ -217,6 +218,9 @@ TEST_P(VboardBackend, RealTimeBlockPositionsFollowTheSineStimulus) {
     cycles += static_cast<std::uint64_t>(q[0]) + 1;
     ASSERT_EQ((q[1] >> 24) & 0xFu, 0u);  // status: board id 0
     const double t = static_cast<double>(cycles) / 49.152e6;
+    // Paced: simulated time never ahead of wall time (by more than one exchange, ~30 us).
+    ASSERT_LE(
+        t, std::chrono::duration<double>(std::chrono::steady_clock::now() - ready).count() + 0.001);
     for (int k = 0; k < 8; ++k) {
       const auto measured = static_cast<std::int64_t>(q[12 + k] & 0xFFFFFFu) - 0x800000;
       const auto predicted =
