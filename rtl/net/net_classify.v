@@ -20,7 +20,8 @@ module net_classify (
   output reg          assign_ip_o,  // adopt new_ip_o as our IP (unassigned rules)
   output reg  [31:0]  new_ip_o,     // in IPADDR format
   output reg          via_udp_o,    // the request came by UDP (else raw Ethernet)
-  output reg  [10:0]  fw_base_o     // byte offset of FwCtrl in the frame (42 UDP, 14 raw)
+  output reg  [10:0]  fw_base_o,    // byte offset of FwCtrl in the frame (42 UDP, 14 raw)
+  output wire         is_fw_o       // a 1394 request reached section 4 (accepted or not)
 );
 
   localparam [2:0] ActDrop = 3'd0, ActArp = 3'd1, ActIcmp = 3'd2, ActQRead = 3'd3,
@@ -98,6 +99,8 @@ module net_classify (
 
   reg        is_fw;     // a 1394 request that passed the Ethernet/IP/UDP checks
   reg [15:0] fw_len_o;  // bytes of 1394 packet after FwCtrl
+
+  assign is_fw_o = is_fw;
 
   always @* begin
     is_fw       = 1'b0;

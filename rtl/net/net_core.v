@@ -81,6 +81,7 @@ module net_core (
   wire        assign_ip, via_udp;
   wire [31:0] new_ip;
   wire [10:0] fw_base;
+  wire        is_fw;
 
   net_classify u_classify (
     .hdr_i       (hdr),
@@ -95,7 +96,8 @@ module net_core (
     .assign_ip_o (assign_ip),
     .new_ip_o    (new_ip),
     .via_udp_o   (via_udp),
-    .fw_base_o   (fw_base)
+    .fw_base_o   (fw_base),
+    .is_fw_o     (is_fw)
   );
 
   wire        txb_we, tx_start, tx_busy;
@@ -118,6 +120,7 @@ module net_core (
     .new_ip_i      (new_ip),
     .via_udp_i     (via_udp),
     .fw_base_i     (fw_base),
+    .is_fw_i       (is_fw),
     .rxb_raddr_o   (rxb_raddr),
     .rxb_rdata_i   (rxb_rdata),
     .txb_we_o      (txb_we),

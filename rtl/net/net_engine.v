@@ -30,6 +30,7 @@ module net_engine (
   input  wire [31:0]  new_ip_i,
   input  wire         via_udp_i,
   input  wire [10:0]  fw_base_i,
+  input  wire         is_fw_i,
   // frame buffer read port (data one edge after the address)
   output wire [10:0]  rxb_raddr_o,
   input  wire [7:0]   rxb_rdata_i,
@@ -54,7 +55,7 @@ module net_engine (
   output wire         stat_rx_o,      // a frame was received
   output wire [4:0]   stat_drop_o,    // ... and dropped with this code (0: not dropped)
   output wire         stat_tx_o,      // a reply is being sent
-  output wire         stat_fw_o,      // a 1394 request was accepted ...
+  output wire         stat_fw_o,      // a 1394 request reached section 4 ...
   output wire         stat_fw_udp_o,  // ... and came by UDP
   output wire         assign_ip_o,
   output wire [31:0]  new_ip_o
@@ -552,8 +553,7 @@ module net_engine (
   assign stat_rx_o     = decide;
   assign stat_drop_o   = decide ? drop_i : 5'd0;
   assign stat_tx_o     = tx_start_d;
-  assign stat_fw_o     = decide && (action_i == ActQRead || action_i == ActQWrite ||
-                                    action_i == ActBRead || action_i == ActBWrite);
+  assign stat_fw_o     = decide && is_fw_i;
   assign stat_fw_udp_o = via_udp_i;
   assign assign_ip_o   = decide && assign_ip_i;
   assign new_ip_o      = new_ip_i;

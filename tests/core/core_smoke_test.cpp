@@ -187,5 +187,44 @@ TEST_F(CoreTest, RefusesTooLongBlockReadWithExtraDataOnly) {
   EXPECT_EQ(p[0], 0x02u);  // packet dropped
 }
 
+// Watchdog (docs/board.md section 7): TIMEOUT in 256-cycle ticks; writes refresh it; on timeout
+// STATUS[23] latches and the amplifiers go off until a power-up command.
+TEST_F(CoreTest, WatchdogTimesOutAfterItsPeriodAndOnlyPowerUpClearsIt) {
+  constexpr std::uint32_t kTicks = 8;  // 2048 cycles
+  auto idleUntil = [&](std::uint64_t cycle) {
+    while (core.cycle() < cycle) core.tick();
+  };
+  auto lastDecision = [&] { return core.taken().back().last_beat + 1; };
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(0, 0x000C0000, 1)))).empty());  // power on
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(0, 0x00000303, 2)))).empty());  // amps 0, 1
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(3, kTicks, 3)))).empty());
+  const std::uint64_t refreshed = lastDecision();
+  EXPECT_EQ(readQuad(0) & 0x0080000Fu, 0x3u);  // no timeout yet, amps 0 and 1 on
+  // Reads do not refresh: 400 cycles before the period ends, still no timeout...
+  idleUntil(refreshed + kTicks * 256 - 400);
+  EXPECT_EQ((readQuad(0) >> 23) & 1u, 0u);
+  // ... and 100 cycles after it, timed out with the amplifiers off.
+  idleUntil(refreshed + kTicks * 256 + 100);
+  std::uint32_t status = readQuad(0);
+  EXPECT_EQ((status >> 23) & 1u, 1u);
+  EXPECT_EQ(status & 0xFu, 0u);
+  EXPECT_EQ((status >> 18) & 1u, 1u);  // board power is not changed by the watchdog
+  // An ordinary write refreshes the counter but does not clear the latched flag.
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(1, 0, 4)))).empty());
+  EXPECT_EQ((readQuad(0) >> 23) & 1u, 1u);
+  // A power-up command (STATUS [19:18] = 11) clears it; writes within the period keep it clear.
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(0, 0x000C0000, 5)))).empty());
+  EXPECT_EQ((readQuad(0) >> 23) & 1u, 0u);
+  for (int k = 0; k < 5; ++k) {
+    idleUntil(lastDecision() + kTicks * 256 - 600);
+    EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(1, 0, static_cast<std::uint8_t>(6 + k))))).empty());
+  }
+  EXPECT_EQ((readQuad(0) >> 23) & 1u, 0u);
+  // TIMEOUT = 0 disables it.
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(3, 0, 12)))).empty());
+  idleUntil(core.cycle() + 20000);
+  EXPECT_EQ((readQuad(0) >> 23) & 1u, 0u);
+}
+
 }  // namespace
 }  // namespace petmoco::test

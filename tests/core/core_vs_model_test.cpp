@@ -250,7 +250,8 @@ TEST_F(CoreVsModel, FuzzedFramesNeverWedgeTheCoreAndCountersAgree) {
     static constexpr std::uint16_t kProbe[] = {0, 4, 7, 11, 12, 0x15, 0x14, 0x1C, 0x4100, 0x4102, 0x410E};
     const std::uint16_t probe = kProbe[rng() % (sizeof kProbe / sizeof kProbe[0])];
     nextTl();
-    h.send(viaUdp(kBoard, quadReadReq(fw, probe)));
+    // A quarter of the probes come by raw Ethernet (ETHRES [20] tells the two apart).
+    h.send(rng() % 4 == 0 ? viaRaw(kBoard, quadReadReq(fw, probe)) : viaUdp(kBoard, quadReadReq(fw, probe)));
     const bool ok = settle("fuzz frame and probe", {});
     if (!ok) {
       std::string hexdump;
