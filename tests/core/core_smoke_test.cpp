@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core_frames.hpp"
 #include "petmoco/proto/packet.hpp"
 #include "petmoco/rtl/board_core_sim.hpp"
 #include "petmoco/simnet/eth_frame.hpp"
@@ -15,48 +16,22 @@ namespace {
 
 using simnet::get16;
 using simnet::get32;
-using simnet::ip4;
 
-const simnet::Mac kHostMac{0x02, 0x00, 0x00, 0x00, 0x00, 0x01};
-constexpr simnet::Ip4 kHostIp = ip4(169, 254, 0, 1);
-constexpr simnet::Ip4 kBoardIp = ip4(169, 254, 0, 100);
 constexpr int kBoardId = 3;
+const Fw kFw{kBoardId, 0, 0, proto::kFwCtrlNoForward};
 
-std::vector<std::uint8_t> fw(const std::uint8_t* p, std::size_t n) { return {p, p + n}; }
-
-std::vector<std::uint8_t> quadRead(std::uint16_t addr, std::uint8_t tl, std::uint8_t node = kBoardId) {
-  std::uint8_t buf[64];
-  proto::RequestHeader h;
-  h.fw_flags = proto::kFwCtrlNoForward;
-  h.node = node;
-  h.tl = tl;
-  h.address = addr;
-  auto r = proto::encodeQuadRead(buf, sizeof buf, h);
-  return fw(buf, r.size);
+Fw withTl(std::uint8_t tl) {
+  Fw fw = kFw;
+  fw.tl = tl;
+  return fw;
 }
-
+std::vector<std::uint8_t> quadRead(std::uint16_t addr, std::uint8_t tl) { return quadReadReq(withTl(tl), addr); }
 std::vector<std::uint8_t> quadWrite(std::uint16_t addr, std::uint32_t v, std::uint8_t tl) {
-  std::uint8_t buf[64];
-  proto::RequestHeader h;
-  h.fw_flags = proto::kFwCtrlNoForward;
-  h.node = kBoardId;
-  h.tl = tl;
-  h.address = addr;
-  auto r = proto::encodeQuadWrite(buf, sizeof buf, h, v);
-  return fw(buf, r.size);
+  return quadWriteReq(withTl(tl), addr, v);
 }
-
 std::vector<std::uint8_t> blockRead(std::uint16_t addr, std::size_t nbytes, std::uint8_t tl) {
-  std::uint8_t buf[64];
-  proto::RequestHeader h;
-  h.fw_flags = proto::kFwCtrlNoForward;
-  h.node = kBoardId;
-  h.tl = tl;
-  h.address = addr;
-  auto r = proto::encodeBlockRead(buf, sizeof buf, h, nbytes);
-  return fw(buf, r.size);
+  return blockReadReq(withTl(tl), addr, nbytes);
 }
-
 std::vector<std::uint8_t> udpTo(const std::vector<std::uint8_t>& payload, std::uint16_t dport = 1394) {
   return simnet::udpFrame(simnet::boardMac(kBoardId), kHostMac, kHostIp, kBoardIp, 40000, dport, payload);
 }
