@@ -1,2 +1,6 @@
 # SPDX-License-Identifier: MIT
-# (placeholder: filled in by its owner)
+# petmoco::control sources (added to petmoco_host).
+target_sources(petmoco_host PRIVATE
+  compensation.cpp
+  head_replay.cpp
+  safety.cpp)

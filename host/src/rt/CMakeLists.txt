@@ -1,2 +1,8 @@
 # SPDX-License-Identifier: MIT
-# (placeholder: filled in by its owner)
+# petmoco::rt sources (added to petmoco_host).
+target_sources(petmoco_host PRIVATE
+  clock.cpp
+  loop_stats.cpp
+  periodic_task.cpp
+  encoder_interface.cpp
+  ur5_loop.cpp)

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: MIT
+// Values the controllers exchange and the two small interfaces they need (measurements, robot).
+#pragma once
+
+#include <cstdint>
+
+#include "petmoco/kin/forward_kinematics.hpp"
+#include "petmoco/kin/pose.hpp"
+
+namespace petmoco::control {
+
+using kin::Vector6;
+
+/// A robot-side pose in SI units: the pose of a frame (the TCP) in the robot base frame.
+struct RobotPose {
+  Eigen::Vector3d p_m = Eigen::Vector3d::Zero();           ///< Position (m), base frame.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< R_base_tcp.
+};
+
+/// One raw sample of the six string encoders, as a board read gives it.
+struct EncoderSample {
+  std::int64_t t_ns = 0;  ///< Time of the read (the encoder interface's clock).
+  kin::Counts counts{};   ///< Counts relative to each string's offset (kin::StringPlatform).
+  /// Count rates (counts/s) from the board's edge timing; used when rates_valid.
+  Vector6 count_rates_cps = Vector6::Zero();
+  bool rates_valid = false;  ///< False: the encoder interface differentiates the lengths.
+};
+
+/// What the 1 kHz encoder interface publishes every cycle (the paper's l_m, l_dot_m through FK and
+/// the Jacobian, then the 30-sample moving average).
+///
+/// Frames and units: T_ring_helmet is the helmet pose in the ring frame {R} (mm); twists are
+/// [v (mm/s); omega (rad/s)] in {R}; e_x = [t_ring_helmet (mm); log(R_ring_helmet) (rad)].
+struct HeadMeasurement {
+  std::int64_t t_ns = 0;       ///< Time of the encoder sample this came from.
+  std::uint64_t sequence = 0;  ///< 1, 2, ... per published measurement.
+  kin::FkStatus fk_status = kin::FkStatus::kNotConverged;
+  int fk_iterations = 0;
+  double fk_residual_mm = 0.0;
+  double fk_condition = 0.0;
+  kin::Pose T_ring_helmet;               ///< Raw FK solution (unfiltered).
+  Vector6 lengths_mm = Vector6::Zero();  ///< l_m.
+  Vector6 rates_mm_s = Vector6::Zero();  ///< l_dot_m.
+  Vector6 twist_raw = Vector6::Zero();   ///< J^-1 l_dot_m, unfiltered.
+  Vector6 e_x = Vector6::Zero();         ///< Filtered pose difference (mm, rad).
+  Vector6 e_xdot = Vector6::Zero();      ///< Filtered velocity difference (mm/s, rad/s).
+  bool filter_ready = false;             ///< The moving averages hold a full window.
+};
+
+/// The latest state reported by the robot controller (one 125 Hz real-time packet).
+struct RobotState {
+  std::int64_t t_ns = 0;       ///< Arrival time on the host clock.
+  std::uint64_t sequence = 0;  ///< Packet count.
+  RobotPose tcp;               ///< Actual TCP pose (m) in the base frame.
+  /// Actual TCP twist [v (m/s); omega (rad/s)] in the base frame (UR "actual TCP speed", whose
+  /// rotational part is the angular velocity).
+  Vector6 tcp_twist = Vector6::Zero();
+  bool ready = false;  ///< Robot running, safety mode normal, program may move.
+};
+
+/// A command for the robot. kSpeedl is UR's speedl(xd, a, t); kStop is stopl(a).
+struct RobotCommand {
+  enum class Kind { kNone, kSpeedl, kStop };
+  Kind kind = Kind::kNone;
+  Vector6 twist = Vector6::Zero();  ///< TCP twist (m/s, rad/s) in the base frame.
+  double acceleration_m_s2 = 0.0;   ///< speedl a / stopl a.
+  double time_s = 0.0;              ///< speedl t.
+};
+
+/// Where the encoder interface gets its samples (a board client, a simulator, a test fake).
+/// Implementations must not allocate, lock or throw in read().
+class MeasurementSource {
+ public:
+  virtual ~MeasurementSource() = default;
+  /// Reads one sample. False: no fresh sample (timeout, bad reply); `out` is then unspecified.
+  virtual bool read(EncoderSample& out) noexcept = 0;
+};
+
+/// The robot as the 125 Hz loop sees it: a stream of states and a command sink.
+class RobotIo {
+ public:
+  virtual ~RobotIo() = default;
+  /// Blocks until the next state packet (or timeout_ns). False on timeout or a broken link.
+  virtual bool waitForState(RobotState& out, std::int64_t timeout_ns) noexcept = 0;
+  /// Sends a command that has passed the safety checks. False if it could not be sent.
+  virtual bool send(const RobotCommand& command) noexcept = 0;
+};
+
+}  // namespace petmoco::control

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// The 1 kHz encoder-interface component: counts -> lengths -> FK (warm) -> Jacobian -> twist ->
+// 30-sample moving averages -> HeadMeasurement.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "petmoco/control/io.hpp"
+#include "petmoco/filter/moving_average.hpp"
+#include "petmoco/kin/forward_kinematics.hpp"
+#include "petmoco/rt/latest_value.hpp"
+
+namespace petmoco::rt {
+
+/// Settings of the encoder interface.
+struct EncoderInterfaceConfig {
+  kin::FkOptions fk;       ///< FK settings (warm start is always used).
+  int filter_window = 30;  ///< The paper's 30-sample moving average on e_x and e_x_dot.
+};
+
+/// Counters of the encoder interface.
+struct EncoderInterfaceCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t read_failures = 0;
+  std::uint64_t fk_failures = 0;  ///< Samples whose FK status was not kConverged.
+  std::uint64_t published = 0;
+};
+
+/// The encoder interface of the paper's system (section 2): every cycle reads one sample and
+/// publishes a HeadMeasurement. String rates come from the board's count rates when valid, else
+/// from the difference of consecutive lengths over their timestamps. FK warm-starts from the last
+/// accepted pose; a sample whose FK is not kConverged is published with its status (so the safety
+/// check stops the loop) and is not fed to the filters. The rotation part of e_x is the rotation
+/// vector log(R_ring_helmet), averaged component-wise.
+class EncoderInterface {
+ public:
+  /// `platform` must outlive the component. @throws petmoco::ConfigError (filter window < 1).
+  EncoderInterface(const kin::StringPlatform& platform, const EncoderInterfaceConfig& config = {});
+
+  /// The processing of one sample (no I/O). Allocation-free, never throws.
+  control::HeadMeasurement process(const control::EncoderSample& sample) noexcept;
+
+  /// One cycle: read from `source`; on success process and publish into `out`. Returns false if
+  /// the read failed (nothing published; the consumer's staleness check sees the gap).
+  bool runOnce(control::MeasurementSource& source,
+               LatestValue<control::HeadMeasurement>& out) noexcept;
+
+  /// Restart the filters and FK from `pose` (e.g. after a cold-start solve).
+  void reset(const kin::Pose& pose = kin::Pose::identity()) noexcept;
+
+  const EncoderInterfaceCounters& counters() const noexcept { return counters_; }
+  const control::HeadMeasurement& last() const noexcept { return last_; }
+
+ private:
+  const kin::StringPlatform* platform_;
+  kin::ForwardKinematicsTracker tracker_;
+  std::array<filter::MovingAverage, 6> pose_filters_;
+  std::array<filter::MovingAverage, 6> twist_filters_;
+  control::EncoderSample sample_;
+  control::HeadMeasurement last_;
+  kin::Vector6 previous_lengths_ = kin::Vector6::Zero();
+  std::int64_t previous_t_ns_ = 0;
+  bool have_previous_ = false;
+  std::uint64_t sequence_ = 0;
+  EncoderInterfaceCounters counters_;
+};
+
+}  // namespace petmoco::rt

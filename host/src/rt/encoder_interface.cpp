@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// The 1 kHz encoder interface: counts -> lengths -> FK -> Jacobian -> twist -> moving averages.
+#include "petmoco/rt/encoder_interface.hpp"
+
+namespace petmoco::rt {
+namespace {
+
+constexpr double kSPerNs = 1e-9;
+
+std::array<filter::MovingAverage, 6> makeFilters(int window) {
+  return {filter::MovingAverage(window), filter::MovingAverage(window),
+          filter::MovingAverage(window), filter::MovingAverage(window),
+          filter::MovingAverage(window), filter::MovingAverage(window)};
+}
+
+}  // namespace
+
+EncoderInterface::EncoderInterface(const kin::StringPlatform& platform,
+                                   const EncoderInterfaceConfig& config)
+    : platform_(&platform),
+      tracker_(platform, config.fk),
+      pose_filters_(makeFilters(config.filter_window)),
+      twist_filters_(makeFilters(config.filter_window)) {}
+
+void EncoderInterface::reset(const kin::Pose& pose) noexcept {
+  tracker_.reset(pose);
+  for (auto& f : pose_filters_) f.reset();
+  for (auto& f : twist_filters_) f.reset();
+  have_previous_ = false;
+}
+
+control::HeadMeasurement EncoderInterface::process(const control::EncoderSample& sample) noexcept {
+  ++counters_.cycles;
+  control::HeadMeasurement m;
+  m.t_ns = sample.t_ns;
+  m.sequence = ++sequence_;
+  m.lengths_mm = platform_->lengthsFromCounts(sample.counts);
+
+  const kin::FkResult fk = tracker_.update(m.lengths_mm);
+  m.fk_status = fk.status;
+  m.fk_iterations = fk.iterations;
+  m.fk_residual_mm = fk.residual_mm;
+  m.fk_condition = fk.condition;
+  m.T_ring_helmet = fk.T_ring_helmet;
+
+  if (sample.rates_valid) {
+    m.rates_mm_s = platform_->stringRatesFromCountRates(sample.count_rates_cps);
+  } else if (have_previous_ && sample.t_ns > previous_t_ns_) {
+    const double dt_s = static_cast<double>(sample.t_ns - previous_t_ns_) * kSPerNs;
+    m.rates_mm_s = (m.lengths_mm - previous_lengths_) / dt_s;
+  }  // else: the first sample has no rate (zeros)
+  previous_lengths_ = m.lengths_mm;
+  previous_t_ns_ = sample.t_ns;
+  have_previous_ = true;
+
+  if (fk.status != kin::FkStatus::kConverged) {
+    ++counters_.fk_failures;
+    // Keep the previous filtered values; the status tells the consumer to stop.
+    m.e_x = last_.e_x;
+    m.e_xdot = last_.e_xdot;
+    m.twist_raw = last_.twist_raw;
+    m.filter_ready = last_.filter_ready;
+    last_ = m;
+    return m;
+  }
+
+  m.twist_raw = platform_->twistFromStringRates(m.T_ring_helmet, m.rates_mm_s);
+  kin::Vector6 x;
+  x.head<3>() = m.T_ring_helmet.translation_mm;
+  x.tail<3>() = kin::logSo3(m.T_ring_helmet.rotation);
+  for (int i = 0; i < 6; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    m.e_x[i] = pose_filters_[k].push(x[i]);
+    m.e_xdot[i] = twist_filters_[k].push(m.twist_raw[i]);
+  }
+  m.filter_ready = pose_filters_[0].ready();
+  last_ = m;
+  return m;
+}
+
+bool EncoderInterface::runOnce(control::MeasurementSource& source,
+                               LatestValue<control::HeadMeasurement>& out) noexcept {
+  if (!source.read(sample_)) {
+    ++counters_.read_failures;
+    return false;
+  }
+  out.publish(process(sample_));
+  ++counters_.published;
+  return true;
+}
+
+}  // namespace petmoco::rt

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// The 125 Hz UR5 loop: safety checks, equation 1, command limits, speedl or stop.
+#include "petmoco/rt/ur5_loop.hpp"
+
+namespace petmoco::rt {
+namespace {
+
+constexpr double kSPerNs = 1e-9;
+
+}  // namespace
+
+using control::RobotCommand;
+using control::SafetyReason;
+
+Ur5Loop::Ur5Loop(const Ur5LoopConfig& config) noexcept : config_(config), safety_(config.safety) {}
+
+void Ur5Loop::requestStop(std::int64_t now_ns) noexcept {
+  safety_.report(control::SafetyEvent{now_ns, SafetyReason::kOperatorStop, 0.0, 0.0});
+}
+
+const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
+                              const control::HeadMeasurement* measurement,
+                              std::int64_t now_ns) noexcept {
+  Ur5Cycle& c = cycle_;
+  c.t_ns = now_ns;
+  c.robot_sequence = robot.sequence;
+  c.measurement_sequence = measurement ? measurement->sequence : 0;
+  c.measurement_age_ns = measurement ? now_ns - measurement->t_ns : 0;
+  c.reason = SafetyReason::kNone;
+  c.terms = control::CompensationTerms{};
+
+  const double dt_s = previous_t_ns_ >= 0 && now_ns > previous_t_ns_
+                          ? static_cast<double>(now_ns - previous_t_ns_) * kSPerNs
+                          : config_.nominal_period_s;
+  previous_t_ns_ = now_ns;
+
+  SafetyReason reason = SafetyReason::kNone;
+  if (!safety_.stopped()) reason = safety_.checkRobot(robot, now_ns);
+  if (!safety_.stopped()) reason = safety_.checkMeasurement(measurement, now_ns, c.clearance_mm);
+  if (!safety_.stopped()) {
+    c.terms = control::computeCompensation(measurement->e_x, measurement->e_xdot, robot,
+                                           config_.compensation);
+    kin::Vector6 twist = c.terms.tcp_twist;
+    reason = safety_.limitCommand(twist, dt_s, now_ns);
+    if (!safety_.stopped()) {
+      c.command.kind = RobotCommand::Kind::kSpeedl;
+      c.command.twist = twist;
+      c.command.acceleration_m_s2 = config_.speedl_acceleration_m_s2;
+      c.command.time_s = config_.speedl_time_s;
+      return c;
+    }
+  }
+  c.reason = reason != SafetyReason::kNone ? reason : safety_.firstStop().reason;
+  c.command.kind = RobotCommand::Kind::kStop;
+  c.command.twist.setZero();
+  c.command.acceleration_m_s2 = config_.stop_acceleration_m_s2;
+  c.command.time_s = 0.0;
+  return c;
+}
+
+bool Ur5Loop::runOnce(control::RobotIo& robot, LatestValue<control::HeadMeasurement>& measurements,
+                      Clock& clock, std::int64_t timeout_ns) noexcept {
+  if (!robot.waitForState(robot_, timeout_ns)) {
+    const std::int64_t now = clock.nowNs();
+    safety_.report(control::SafetyEvent{now, SafetyReason::kRobotStateStale,
+                                        static_cast<double>(timeout_ns) * 1e-6,
+                                        static_cast<double>(timeout_ns) * 1e-6});
+    RobotCommand stop;
+    stop.kind = RobotCommand::Kind::kStop;
+    stop.acceleration_m_s2 = config_.stop_acceleration_m_s2;
+    robot.send(stop);
+    return false;
+  }
+  const std::int64_t now = clock.nowNs();
+  if (measurements.readLatest(measurement_)) have_measurement_ = true;
+  const Ur5Cycle& c = step(robot_, have_measurement_ ? &measurement_ : nullptr, now);
+  if (!robot.send(c.command)) {
+    safety_.report(control::SafetyEvent{now, SafetyReason::kSendFailed, 0.0, 0.0});
+    return false;
+  }
+  return true;
+}
+
+}  // namespace petmoco::rt

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// Proves the per-cycle paths allocate nothing: this test binary replaces the global operator new
+// (every form) with a counting one and runs each path for many cycles after set-up.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "petmoco/rt/encoder_interface.hpp"
+#include "petmoco/rt/periodic_task.hpp"
+#include "petmoco/rt/ur5_loop.hpp"
+#include "test_plant.hpp"
+
+namespace {
+std::atomic<long> g_news{0};
+
+void* countedNew(std::size_t size) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* countedAlignedNew(std::size_t size, std::align_val_t align) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return countedNew(size); }
+void* operator new[](std::size_t size) { return countedNew(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size ? size : 1);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size ? size : 1);
+}
+void* operator new(std::size_t size, std::align_val_t a) { return countedAlignedNew(size, a); }
+void* operator new[](std::size_t size, std::align_val_t a) { return countedAlignedNew(size, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace petmoco::rt {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+long news() { return g_news.load(std::memory_order_relaxed); }
+
+TEST(Allocation, CountingOperatorNewSeesAnAllocation) {
+  const long before = news();
+  auto* p = new int(3);
+  delete p;
+  EXPECT_EQ(news() - before, 1);
+}
+
+TEST(Allocation, EncoderInterfaceAndUr5LoopCyclesAllocateNothing) {
+  const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  EncoderInterface encoder(platform);
+  Ur5Loop loop;
+  LatestValue<control::HeadMeasurement> box;
+  SimulatedClock clock(0);
+  PeriodicTask task(clock, kMs);
+  // Prepared samples: a moving pose, so FK iterates and the filters fill and roll over.
+  constexpr int kCycles = 2000;
+  std::vector<control::EncoderSample> samples;
+  samples.reserve(kCycles);
+  for (int k = 0; k < kCycles; ++k) {
+    const kin::Pose p = kin::Pose::fromXyzRpyDeg(5.0 * std::sin(0.003 * k), 2.0, -1.0,
+                                                 3.0 * std::sin(0.002 * k), 0.0, 1.0);
+    samples.push_back(testing::sampleAt(platform, p, (k + 1) * kMs));
+  }
+  control::RobotState robot;
+  robot.ready = true;
+  std::atomic<bool> stop{false};
+  std::size_t k = 0;
+  const long before = news();
+  task.run(
+      [&](std::int64_t deadline) {
+        box.publish(encoder.process(samples[k++]));
+        if (k % 8 == 0) {
+          control::HeadMeasurement m;
+          box.readLatest(m);
+          robot.t_ns = deadline;
+          loop.step(robot, &m, deadline);
+        }
+        return true;
+      },
+      stop, kCycles);
+  // The stop path: operator stop, logging, stop commands.
+  loop.requestStop(clock.nowNs());
+  control::HeadMeasurement m;
+  box.readLatest(m);
+  for (int i = 0; i < 100; ++i) loop.step(robot, &m, clock.nowNs());
+  const long after = news();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(k, static_cast<std::size_t>(kCycles));
+  EXPECT_EQ(encoder.counters().fk_failures, 0u);
+  EXPECT_TRUE(loop.stopped());
+}
+
+}  // namespace
+}  // namespace petmoco::rt

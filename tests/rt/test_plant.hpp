@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+// Test helpers: encoder samples from a known helmet pose, fake measurement source and robot.
+#pragma once
+
+#include <cmath>
+#include <deque>
+#include <vector>
+
+#include "petmoco/control/io.hpp"
+#include "petmoco/kin/string_platform.hpp"
+
+namespace petmoco::rt::testing {
+
+/// The counts a real encoder would read at this pose (IK, then rounded to whole counts).
+inline control::EncoderSample sampleAt(const kin::StringPlatform& platform,
+                                       const kin::Pose& T_ring_helmet, std::int64_t t_ns) {
+  control::EncoderSample s;
+  s.t_ns = t_ns;
+  const kin::Vector6 c = platform.countsFromLengths(platform.lengths(T_ring_helmet));
+  for (int i = 0; i < kin::kNumStrings; ++i) {
+    s.counts[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::lround(c[i]));
+  }
+  return s;
+}
+
+/// A source that replays prepared samples; read() fails when told to or when empty.
+class FakeSource final : public control::MeasurementSource {
+ public:
+  bool read(control::EncoderSample& out) noexcept override {
+    if (fail_next || samples.empty()) {
+      fail_next = false;
+      return false;
+    }
+    out = samples.front();
+    samples.pop_front();
+    return true;
+  }
+  std::deque<control::EncoderSample> samples;
+  bool fail_next = false;
+};
+
+/// A robot that hands out prepared states and records every command.
+class FakeRobot final : public control::RobotIo {
+ public:
+  bool waitForState(control::RobotState& out, std::int64_t) noexcept override {
+    if (states.empty()) return false;
+    out = states.front();
+    states.pop_front();
+    return true;
+  }
+  bool send(const control::RobotCommand& command) noexcept override {
+    sent.push_back(command);
+    return send_ok;
+  }
+  std::deque<control::RobotState> states;
+  std::vector<control::RobotCommand> sent;
+  bool send_ok = true;
+};
+
+}  // namespace petmoco::rt::testing
