@@ -1,2 +1,6 @@
 # SPDX-License-Identifier: MIT
-# (placeholder: filled in by its owner)
+# petmoco-regs: read/write/dump/watch the registers of a board over UDP.
+include(GNUInstallDirs)
+add_executable(petmoco-regs main.cpp regs_format.cpp)
+target_link_libraries(petmoco-regs PRIVATE petmoco::host CLI11::CLI11 petmoco::options)
+install(TARGETS petmoco-regs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
