@@ -92,17 +92,27 @@ bool EventLog::pop(SafetyEvent& out) noexcept {
 }
 
 double boreClearanceMm(const kin::Pose& T_ring_helmet, const ClearanceConfig& config) noexcept {
-  // Largest radial distance from the ring axis over the sampled ellipse.
-  double max_r_sq = 0.0;
+  // Ellipse point k in the ring frame: c + cos(phi_k) u + sin(phi_k) w with c the centre, u and w
+  // the rotated semi-axes; only x and y matter for the distance from the ring axis. cos/sin of
+  // phi_k = k * 2 pi / N advance by a rotation (no trigonometry per point; the recurrence's
+  // rounding stays below 1e-13 over 120 steps).
   const Eigen::Matrix3d& R = T_ring_helmet.rotation;
-  const Eigen::Vector3d& t = T_ring_helmet.translation_mm;
+  const Eigen::Vector3d c = T_ring_helmet.translation_mm + R.col(2) * config.helmet_plane_z_mm;
+  const Eigen::Vector3d u = R.col(0) * config.helmet_semi_x_mm;
+  const Eigen::Vector3d w = R.col(1) * config.helmet_semi_y_mm;
+  const double step = 2.0 * kPi / kClearanceSamples;
+  const double cos_step = std::cos(step);
+  const double sin_step = std::sin(step);
+  double cs = 1.0, sn = 0.0;
+  double max_r_sq = 0.0;
   for (int k = 0; k < kClearanceSamples; ++k) {
-    const double phi = 2.0 * kPi * k / kClearanceSamples;
-    const Eigen::Vector3d p(config.helmet_semi_x_mm * std::cos(phi),
-                            config.helmet_semi_y_mm * std::sin(phi), config.helmet_plane_z_mm);
-    const Eigen::Vector3d q = t + R * p;
-    const double r_sq = q.x() * q.x() + q.y() * q.y();
+    const double x = c.x() + cs * u.x() + sn * w.x();
+    const double y = c.y() + cs * u.y() + sn * w.y();
+    const double r_sq = x * x + y * y;
     if (r_sq > max_r_sq || !std::isfinite(r_sq)) max_r_sq = r_sq;
+    const double next_cs = cs * cos_step - sn * sin_step;
+    sn = sn * cos_step + cs * sin_step;
+    cs = next_cs;
   }
   return config.bore_radius_mm - std::sqrt(max_r_sq);
 }

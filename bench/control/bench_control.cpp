@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+// Compute time of the 1 kHz encoder-interface cycle (goal < 5 us) and the 125 Hz UR5 loop step,
+// and the period jitter of a real 1 kHz absolute-deadline loop on this machine.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "petmoco/control/safety.hpp"
+#include "petmoco/rt/encoder_interface.hpp"
+#include "petmoco/rt/periodic_task.hpp"
+#include "petmoco/rt/ur5_loop.hpp"
+
+namespace {
+
+using namespace petmoco;
+constexpr std::int64_t kMs = 1'000'000;
+
+/// Counts at a pose of a slow head-like motion (IK, rounded), one per millisecond.
+std::vector<control::EncoderSample> movingSamples(const kin::StringPlatform& platform, int n) {
+  std::vector<control::EncoderSample> out;
+  out.reserve(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double t = 1e-3 * k;
+    const kin::Pose p = kin::Pose::fromXyzRpyDeg(
+        10.0 * std::sin(2.0 * t), 5.0 * std::sin(1.3 * t), 3.0 * std::sin(0.7 * t),
+        4.0 * std::sin(1.1 * t), 3.0 * std::sin(0.9 * t), 5.0 * std::sin(1.7 * t));
+    const kin::Vector6 c = platform.countsFromLengths(platform.lengths(p));
+    control::EncoderSample s;
+    s.t_ns = (k + 1) * kMs;
+    for (int i = 0; i < 6; ++i) {
+      s.counts[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::lround(c[i]));
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+/// One encoder-interface cycle: lengths, warm FK, Jacobian solve, 12 moving averages, publish.
+void BM_EncoderInterfaceCycle(benchmark::State& state) {
+  const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  rt::EncoderInterfaceConfig config;
+  config.fk.compute_condition = state.range(0) != 0;
+  rt::EncoderInterface encoder(platform, config);
+  rt::LatestValue<control::HeadMeasurement> box;
+  const auto samples = movingSamples(platform, 4096);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    box.publish(encoder.process(samples[k]));
+    k = (k + 1) % samples.size();
+    if (k == 0) encoder.reset();  // the sample times restart; keep FK warm from nominal
+  }
+  state.SetLabel(config.fk.compute_condition ? "with FK condition number" : "no condition number");
+}
+BENCHMARK(BM_EncoderInterfaceCycle)->Arg(1)->Arg(0);
+
+/// One UR5 loop step: robot and measurement checks (incl. clearance), equation 1, limits.
+void BM_Ur5LoopStep(benchmark::State& state) {
+  rt::Ur5Loop loop;
+  control::HeadMeasurement m;
+  m.fk_status = kin::FkStatus::kConverged;
+  m.T_ring_helmet = kin::Pose::fromXyzRpyDeg(4.0, -2.0, 1.0, 1.0, -2.0, 3.0);
+  m.e_x << 4.0, -2.0, 1.0, 0.017, -0.035, 0.052;
+  m.e_xdot << 20.0, -10.0, 5.0, 0.1, 0.05, -0.1;
+  control::RobotState robot;
+  robot.ready = true;
+  std::int64_t t = 0;
+  for (auto _ : state) {
+    t += 8 * kMs;
+    m.t_ns = t;
+    robot.t_ns = t;
+    const rt::Ur5Cycle& c = loop.step(robot, &m, t);
+    benchmark::DoNotOptimize(c.command.twist.data());
+  }
+  if (loop.stopped()) state.SkipWithError("the loop stopped");
+}
+BENCHMARK(BM_Ur5LoopStep);
+
+/// The clearance check alone (120 ellipse points).
+void BM_BoreClearance(benchmark::State& state) {
+  const kin::Pose p = kin::Pose::fromXyzRpyDeg(4.0, -2.0, 1.0, 1.0, -2.0, 3.0);
+  const control::ClearanceConfig config;
+  for (auto _ : state) benchmark::DoNotOptimize(control::boreClearanceMm(p, config));
+}
+BENCHMARK(BM_BoreClearance);
+
+/// LatestValue publish + read of a HeadMeasurement (one thread: the copy cost).
+void BM_LatestValueHeadMeasurement(benchmark::State& state) {
+  rt::LatestValue<control::HeadMeasurement> box;
+  control::HeadMeasurement m, out;
+  for (auto _ : state) {
+    ++m.sequence;
+    box.publish(m);
+    box.readNew(out);
+    benchmark::DoNotOptimize(out.sequence);
+  }
+}
+BENCHMARK(BM_LatestValueHeadMeasurement);
+
+/// A real 1 kHz loop (SteadyClock, clock_nanosleep TIMER_ABSTIME) running the encoder-interface
+/// cycle for state.range(0) cycles; reports period and wake-up lateness p50/p99/max in us.
+/// range(1) = 1 asks for SCHED_FIFO (reported in the label; needs the privilege).
+void BM_RealLoop1kHzJitter(benchmark::State& state) {
+  const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  rt::EncoderInterface encoder(platform);
+  rt::LatestValue<control::HeadMeasurement> box;
+  const auto samples = movingSamples(platform, 4096);
+  const bool fifo = state.range(1) != 0 && rt::tryRealtimePriority(80);
+  rt::SteadyClock clock;
+  rt::PeriodicTask task(clock, kMs);
+  std::atomic<bool> stop{false};
+  for (auto _ : state) {
+    std::size_t k = 0;
+    task.stats().reset();
+    task.run(
+        [&](std::int64_t) {
+          box.publish(encoder.process(samples[k]));
+          k = (k + 1) % samples.size();
+          return true;
+        },
+        stop, static_cast<std::uint64_t>(state.range(0)));
+  }
+  const rt::StatsSummary period = rt::summarize(task.stats().period);
+  const rt::StatsSummary late = rt::summarize(task.stats().lateness);
+  const rt::StatsSummary compute = rt::summarize(task.stats().compute);
+  state.counters["period_p50_us"] = period.p50_us;
+  state.counters["period_p99_us"] = period.p99_us;
+  state.counters["period_min_us"] = period.min_us;
+  state.counters["period_max_us"] = period.max_us;
+  state.counters["late_p50_us"] = late.p50_us;
+  state.counters["late_p99_us"] = late.p99_us;
+  state.counters["late_max_us"] = late.max_us;
+  state.counters["compute_p50_us"] = compute.p50_us;
+  state.counters["compute_p99_us"] = compute.p99_us;
+  state.counters["compute_max_us"] = compute.max_us;
+  state.counters["overruns"] = static_cast<double>(task.stats().overruns);
+  state.SetLabel(fifo ? "SCHED_FIFO 80" : "SCHED_OTHER");
+}
+BENCHMARK(BM_RealLoop1kHzJitter)
+    ->Args({5000, 0})
+    ->Args({5000, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
