@@ -1,2 +1,11 @@
 # SPDX-License-Identifier: MIT
-# (placeholder: filled in by its owner)
+# petmoco::board: the feedback decode alone, readFeedback over the in-process transport, and the
+# full readFeedback round trip against a petmoco-vboard child on loopback (both backends).
+add_executable(petmoco_bench_board board_bench.cpp ${PROJECT_SOURCE_DIR}/tests/boardapi/alloc_counter.cpp)
+target_include_directories(petmoco_bench_board PRIVATE ${PROJECT_SOURCE_DIR}/tests/boardapi)
+target_link_libraries(petmoco_bench_board PRIVATE petmoco::host benchmark::benchmark petmoco::options)
+if(TARGET petmoco-vboard)
+  target_compile_definitions(petmoco_bench_board PRIVATE
+                             PETMOCO_VBOARD_EXE="$<TARGET_FILE:petmoco-vboard>")
+  add_dependencies(petmoco_bench_board petmoco-vboard)
+endif()

@@ -156,6 +156,8 @@ TEST(FeedbackDecode, IndexLatchFieldsFromQuadlets52To59) {
   b.latch(8, 0xF0000000u | 0x01000000u | 0x007FFFFFu);
   Feedback fb;
   ASSERT_EQ(decodeFeedback(b.bytes.data(), b.bytes.size(), {}, fb), ReadStatus::kOk);
+  EXPECT_TRUE(fb.channel[0].index_latched);
+  EXPECT_FALSE(fb.channel[1].index_latched);  // reset value 0: no index yet
   EXPECT_EQ(fb.channel[0].index_count, 3);
   EXPECT_TRUE(fb.channel[0].index_latch_direction);
   EXPECT_FALSE(fb.channel[0].index_latch_overflow);

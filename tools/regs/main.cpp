@@ -79,10 +79,14 @@ int watch(Board& board, double rate_hz, long count) {
                   static_cast<unsigned long>(fb.failures), eol);
       for (int ch = 1; ch < lines; ++ch) {
         const auto& c = fb.channel[static_cast<std::size_t>(ch - 1)];
-        std::printf("ch%d count %9d  %10.3f mm  v %9.3f mm/s  latch %9d (%8.3f mm) index %2u%s%s%s",
-                    ch, c.count, c.position_mm, c.velocity_mm_s, c.index_latch_count,
-                    c.index_latch_mm, c.index_count, c.overflow ? " OVERFLOW" : "",
-                    c.edge_error ? " ERROR" : "", eol);
+        char latch[64] = "latch         - (no index yet)";
+        if (c.index_latched) {
+          std::snprintf(latch, sizeof latch, "latch %9d (%8.3f mm) %s", c.index_latch_count,
+                        c.index_latch_mm, c.index_latch_direction ? "up" : "dn");
+        }
+        std::printf("ch%d count %9d  %10.3f mm  v %9.3f mm/s  %s index %2u%s%s%s", ch, c.count,
+                    c.position_mm, c.velocity_mm_s, latch, c.index_count,
+                    c.overflow ? " OVERFLOW" : "", c.edge_error ? " ERROR" : "", eol);
       }
     }
     std::fflush(stdout);

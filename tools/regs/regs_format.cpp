@@ -199,6 +199,7 @@ std::string decodeFields(std::uint16_t address, std::uint32_t v, double counts_p
                     (v & board::kVelCountMask) * board::kSysclkPeriodS * 1e3, bit(v, 31),
                     bit(v, 30) ? "up" : "down");
     case 11: {
+      if (v == 0) return "no index edge since reset";
       const proto::IndexLatch l = proto::decodeIndexLatch(v);
       const std::int32_t c = proto::positionCounts(l.count);
       return format("index_count=%u dir=%s overflow=%d count=%d (%.3f mm)", l.index_count,

@@ -52,6 +52,7 @@ void decodeFeedback(const proto::FeedbackRaw& raw, const FeedbackConfig& config,
     c.partial = c.velocity.partial;
     c.dir_change = c.velocity.dir_change;
     const proto::IndexLatch latch = proto::decodeIndexLatch(in.index_latch);
+    c.index_latched = in.index_latch != 0;
     c.index_latch_count = proto::positionCounts(latch.count);
     c.index_latch_direction = latch.direction;
     c.index_latch_overflow = latch.overflow;

@@ -44,6 +44,9 @@ struct ChannelFeedback {
   bool partial = false;     ///< PERIOD [27]: fewer than five edges since reset
   bool dir_change = false;  ///< PERIOD [29]: velocity is reported 0
   // Index latch (INDEX_LATCH, petmoco quadlets 52..59).
+  /// False while INDEX_LATCH reads its reset value 0: no index edge since reset (a latch at
+  /// count 0 = -0x800000 with the counter wrapped to 0 reads 0 too, which never happens in use).
+  bool index_latched = false;
   std::int32_t index_latch_count = 0;  ///< count at the last index edge - 0x800000
   bool index_latch_direction = false;  ///< 1 = counting up at the index edge
   bool index_latch_overflow = false;   ///< overflow flag at the index edge
