@@ -45,7 +45,8 @@ void BM_DecodeFeedback(benchmark::State& state) {
   std::array<std::uint8_t, 240> bytes{};
   for (std::size_t i = 0; i < 60; ++i) {
     const std::uint32_t q = fake.block()[i];
-    for (std::size_t b = 0; b < 4; ++b) bytes[4 * i + b] = static_cast<std::uint8_t>(q >> (24 - 8 * b));
+    for (std::size_t b = 0; b < 4; ++b)
+      bytes[4 * i + b] = static_cast<std::uint8_t>(q >> (24 - 8 * b));
   }
   Feedback fb;
   const petmoco::board::FeedbackConfig config;

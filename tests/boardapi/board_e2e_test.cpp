@@ -2,13 +2,12 @@
 // End to end over UDP on loopback: petmoco::board::Board and petmoco-regs against a
 // petmoco-vboard child process (C++ model and Verilated RTL backends) driven by its sine stimulus.
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 
-#include <gtest/gtest.h>
-
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -23,6 +22,7 @@
 namespace petmoco::board {
 namespace {
 
+#ifdef PETMOCO_VBOARD_EXE
 constexpr double kPi = 3.14159265358979323846;
 // The stimulus: L_k(t) = nominal + A_k sin(2 pi f t) (docs/vboard.md), 60 counts/mm, the count
 // starting at 0x800000 for L(0). Channel 8 stands still. The index comes every 3000 counts of
@@ -33,14 +33,14 @@ constexpr double kAmplitude[8] = {2, 4, 6, 8, 10, 12, 14, 0};
 
 std::int64_t expectedCount(int ch, double t) {
   const double a = kAmplitude[ch - 1];
-  return static_cast<std::int64_t>(std::floor(60.0 * (kNominal + a * std::sin(2 * kPi * kFreq * t)))) -
+  return static_cast<std::int64_t>(
+             std::floor(60.0 * (kNominal + a * std::sin(2 * kPi * kFreq * t)))) -
          static_cast<std::int64_t>(std::floor(60.0 * kNominal));
 }
 double trueVelocityCps(int ch, double t) {
   return 60.0 * kAmplitude[ch - 1] * 2 * kPi * kFreq * std::cos(2 * kPi * kFreq * t);
 }
 
-#ifdef PETMOCO_VBOARD_EXE
 class VboardE2e : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
@@ -127,8 +127,10 @@ TEST_P(VboardE2e, DiscoveryRegisterAccessAndFeedbackFollowTheSine) {
             (std::abs(c.count) >= 6 || t > 0.1)) {
           EXPECT_NEAR(c.predicted_mm_s, v_now / 60.0, (0.03 * std::abs(v_now) + 20.0) / 60.0)
               << "channel " << ch << " at t = " << t;
-          worst_predicted = std::max(worst_predicted, std::abs(c.predicted_mm_s * 60.0 - v_now) / std::abs(v_now));
-          worst_velocity = std::max(worst_velocity, std::abs(c.velocity.velocity_cps - v_true) / std::abs(v_true));
+          worst_predicted = std::max(worst_predicted,
+                                     std::abs(c.predicted_mm_s * 60.0 - v_now) / std::abs(v_now));
+          worst_velocity = std::max(worst_velocity,
+                                    std::abs(c.velocity.velocity_cps - v_true) / std::abs(v_true));
         }
         ++speed_checks;
       }
@@ -167,8 +169,8 @@ std::string runRegs(std::vector<std::string> args, int& rc, std::string* err = n
 }
 
 TEST_P(VboardE2e, RegsToolReadsWritesDumpsAndWatches) {
-  const std::vector<std::string> common{"--ip", "127.0.0.1", "--port", std::to_string(port_),
-                                        "--board-id", "2", "--timeout", "500"};
+  const std::vector<std::string> common{
+      "--ip", "127.0.0.1", "--port", std::to_string(port_), "--board-id", "2", "--timeout", "500"};
   auto with = [&](std::vector<std::string> more) {
     std::vector<std::string> a = common;
     a.insert(a.end(), more.begin(), more.end());
@@ -194,8 +196,10 @@ TEST_P(VboardE2e, RegsToolReadsWritesDumpsAndWatches) {
     std::istringstream fields(line);
     std::string addr, name, value;
     fields >> addr >> name >> value;
-    if (name == "VERSION") version = value == "0x44514C41" && line.find("\"DQLA\"") != std::string::npos;
-    if (name == "FVERSION") fversion = value == "0x00000007" && line.find("rev=7") != std::string::npos;
+    if (name == "VERSION")
+      version = value == "0x44514C41" && line.find("\"DQLA\"") != std::string::npos;
+    if (name == "FVERSION")
+      fversion = value == "0x00000007" && line.find("rev=7") != std::string::npos;
     if (name == "STATUS") status = line.find("channels=8 board=2") != std::string::npos;
     if (name == "ch8.ENC_DATA") ch8 = line.find("count=0 ") != std::string::npos;
     if (name == "frames_received") received = std::stoul(value) > 0;
@@ -244,7 +248,7 @@ std::uint16_t deadPort() {
 }
 
 TEST(RegsTool, UsageErrorsExit2AndAMissingBoardExits1) {
-  std::vector<std::string> base{PETMOCO_REGS_EXE, "--ip", "127.0.0.1", "--port",
+  std::vector<std::string> base{PETMOCO_REGS_EXE,           "--ip",      "127.0.0.1", "--port",
                                 std::to_string(deadPort()), "--timeout", "20"};
   auto run = [&](std::vector<std::string> more, std::string* err = nullptr) {
     std::vector<std::string> a = base;

@@ -242,9 +242,9 @@ TEST(BoardOverModel, PowerAmpsRelayAndTheWatchdogTimeout) {
   rig.core.advance(static_cast<std::uint64_t>(0.002 * kFs));  // 2 ms without a write
   ASSERT_EQ(b.readFeedback(fb), ReadStatus::kOk);
   EXPECT_TRUE(fb.watchdog_timeout);
-  EXPECT_EQ(fb.amp_enable, 0);   // forced off
+  EXPECT_EQ(fb.amp_enable, 0);    // forced off
   EXPECT_TRUE(fb.power_enabled);  // power is not changed by the watchdog
-  b.powerOn();  // a power-up command clears the flag
+  b.powerOn();                    // a power-up command clears the flag
   ASSERT_EQ(b.readFeedback(fb), ReadStatus::kOk);
   EXPECT_FALSE(fb.watchdog_timeout);
   EXPECT_EQ(fb.amp_enable, 0xF);
@@ -284,7 +284,8 @@ TEST(BoardOverModel, FeedbackFollowsTheMotionAndAccumulatesBoardTime) {
       const double v = ramp.cps[static_cast<std::size_t>(ch - 1)];
       if (std::abs(static_cast<double>(expected)) > 8) {
         // Constant speed: 4/period is high by 3/(P+3)..5/(P+5) (docs/registers.md), < 0.1 %.
-        EXPECT_NEAR(c.velocity.velocity_cps, v, 0.002 * std::abs(v)) << "read " << i << " ch " << ch;
+        EXPECT_NEAR(c.velocity.velocity_cps, v, 0.002 * std::abs(v))
+            << "read " << i << " ch " << ch;
         EXPECT_NEAR(c.velocity_mm_s, v / 60.0, 0.002 * std::abs(v) / 60.0);
         EXPECT_NEAR(c.predicted_mm_s, v / 60.0, 0.01 * std::abs(v) / 60.0);
         EXPECT_FALSE(c.edge_error);

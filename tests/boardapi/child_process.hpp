@@ -92,7 +92,8 @@ class ChildProcess {
   }
   void drain(int fd, std::string& into) {
     char buf[4096];
-    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) into.append(buf, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;)
+      into.append(buf, static_cast<std::size_t>(n));
   }
   void pump(int poll_ms) {
     pollfd p[2] = {{fds_[0], POLLIN, 0}, {fds_[1], POLLIN, 0}};

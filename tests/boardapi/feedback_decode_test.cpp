@@ -78,8 +78,8 @@ TEST(FeedbackDecode, SignedCountsAroundMidRangeWithOverflowAndMm) {
   for (int ch = 1; ch <= 8; ++ch) idleChannel(b, ch);
   b.position(1, 0x00800000 + 1234);
   b.position(2, 0x01000000u | (0x00800000 - 16));  // overflow flag, -16 counts
-  b.position(3, 0x00FFFFFF);                        // the largest count: +0x7FFFFF
-  b.position(4, 0x00000000);                        // the smallest: -0x800000
+  b.position(3, 0x00FFFFFF);                       // the largest count: +0x7FFFFF
+  b.position(4, 0x00000000);                       // the smallest: -0x800000
   Feedback fb;
   ASSERT_EQ(decodeFeedback(b.bytes.data(), b.bytes.size(), {}, fb), ReadStatus::kOk);
   EXPECT_EQ(fb.channel[0].count, 1234);

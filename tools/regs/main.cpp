@@ -107,7 +107,9 @@ int main(int argc, char** argv) {
   double cpm = petmoco::board::kDefaultCountsPerMm;
   bool no_assign = false;
   app.add_option("--ip", ip, "Board IP address")->capture_default_str();
-  app.add_option("--port", port, "Board UDP port")->check(CLI::Range(1, 65535))->capture_default_str();
+  app.add_option("--port", port, "Board UDP port")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
   app.add_option("--board-id", board_id, "Board id (rotary switch); -1 = as the board reports")
       ->check(CLI::Range(-1, 15))
       ->capture_default_str();
@@ -123,16 +125,20 @@ int main(int argc, char** argv) {
 
   std::string read_addr;
   auto* read_cmd = app.add_subcommand("read", "Read one register; prints 0xXXXXXXXX");
-  read_cmd->add_option("ADDR", read_addr, "Address (0x hex, decimal) or name (TIMEOUT, ch3.ENC_DATA)")
+  read_cmd
+      ->add_option("ADDR", read_addr, "Address (0x hex, decimal) or name (TIMEOUT, ch3.ENC_DATA)")
       ->required();
   std::string write_addr, write_value;
-  auto* write_cmd = app.add_subcommand("write", "Write one register (no reply: Rev 7 writes are not acknowledged)");
+  auto* write_cmd = app.add_subcommand(
+      "write", "Write one register (no reply: Rev 7 writes are not acknowledged)");
   write_cmd->add_option("ADDR", write_addr, "Address or name")->required();
   write_cmd->add_option("VALUE", write_value, "Value (0x hex or decimal)")->required();
-  auto* dump_cmd = app.add_subcommand("dump", "Every board and channel register and the counters, decoded");
+  auto* dump_cmd =
+      app.add_subcommand("dump", "Every board and channel register and the counters, decoded");
   double rate_hz = 10.0;
   long count = 0;
-  auto* watch_cmd = app.add_subcommand("watch", "The encoders live, one line per channel (Ctrl-C stops)");
+  auto* watch_cmd =
+      app.add_subcommand("watch", "The encoders live, one line per channel (Ctrl-C stops)");
   watch_cmd->add_option("--rate", rate_hz, "Refresh rate, Hz")
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();

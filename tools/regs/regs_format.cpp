@@ -21,20 +21,18 @@ struct Named {
   std::uint16_t offset;
 };
 constexpr Named kBoardRegs[] = {
-    {"STATUS", 0},  {"PHYCTRL", 1}, {"PHYDATA", 2}, {"TIMEOUT", 3},  {"VERSION", 4},
-    {"TEMPSNS", 5}, {"FVERSION", 7}, {"DIGIN", 10}, {"IPADDR", 11}, {"ETHRES", 12},
-    {"DEBUG", 15},
+    {"STATUS", 0},   {"PHYCTRL", 1}, {"PHYDATA", 2}, {"TIMEOUT", 3}, {"VERSION", 4}, {"TEMPSNS", 5},
+    {"FVERSION", 7}, {"DIGIN", 10},  {"IPADDR", 11}, {"ETHRES", 12}, {"DEBUG", 15},
 };
 constexpr Named kChannelRegs[] = {
-    {"ENC_LOAD", 4}, {"ENC_DATA", 5},     {"PERIOD", 6},        {"QTR1", 7},
-    {"QTR5", 9},     {"RUN", 10},         {"INDEX_LATCH", 11},  {"INDEX_STATUS", 12},
+    {"ENC_LOAD", 4}, {"ENC_DATA", 5}, {"PERIOD", 6},       {"QTR1", 7},
+    {"QTR5", 9},     {"RUN", 10},     {"INDEX_LATCH", 11}, {"INDEX_STATUS", 12},
 };
 constexpr const char* kCounterNames[kNumCounters] = {
-    "frames_received", "frames_sent",     "kDropMacError",    "kDropShort",
-    "kDropLong",       "kDropNotOurMac",  "kDropEtherType",   "kDropArp",
-    "kDropIpHeader",   "kDropIpChecksum", "kDropIpProtocol",  "kDropIcmp",
-    "kDropUdpHeader",  "kDropUdpChecksum", "kDropUdpPort",    "kDropFwShort",
-    "kDropFwTcode",    "kDropFwLength",   "kDropFwDestBus",   "kDropFwNotOurNode",
+    "frames_received", "frames_sent",    "kDropMacError",  "kDropShort",       "kDropLong",
+    "kDropNotOurMac",  "kDropEtherType", "kDropArp",       "kDropIpHeader",    "kDropIpChecksum",
+    "kDropIpProtocol", "kDropIcmp",      "kDropUdpHeader", "kDropUdpChecksum", "kDropUdpPort",
+    "kDropFwShort",    "kDropFwTcode",   "kDropFwLength",  "kDropFwDestBus",   "kDropFwNotOurNode",
     "kDropFwBusGen",   "kDropFwTooLong",
 };
 
@@ -58,8 +56,9 @@ int bit(std::uint32_t v, int b) { return static_cast<int>((v >> b) & 1u); }
 
 std::string timingFields(std::uint32_t v, bool period) {
   const std::uint32_t ticks = v & board::kVelCountMask;
-  std::string s = format("ticks=%u (%.3f us) ovf=%d dir=%s", ticks,
-                         ticks * board::kSysclkPeriodS * 1e6, bit(v, 31), bit(v, 30) ? "up" : "down");
+  std::string s =
+      format("ticks=%u (%.3f us) ovf=%d dir=%s", ticks, ticks * board::kSysclkPeriodS * 1e6,
+             bit(v, 31), bit(v, 30) ? "up" : "down");
   if (period) {
     s += format(" dir_change=%d error=%d partial=%d", bit(v, 29), bit(v, 28), bit(v, 27));
   } else {
@@ -97,7 +96,8 @@ std::optional<std::uint32_t> parseValue(const std::string& text) {
   const std::string digits = hex ? text.substr(2) : text;
   if (digits.empty()) return std::nullopt;
   for (char c : digits) {
-    if (!(hex ? std::isxdigit(static_cast<unsigned char>(c)) : std::isdigit(static_cast<unsigned char>(c)))) {
+    if (!(hex ? std::isxdigit(static_cast<unsigned char>(c))
+              : std::isdigit(static_cast<unsigned char>(c)))) {
       return std::nullopt;
     }
   }
@@ -159,8 +159,8 @@ std::string decodeFields(std::uint16_t address, std::uint32_t v, double counts_p
       case 7:
         return format("rev=%u", v);
       case 10:
-        return format("A=0x%02X B=0x%02X I=0x%02X (bit k = channel k+1)", v >> 24, (v >> 16) & 0xFFu,
-                      (v >> 8) & 0xFFu);
+        return format("A=0x%02X B=0x%02X I=0x%02X (bit k = channel k+1)", v >> 24,
+                      (v >> 16) & 0xFFu, (v >> 8) & 0xFFu);
       case 11:
         return v == 0xFFFFFFFFu ? "unassigned"
                                 : format("ip=%u.%u.%u.%u", v & 0xFFu, (v >> 8) & 0xFFu,
@@ -195,7 +195,8 @@ std::string decodeFields(std::uint16_t address, std::uint32_t v, double counts_p
     case 9:
       return timingFields(v, false);
     case 10:
-      return format("ticks=%u (%.3f ms since the last edge) ovf=%d dir=%s", v & board::kVelCountMask,
+      return format("ticks=%u (%.3f ms since the last edge) ovf=%d dir=%s",
+                    v & board::kVelCountMask,
                     (v & board::kVelCountMask) * board::kSysclkPeriodS * 1e3, bit(v, 31),
                     bit(v, 30) ? "up" : "down");
     case 11: {

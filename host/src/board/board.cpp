@@ -46,8 +46,7 @@ std::string hex(std::uint32_t v) {
 /// Throws the petmoco exception that matches a failed request.
 [[noreturn]] void throwFor(Status s, const std::string& what, std::chrono::microseconds timeout) {
   switch (s) {
-    case Status::kTimeout:
-    {
+    case Status::kTimeout: {
       char ms[32];
       std::snprintf(ms, sizeof ms, "%g", static_cast<double>(timeout.count()) / 1000.0);
       throw TimeoutError(what + ": no reply within " + ms + " ms");
@@ -90,8 +89,8 @@ ReadStatus readStatusOf(Status s) noexcept {
 
 void checkChannel(int channel, const char* what) {
   if (channel < 1 || channel > kNumChannels) {
-    throw ConfigError(std::string(what) + ": channel " + std::to_string(channel) +
-                      " is not 1.." + std::to_string(kNumChannels));
+    throw ConfigError(std::string(what) + ": channel " + std::to_string(channel) + " is not 1.." +
+                      std::to_string(kNumChannels));
   }
 }
 
@@ -120,8 +119,7 @@ IndexStatus decodeIndexStatus(std::uint32_t v) noexcept {
   return s;
 }
 
-BoardInfo discover(net::Transport& transport, std::uint32_t board_ip,
-                   const BoardOptions& options) {
+BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const BoardOptions& options) {
   const std::string where = "board discovery (" + net::formatIpv4(board_ip) + ")";
   // The stock host sets NOFORWARD on the discovery broadcasts (bridge mode, dvrk-host.md §2.2).
   net::ClientConfig bc_config;
@@ -142,9 +140,9 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip,
     return value;
   };
   if (options.assign_ip) {
-    const Status s = bc.writeQuadlet(proto::kBroadcastNode, reg::kIpAddr,
-                                     proto::ipAddressRegisterValue(board_ip),
-                                     Destination::kBroadcast);
+    const Status s =
+        bc.writeQuadlet(proto::kBroadcastNode, reg::kIpAddr,
+                        proto::ipAddressRegisterValue(board_ip), Destination::kBroadcast);
     if (s != Status::kOk) throwFor(s, where + ", broadcast write of IPADDR", options.timeout);
     if (options.ip_settle.count() > 0) std::this_thread::sleep_for(options.ip_settle);
   }
@@ -196,9 +194,8 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip,
                         " reports hardware version " + hex(info.hardware));
   }
   if (((info.status >> 24) & 0xFu) != info.board_id) {
-    throw ProtocolError(where + ": board " + std::to_string(info.board_id) +
-                        " reports id " + std::to_string((info.status >> 24) & 0xFu) +
-                        " in STATUS [27:24]");
+    throw ProtocolError(where + ": board " + std::to_string(info.board_id) + " reports id " +
+                        std::to_string((info.status >> 24) & 0xFu) + " in STATUS [27:24]");
   }
   if (info.firmware != proto::kFirmwareVersion) {
     throw ProtocolError(where + ": firmware version " + std::to_string(info.firmware) +
@@ -234,12 +231,13 @@ Board::Board(std::unique_ptr<net::Transport> owned, net::Transport& transport,
       transport_(transport),
       options_(options),
       info_(discover(transport, board_ip, options)),
-      client_(transport_, [&] {
-        net::ClientConfig c;
-        c.timeout = options.timeout;
-        c.tl_quarantine = options.tl_quarantine;
-        return c;
-      }()),
+      client_(transport_,
+              [&] {
+                net::ClientConfig c;
+                c.timeout = options.timeout;
+                c.tl_quarantine = options.tl_quarantine;
+                return c;
+              }()),
       current_timeout_(options.timeout) {}
 
 Board::~Board() = default;
@@ -292,8 +290,9 @@ void Board::readBlock(std::uint16_t address, std::uint32_t* quadlets, std::size_
   applyTimeout(options_.timeout);
   const Status s = client_.readBlock(node(), address, quadlets, nquads);
   if (s != Status::kOk) {
-    throwFor(s, "block read of " + std::to_string(nquads) + " quadlets from board " +
-                    std::to_string(node()),
+    throwFor(s,
+             "block read of " + std::to_string(nquads) + " quadlets from board " +
+                 std::to_string(node()),
              options_.timeout);
   }
 }
@@ -344,7 +343,7 @@ double Board::readWatchdogPeriod() {
 }
 
 void Board::powerOn(bool amps) {
-  writeQuadlet(BoardReg::kStatus, 0x000C0000u);  // power mask + value
+  writeQuadlet(BoardReg::kStatus, 0x000C0000u);            // power mask + value
   if (amps) writeQuadlet(BoardReg::kStatus, 0x00000F0Fu);  // amp masks + values
 }
 
@@ -355,8 +354,7 @@ void Board::setRelay(bool on) { writeQuadlet(BoardReg::kStatus, on ? 0x00030000u
 ReadStatus Board::readFeedback(Feedback& out) noexcept {
   applyTimeout(options_.feedback_timeout);
   const std::uint8_t* data = nullptr;
-  ReadStatus r =
-      readStatusOf(client_.readBlockRaw(node(), 0, proto::kPetmocoBlockBytes, data));
+  ReadStatus r = readStatusOf(client_.readBlockRaw(node(), 0, proto::kPetmocoBlockBytes, data));
   if (r == ReadStatus::kOk) {
     r = decodeFeedback(data, proto::kPetmocoBlockBytes, options_.feedback, out);
     if (r == ReadStatus::kOk && out.board_id != node()) r = ReadStatus::kWrongBoard;

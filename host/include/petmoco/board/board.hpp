@@ -44,16 +44,16 @@ enum class ChannelReg : std::uint16_t {
 
 /// What discovery found (dvrk-host.md §3).
 struct BoardInfo {
-  std::uint8_t board_id = 0;         ///< STATUS [27:24] = FireWire node
-  std::uint32_t hardware = 0;        ///< VERSION, e.g. 0x44514C41
-  std::string hardware_name;         ///< VERSION as 4 characters, "DQLA"
-  std::uint32_t firmware = 0;        ///< FVERSION (7)
-  int fpga_version = 0;              ///< from ETHRES [31:30]: 10 = V2, 01 = V3 (else 1)
-  int num_channels = 0;              ///< STATUS [31:28]
-  std::uint32_t status = 0;          ///< STATUS as read by the unicast scan
-  std::uint32_t ethres = 0;          ///< ETHRES
-  std::uint32_t ip_register = 0;     ///< IPADDR after the assignment (first octet in [7:0])
-  std::uint32_t debug = 0;           ///< register 15 (0 on our board)
+  std::uint8_t board_id = 0;      ///< STATUS [27:24] = FireWire node
+  std::uint32_t hardware = 0;     ///< VERSION, e.g. 0x44514C41
+  std::string hardware_name;      ///< VERSION as 4 characters, "DQLA"
+  std::uint32_t firmware = 0;     ///< FVERSION (7)
+  int fpga_version = 0;           ///< from ETHRES [31:30]: 10 = V2, 01 = V3 (else 1)
+  int num_channels = 0;           ///< STATUS [31:28]
+  std::uint32_t status = 0;       ///< STATUS as read by the unicast scan
+  std::uint32_t ethres = 0;       ///< ETHRES
+  std::uint32_t ip_register = 0;  ///< IPADDR after the assignment (first octet in [7:0])
+  std::uint32_t debug = 0;        ///< register 15 (0 on our board)
 };
 
 /// INDEX_STATUS of one channel (docs/registers.md).
@@ -77,7 +77,8 @@ struct BoardOptions {
   std::chrono::microseconds timeout{20000};
   /// Reply timeout of readFeedback().
   std::chrono::microseconds feedback_timeout{1000};
-  /// Assign the board's IP by a broadcast write of IPADDR, as the stock host does, before the reads.
+  /// Assign the board's IP by a broadcast write of IPADDR, as the stock host does, before the
+  /// reads.
   bool assign_ip = true;
   /// Pause after the IP write (the stock host sleeps 200 ms; a board applies it at once).
   std::chrono::milliseconds ip_settle{0};

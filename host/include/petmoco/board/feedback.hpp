@@ -76,7 +76,7 @@ struct Feedback {
   // Board state (q1 STATUS, q2 DIGIN).
   std::uint32_t status = 0;
   std::uint32_t digital_in = 0;
-  std::uint8_t board_id = 0;  ///< STATUS [27:24]
+  std::uint8_t board_id = 0;               ///< STATUS [27:24]
   std::uint8_t num_channels_reported = 0;  ///< STATUS [31:28]
   bool watchdog_timeout = false;           ///< STATUS [23]
   bool power_enabled = false;              ///< STATUS [18]

@@ -86,7 +86,7 @@ struct LinkConfig {
   int board_id = 0;  ///< the board's MAC FA:61:0E:13:94:0N
   simnet::Mac host_mac{0x02, 0x50, 0x4D, 0x43, 0x00, 0x02};
   simnet::Ip4 host_ip = simnet::ip4(127, 0, 0, 1);
-  simnet::Ip4 board_ip = simnet::ip4(127, 0, 0, 1);       ///< destination of unicasts
+  simnet::Ip4 board_ip = simnet::ip4(127, 0, 0, 1);            ///< destination of unicasts
   simnet::Ip4 broadcast_ip = simnet::ip4(127, 255, 255, 255);  ///< destination of broadcasts
   std::uint16_t host_port = 49152;
   /// Idle cycles run before each request: simulated time between requests (0: back to back).

@@ -17,8 +17,8 @@ class RtlCore final : public CoreBackend {
   static constexpr std::uint64_t kMaxCyclesPerFrame = 200000;
 
   /// `seed` randomizes the RTL's power-up register state.
-  explicit RtlCore(int board_id, PositionSource positions = {},
-                   std::int64_t counts_per_rev = 3000, std::uint32_t seed = 1)
+  explicit RtlCore(int board_id, PositionSource positions = {}, std::int64_t counts_per_rev = 3000,
+                   std::uint32_t seed = 1)
       : sim_(seed, board_id), positions_(std::move(positions)), counts_per_rev_(counts_per_rev) {
     base_ = sim_.cycle();
   }
