@@ -2,7 +2,7 @@
 # petmoco-track: the compensation app (encoder interface 1 kHz + UR5 loop 125 Hz) against a real
 # board and UR5, or in a lock-step simulation (--simulate).
 include(GNUInstallDirs)
-add_executable(petmoco-track main.cpp simulation.cpp)
+add_executable(petmoco-track main.cpp simulation.cpp hardware.cpp)
 target_link_libraries(petmoco-track PRIVATE petmoco::host CLI11::CLI11 petmoco::options)
 target_compile_definitions(petmoco-track PRIVATE
   PETMOCO_TRACK_DEFAULT_TRAJECTORY="${PROJECT_SOURCE_DIR}/data/trajectories/opensim_walk1_treadmill_head.csv")
@@ -11,10 +11,18 @@ if(PETMOCO_BUILD_TESTS)
   # The whole system in lock step for 3 s: exits 0 only if no safety stop occurred.
   add_test(NAME petmoco_track.simulate COMMAND petmoco-track --simulate --duration 3)
   add_test(NAME petmoco_track.usage_error COMMAND petmoco-track --board 127.0.0.1)
-  add_test(NAME petmoco_track.hardware_mode_reports_missing_clients
-           COMMAND petmoco-track --board 127.0.0.1 --robot 127.0.0.1 --yes)
+  # Nothing answers on 127.0.0.2: discovery times out, a runtime failure (exit 1), no motion.
+  add_test(NAME petmoco_track.hardware_mode_fails_cleanly_without_a_board
+           COMMAND petmoco-track --board 127.0.0.2 --robot 127.0.0.2 --yes)
   set_tests_properties(petmoco_track.simulate PROPERTIES LABELS control)
   set_tests_properties(petmoco_track.usage_error PROPERTIES LABELS control WILL_FAIL TRUE)
-  set_tests_properties(petmoco_track.hardware_mode_reports_missing_clients PROPERTIES
-                       LABELS control PASS_REGULAR_EXPRESSION "not available in this build")
+  set_tests_properties(petmoco_track.hardware_mode_fails_cleanly_without_a_board PROPERTIES
+                       LABELS control PASS_REGULAR_EXPRESSION "^petmoco-track: ")
+endif()
+if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
+  add_test(NAME petmoco_track.e2e_vboard_ursim
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.sh $<TARGET_FILE:petmoco-track>
+                   $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/e2e)
+  set_tests_properties(petmoco_track.e2e_vboard_ursim PROPERTIES LABELS control TIMEOUT 30)
 endif()

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "hardware.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
 #include "simulation.hpp"
@@ -57,14 +58,20 @@ int main(int argc, char** argv) {
       "(--board, --robot) or as a lock-step simulation of UR3 head replay, strings and UR5 "
       "(--simulate)."};
   std::string board_ip, robot_ip, log_path;
-  bool simulate = false, yes = false;
+  bool simulate = false, yes = false, preload_zero = false, realtime = false;
   petmoco::track::SimOptions sim;
   sim.trajectory_path = PETMOCO_TRACK_DEFAULT_TRAJECTORY;
   double kp = sim.ur5.compensation.kp_translation_per_s;
   app.add_option("--board", board_ip, "Board IP address (real board or petmoco-vboard)");
   app.add_option("--robot", robot_ip, "UR5 controller IP address (real UR5 or petmoco-ursim)");
+  std::uint16_t board_port = 1394, robot_port = 30003;
+  app.add_option("--board-port", board_port, "Board UDP port");
+  app.add_option("--robot-port", robot_port, "UR real-time interface port");
   app.add_flag("--simulate", simulate, "Run the in-process lock-step simulation (no network)");
   app.add_flag("--yes", yes, "Do not ask before moving the robot");
+  app.add_flag("--preload-zero", preload_zero,
+               "Preload encoder channels 1-6 to 0 (declares the helmet at nominal now)");
+  app.add_flag("--rt", realtime, "Run the 1 kHz encoder thread SCHED_FIFO if permitted");
   app.add_option("--log", log_path, "CSV log, one row per UR5 cycle");
   app.add_option("--duration", sim.duration_s, "Seconds to run (0: the whole trajectory)")
       ->check(CLI::NonNegativeNumber);
@@ -120,13 +127,21 @@ int main(int argc, char** argv) {
     std::cerr << "petmoco-track: give --board IP and --robot IP (or --simulate)\n" << app.help();
     return 2;
   }
-  // The encoder interface and the UR5 loop are complete (petmoco::rt::EncoderInterface,
-  // petmoco::rt::Ur5Loop behind control::MeasurementSource / control::RobotIo); what is missing is
-  // the adapter to the board client and the UR real-time client, whose APIs are not in this build.
-  std::cerr << "petmoco-track: real-hardware mode is not available in this build: the board "
-               "client (petmoco::board) and the UR real-time client (petmoco::ur) it adapts are "
-               "not in the library yet. Nothing was sent to "
-            << board_ip << " or " << robot_ip << ". Use --simulate for the in-process system.\n";
-  (void)yes;
-  return 1;
+  petmoco::track::HardwareOptions hw;
+  hw.board_ip = board_ip;
+  hw.robot_ip = robot_ip;
+  hw.board_port = board_port;
+  hw.robot_port = robot_port;
+  hw.yes = yes;
+  hw.preload_zero = preload_zero;
+  hw.realtime = realtime;
+  hw.duration_s = sim.duration_s;
+  hw.log_path = log_path;
+  hw.ur5 = sim.ur5;
+  try {
+    return petmoco::track::runHardware(hw, g_stop);
+  } catch (const petmoco::Error& e) {
+    std::cerr << "petmoco-track: " << e.what() << "\n";
+    return 1;
+  }
 }

@@ -3,4 +3,5 @@
 target_sources(petmoco_host PRIVATE
   compensation.cpp
   head_replay.cpp
-  safety.cpp)
+  safety.cpp
+  adapters.cpp)

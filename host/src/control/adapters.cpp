@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MIT
+// Board -> MeasurementSource and UR connection -> RobotIo.
+#include "petmoco/control/adapters.hpp"
+
+#include <chrono>
+
+namespace petmoco::control {
+
+bool BoardMeasurementSource::read(EncoderSample& out) noexcept {
+  if (board_->readFeedback(feedback_) != board::ReadStatus::kOk || !feedback_.valid) return false;
+  out.t_ns = clock_->nowNs();
+  for (int i = 0; i < kin::kNumStrings; ++i) {
+    const board::ChannelFeedback& ch = feedback_.channel[static_cast<std::size_t>(i)];
+    out.counts[static_cast<std::size_t>(i)] = ch.count;
+    out.count_rates_cps[i] = ch.velocity.velocity_cps;
+  }
+  out.rates_valid = true;
+  return true;
+}
+
+void UrRobotIo::convert(const ur::RobotState& in, RobotState& out) noexcept {
+  out.tcp.p_m = Eigen::Vector3d(in.tcp_pose[0], in.tcp_pose[1], in.tcp_pose[2]);
+  out.tcp.rotation = kin::expSo3(Eigen::Vector3d(in.tcp_pose[3], in.tcp_pose[4], in.tcp_pose[5]));
+  for (int i = 0; i < 6; ++i) out.tcp_twist[i] = in.tcp_speed[static_cast<std::size_t>(i)];
+  const bool running = !in.has_robot_mode || in.robot_mode == ur::robot_mode::kRunning;
+  const bool normal = !in.has_safety_mode || in.safety_mode == ur::safety_mode::kNormal;
+  out.ready = running && normal;
+}
+
+bool UrRobotIo::waitForState(RobotState& out, std::int64_t timeout_ns) noexcept {
+  if (!connection_->waitForState(std::chrono::microseconds(timeout_ns / 1000))) return false;
+  if (!connection_->hasState()) return false;
+  convert(connection_->latest(), out);
+  out.t_ns = clock_->nowNs();
+  out.sequence = connection_->stats().packets;
+  return true;
+}
+
+bool UrRobotIo::send(const RobotCommand& c) noexcept {
+  switch (c.kind) {
+    case RobotCommand::Kind::kSpeedl: {
+      ur::SpeedL s;
+      for (int i = 0; i < 6; ++i) s.twist[static_cast<std::size_t>(i)] = c.twist[i];
+      s.acceleration = c.acceleration_m_s2;
+      s.time_s = c.time_s;
+      return connection_->send(ur::Command{s});
+    }
+    case RobotCommand::Kind::kStop: {
+      ur::StopL s;
+      s.deceleration = c.acceleration_m_s2;
+      return connection_->send(ur::Command{s});
+    }
+    case RobotCommand::Kind::kNone:
+      break;
+  }
+  return true;
+}
+
+}  // namespace petmoco::control

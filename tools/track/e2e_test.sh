@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# End to end: petmoco-track against petmoco-vboard (C++ model backend) and petmoco-ursim on
+# loopback, 2 s; passes if it exits 0 and logged speedl cycles. Usage: e2e_test.sh TRACK VBOARD URSIM DIR
+set -euo pipefail
+track=$1 vboard=$2 ursim=$3 dir=$4
+mkdir -p "$dir"
+"$vboard" --model ref --port 0 --sine 1,1,1,1,1,1,0,0 --freq 0.5 --duration 20 >"$dir/vboard.out" 2>&1 &
+vb=$!
+"$ursim" --robot ur5 --rt-port 0 --dashboard-port 0 --duration-s 20 >"$dir/ursim.out" 2>&1 &
+us=$!
+trap 'kill $vb $us 2>/dev/null || true' EXIT
+for _ in $(seq 50); do
+  grep -q "listening on" "$dir/vboard.out" && grep -q "^petmoco-ursim: rt" "$dir/ursim.out" && break
+  sleep 0.1
+done
+bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
+rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
+[ -n "$bport" ] && [ -n "$rport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
+"$track" --board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes \
+  --preload-zero --duration 2 --log "$dir/track.csv"
+n=$(grep -c ",speedl," "$dir/track.csv")
+echo "speedl cycles: $n"
+[ "$n" -gt 100 ]

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+// petmoco-track against a board and a UR5: adapters from petmoco::board::Board and
+// petmoco::ur::RtClient to the control interfaces, and the two real-time loops.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "petmoco/rt/ur5_loop.hpp"
+
+namespace petmoco::track {
+
+/// Settings of a hardware (or petmoco-vboard + petmoco-ursim) run.
+struct HardwareOptions {
+  std::string board_ip;
+  std::string robot_ip;
+  std::uint16_t board_port = 1394;
+  std::uint16_t robot_port = 30003;
+  bool yes = false;           ///< Do not ask before moving.
+  bool preload_zero = false;  ///< Preload channels 1-6 to 0 (the helmet is at nominal now).
+  bool realtime = false;      ///< Try SCHED_FIFO for the 1 kHz thread.
+  double duration_s = 0.0;    ///< 0: until Ctrl-C or a stop.
+  std::string log_path;       ///< CSV, one row per UR5 cycle (written after the run).
+  rt::Ur5LoopConfig ur5;
+};
+
+/// Connects to both, asks before moving (unless yes), runs the encoder interface at 1 kHz in its
+/// own thread and the UR5 loop paced by the robot's packets in this one until `stop`, the duration
+/// or a safety stop; then sends stops. Prints every safety event. Returns the exit code (0: ended
+/// by duration or Ctrl-C; 1: a safety stop or a failure; 2: refused to move).
+/// @throws petmoco::Error from the set-up (connection, discovery).
+int runHardware(const HardwareOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace petmoco::track
