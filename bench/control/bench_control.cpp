@@ -22,9 +22,9 @@ std::vector<control::EncoderSample> movingSamples(const kin::StringPlatform& pla
   out.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     const double t = 1e-3 * k;
-    const kin::Pose p = kin::Pose::fromXyzRpyDeg(
-        10.0 * std::sin(2.0 * t), 5.0 * std::sin(1.3 * t), 3.0 * std::sin(0.7 * t),
-        4.0 * std::sin(1.1 * t), 3.0 * std::sin(0.9 * t), 5.0 * std::sin(1.7 * t));
+    const kin::Pose p = kin::Pose::fromXyzRpyDeg(10.0 * std::sin(2.0 * t), 5.0 * std::sin(1.3 * t),
+                                                 3.0 * std::sin(0.7 * t), 4.0 * std::sin(1.1 * t),
+                                                 3.0 * std::sin(0.9 * t), 5.0 * std::sin(1.7 * t));
     const kin::Vector6 c = platform.countsFromLengths(platform.lengths(p));
     control::EncoderSample s;
     s.t_ns = (k + 1) * kMs;
@@ -122,11 +122,15 @@ void BM_RealLoop1kHzJitter(benchmark::State& state) {
   }
   const rt::StatsSummary period = rt::summarize(task.stats().period);
   const rt::StatsSummary late = rt::summarize(task.stats().lateness);
+  const rt::StatsSummary jitter = rt::summarize(task.stats().period_error);
   const rt::StatsSummary compute = rt::summarize(task.stats().compute);
   state.counters["period_p50_us"] = period.p50_us;
   state.counters["period_p99_us"] = period.p99_us;
   state.counters["period_min_us"] = period.min_us;
   state.counters["period_max_us"] = period.max_us;
+  state.counters["jitter_p50_us"] = jitter.p50_us;
+  state.counters["jitter_p99_us"] = jitter.p99_us;
+  state.counters["jitter_max_us"] = jitter.max_us;
   state.counters["late_p50_us"] = late.p50_us;
   state.counters["late_p99_us"] = late.p99_us;
   state.counters["late_max_us"] = late.max_us;

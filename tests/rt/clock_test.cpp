@@ -46,6 +46,7 @@ TEST(PeriodicTask, RunsOnAbsoluteDeadlinesWithExactPeriodsInSimulatedTime) {
   EXPECT_EQ(task.stats().period.quantile(0.5), kMs);
   EXPECT_EQ(task.stats().period.max(), kMs);
   EXPECT_EQ(task.stats().compute.max(), 300'000);
+  EXPECT_EQ(task.stats().period_error.max(), 0);
   EXPECT_EQ(task.stats().overruns, 0u);
 }
 
@@ -66,6 +67,8 @@ TEST(PeriodicTask, OverrunSkipsMissedDeadlinesAndStaysOnTheGrid) {
   const std::vector<std::int64_t> expected = {1 * kMs, 2 * kMs, 3 * kMs, 6 * kMs, 7 * kMs};
   EXPECT_EQ(starts, expected);
   EXPECT_EQ(task.stats().overruns, 2u);
+  // Periods 1, 1, 3, 1 ms: the error is 2 ms once.
+  EXPECT_EQ(task.stats().period_error.max(), 2 * kMs);
 }
 
 TEST(PeriodicTask, StopsWhenTheBodyReturnsFalseOrTheFlagIsSet) {

@@ -55,12 +55,16 @@ StatsSummary summarize(const DurationHistogram& histogram) noexcept;
 struct LoopStats {
   DurationHistogram period;
   DurationHistogram compute;
-  /// |actual start - deadline| (wake-up latency), for absolute-deadline loops.
+  /// |period - nominal period|: the period jitter at the histogram's relative resolution (the
+  /// period histogram itself has 16 us buckets around 1 ms).
+  DurationHistogram period_error;
+  /// Actual start - deadline (wake-up latency), for absolute-deadline loops.
   DurationHistogram lateness;
   std::uint64_t overruns = 0;  ///< Deadlines skipped because a cycle ran past the next one.
 
   void reset() noexcept {
     period.reset();
+    period_error.reset();
     compute.reset();
     lateness.reset();
     overruns = 0;

@@ -31,7 +31,11 @@ class PeriodicTask {
       clock_->sleepUntilNs(deadline);
       const std::int64_t start = clock_->nowNs();
       stats_.lateness.record(start - deadline);
-      if (previous_start >= 0) stats_.period.record(start - previous_start);
+      if (previous_start >= 0) {
+        const std::int64_t period = start - previous_start;
+        stats_.period.record(period);
+        stats_.period_error.record(period > period_ns_ ? period - period_ns_ : period_ns_ - period);
+      }
       previous_start = start;
       const bool keep_going = body(deadline);
       const std::int64_t end = clock_->nowNs();
