@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// UR5 (CB3) and UR3 arms: DH tables, forward kinematics, geometric Jacobian, joint limits.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+namespace petmoco::ursim {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+enum class RobotModel : std::uint8_t { kUr5, kUr3 };
+
+/// Parses "ur5" / "ur3"; false otherwise.
+bool parseRobotModel(std::string_view text, RobotModel& out) noexcept;
+std::string_view robotModelName(RobotModel model) noexcept;
+
+/// Standard DH parameters (theta offsets all 0) and limits of one arm.
+struct RobotSpec {
+  RobotModel model = RobotModel::kUr5;
+  std::array<double, 6> d{};                ///< m
+  std::array<double, 6> a{};                ///< m
+  std::array<double, 6> alpha{};            ///< rad
+  std::array<double, 6> max_joint_speed{};  ///< rad/s
+  std::array<double, 6> q_min{};            ///< rad
+  std::array<double, 6> q_max{};            ///< rad
+  std::array<double, 6> q_home{};           ///< A well-conditioned start pose, rad.
+};
+
+/// UR5 CB3: d1 0.089159, a2 -0.425, a3 -0.39225, d4 0.10915, d5 0.09465, d6 0.0823 m, 180 deg/s
+/// every joint, +-360 deg (reference ur-interface.md section 4). UR3: d1 0.1519, a2 -0.24365,
+/// a3 -0.21325, d4 0.11235, d5 0.08535, d6 0.0819 m (UR's DH article), 180 deg/s base/shoulder/
+/// elbow and 360 deg/s wrists (UR3 data sheet), +-360 deg.
+const RobotSpec& robotSpec(RobotModel model) noexcept;
+
+/// Kinematics of one arm (the flange is the TCP).
+class UrKinematics {
+ public:
+  explicit UrKinematics(const RobotSpec& spec) noexcept : spec_(spec) {}
+
+  /// Base-to-flange transform (positions in m).
+  Eigen::Isometry3d forward(const Vector6& q) const noexcept;
+  /// Geometric Jacobian in the base frame: [v; w] = J(q) qd, v of the flange origin.
+  Matrix6 jacobian(const Vector6& q) const noexcept;
+  /// sigma_max / sigma_min of J(q) (infinity when singular).
+  double conditionNumber(const Vector6& q) const noexcept;
+
+  const RobotSpec& spec() const noexcept { return spec_; }
+
+ private:
+  RobotSpec spec_;
+};
+
+/// UR tool_vector: (x, y, z, rx, ry, rz) with a rotation vector.
+std::array<double, 6> toToolVector(const Eigen::Isometry3d& T) noexcept;
+
+}  // namespace petmoco::ursim

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// petmoco-ur: talk to a UR controller's real-time interface; `status` prints its state as JSON.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <string>
+
+#include "json.hpp"
+#include "petmoco/error.hpp"
+#include "petmoco/ur/rt_client.hpp"
+#include "petmoco/version.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"UR real-time interface (port 30003) client."};
+  app.set_version_flag("--version", std::string(petmoco::versionString()));
+  app.require_subcommand(1);
+  auto* status = app.add_subcommand(
+      "status",
+      "Print the decoded robot state as one JSON line (one line per packet with --follow)");
+  std::string host;
+  int port = 30003;
+  bool follow = false;
+  std::uint64_t count = 0;
+  int timeout_ms = 2000;
+  std::string expect;
+  status->add_option("--host", host, "Controller address")->required();
+  status->add_option("--port", port, "Real-time port")->check(CLI::Range(1, 65535));
+  status->add_flag("-f,--follow", follow, "Keep printing, one line per packet, until Ctrl-C");
+  status->add_option("-n,--count", count, "With --follow: stop after this many packets");
+  status->add_option("--timeout-ms", timeout_ms, "Give up when no packet arrives for this long")
+      ->check(CLI::Range(1, 600000));
+  status->add_option(
+      "--expect-version", expect,
+      "Accept only this software version's packets (e.g. 3.2, 1060); default: detect");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  petmoco::ur::RtClientConfig cfg;
+  cfg.host = host;
+  cfg.port = static_cast<std::uint16_t>(port);
+  cfg.connect_timeout = std::chrono::milliseconds(timeout_ms);
+  if (!expect.empty()) {
+    cfg.expected_version = petmoco::ur::parseRtVersion(expect);
+    if (cfg.expected_version == petmoco::ur::RtVersion::kUnknown) {
+      std::cerr << "petmoco-ur: unknown version '" << expect << "'\n";
+      return 2;
+    }
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  petmoco::ur::RtClient client(cfg);
+  try {
+    client.connect();
+  } catch (const petmoco::Error& e) {
+    std::cerr << "petmoco-ur: " << e.what() << "\n";
+    return 1;
+  }
+  std::uint64_t printed = 0;
+  auto last_packet = std::chrono::steady_clock::now();
+  while (g_stop == 0) {
+    if (client.waitForState(std::chrono::milliseconds(50))) {
+      last_packet = std::chrono::steady_clock::now();
+      std::cout << petmoco::urtool::stateJson(client.latest(), client.stats()) << std::endl;
+      ++printed;
+      if (!follow || (count > 0 && printed >= count)) return 0;
+      continue;
+    }
+    if (!client.connected()) {
+      std::cerr << "petmoco-ur: connection closed by " << host << ":" << port << "\n";
+      return 1;
+    }
+    if (std::chrono::steady_clock::now() - last_packet > std::chrono::milliseconds(timeout_ms)) {
+      std::cerr << "petmoco-ur: no packet from " << host << ":" << port << " within " << timeout_ms
+                << " ms\n";
+      return 1;
+    }
+  }
+  return 0;
+}

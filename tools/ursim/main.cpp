@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: MIT
+// petmoco-ursim: a UR controller (UR5/UR3) on loopback TCP: 30003 real-time, 29999 dashboard.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "petmoco/error.hpp"
+#include "petmoco/ursim/server.hpp"
+#include "petmoco/version.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Simulated UR controller: real-time interface packets at 125 Hz in the chosen software "
+      "version's layout, the URScript subset speedl/stopl/speedj/stopj (anything else is "
+      "rejected with a logged error), a minimal dashboard, safety stops and transport faults. "
+      "Prints 'petmoco-ursim: rt ADDR:PORT dashboard ADDR:PORT' when listening."};
+  petmoco::ursim::ServerConfig cfg;
+  std::string robot = "ur5";
+  std::string sw_version;
+  int rt_port = 30003;
+  int dash_port = 29999;
+  int port_base = -1;
+  double latency_ms = cfg.controller.command_latency_s * 1e3;
+  double servo_ms = cfg.controller.servo_time_constant_s * 1e3;
+  double late_ms = cfg.faults.late_s * 1e3;
+  double duration_s = 0.0;
+  double estop_at_s = -1.0;
+  bool quiet = false;
+  app.add_option("--robot", robot, "ur5 or ur3")->check(CLI::IsMember({"ur5", "ur3"}));
+  auto* version_opt = app.add_option(
+      "--version,--controller-version", sw_version,
+      "Controller software version whose packet layout is sent: 1.6 1.7 1.8 3.0 3.2 3.5 3.10 "
+      "3.14 (= 3.x, the default) 5.10, or a size such as 1060. Without a value: print "
+      "petmoco's version and exit");
+  version_opt->expected(0, 1);
+  app.add_option("--bind", cfg.bind_address, "IPv4 address to listen on (loopback by default)");
+  app.add_option("--rt-port", rt_port, "Real-time interface port (0 = any free port)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--dashboard-port", dash_port, "Dashboard port (0 = any free port)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--port-base", port_base,
+                 "Shift both ports: real-time = BASE+3, dashboard = BASE-1 (30000 gives UR's)")
+      ->check(CLI::Range(1, 65532));
+  app.add_option("--latency-ms", latency_ms, "Extra command-to-motion latency")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--servo-lag-ms", servo_ms, "Servo first-order time constant")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--singularity-limit", cfg.controller.singularity_condition_limit,
+                 "Protective stop when cond(J) exceeds this");
+  app.add_option("--drop-every", cfg.faults.drop_every, "Fault: skip every N-th packet");
+  app.add_option("--late-every", cfg.faults.late_every, "Fault: hold every N-th packet");
+  app.add_option("--late-ms", late_ms, "How long a late packet is held")
+      ->check(CLI::Range(0.0, 5000.0));
+  app.add_flag("--split", cfg.faults.split, "Fault: send every packet in three writes");
+  app.add_flag("--coalesce", cfg.faults.coalesce, "Fault: send packets in pairs");
+  app.add_option("--garbage-every", cfg.faults.garbage_every,
+                 "Fault: 7 garbage bytes before every N-th packet");
+  app.add_option("--disconnect-after", cfg.faults.disconnect_after,
+                 "Fault: close each client after N packets");
+  app.add_option("--estop-at-s", estop_at_s, "Press the emergency stop at this controller time");
+  app.add_option("--duration-s", duration_s, "Stop after this long (0 = until Ctrl-C)")
+      ->check(CLI::Range(0.0, 1e9));
+  app.add_flag("-q,--quiet", quiet, "Do not log rejected scripts and safety events");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (version_opt->count() > 0 && sw_version.empty()) {
+    std::cout << "petmoco-ursim " << petmoco::versionString() << "\n";
+    return 0;
+  }
+  if (!petmoco::ursim::parseRobotModel(robot, cfg.controller.robot)) return 2;
+  if (!sw_version.empty()) {
+    cfg.controller.version = petmoco::ur::parseRtVersion(sw_version);
+    if (cfg.controller.version == petmoco::ur::RtVersion::kUnknown) {
+      std::cerr << "petmoco-ursim: unknown controller version '" << sw_version << "'\n";
+      return 2;
+    }
+  }
+  if (cfg.controller.version == petmoco::ur::RtVersion::kV5_10) cfg.controller.period_s = 0.002;
+  if (port_base >= 0) {
+    rt_port = port_base + 3;
+    dash_port = port_base - 1;
+  }
+  cfg.rt_port = static_cast<std::uint16_t>(rt_port);
+  cfg.dashboard_port = static_cast<std::uint16_t>(dash_port);
+  cfg.controller.command_latency_s = latency_ms * 1e-3;
+  cfg.controller.servo_time_constant_s = servo_ms * 1e-3;
+  cfg.faults.late_s = late_ms * 1e-3;
+
+  petmoco::ursim::UrSimServer server(cfg);
+  if (!quiet) {
+    server.withController([](petmoco::ursim::UrController& c) {
+      c.setLogSink([](std::string_view line) { std::cerr << "petmoco-ursim: " << line << "\n"; });
+    });
+  }
+  try {
+    server.start();
+  } catch (const petmoco::Error& e) {
+    std::cerr << "petmoco-ursim: " << e.what() << "\n";
+    return 1;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::cout << "petmoco-ursim: rt " << cfg.bind_address << ":" << server.rtPort() << " dashboard "
+            << cfg.bind_address << ":" << server.dashboardPort() << " robot " << robot
+            << " version " << petmoco::ur::rtVersionName(cfg.controller.version) << " ("
+            << petmoco::ur::rtPacketSize(cfg.controller.version) << " bytes)" << std::endl;
+  const auto start = std::chrono::steady_clock::now();
+  bool estopped = false;
+  while (g_stop == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (duration_s > 0.0 &&
+        std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration_s)) {
+      break;
+    }
+    if (estop_at_s >= 0.0 && !estopped) {
+      server.withController([&](petmoco::ursim::UrController& c) {
+        if (c.time() >= estop_at_s) {
+          c.injectEmergencyStop();
+          estopped = true;
+        }
+      });
+    }
+  }
+  server.stop();
+  std::uint64_t accepted = 0, rejected = 0;
+  server.withController([&](petmoco::ursim::UrController& c) {
+    accepted = c.scriptsAccepted();
+    rejected = c.scriptsRejected();
+  });
+  std::cout << "petmoco-ursim: packets " << server.packetsSent() << " clients "
+            << server.clientsAccepted() << " scripts accepted " << accepted << " rejected "
+            << rejected << std::endl;
+  return 0;
+}
