@@ -72,7 +72,9 @@ void printEvent(const control::SafetyEvent& e, std::int64_t start_ns) {
 
 int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   rt::SteadyClock clock;
-  const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  const kin::StringPlatform platform = o.geometry_path.empty()
+                                           ? kin::StringPlatform::proposedGeometry()
+                                           : kin::StringPlatform::load(o.geometry_path);
 
   std::unique_ptr<board::Board> b = board::Board::open(o.board_ip, o.board_port);
   std::fprintf(stderr, "petmoco-track: board %u (%s, firmware %u) at %s\n", b->node(),

@@ -22,6 +22,7 @@ struct HardwareOptions {
   bool realtime = false;      ///< Try SCHED_FIFO for the 1 kHz thread.
   double duration_s = 0.0;    ///< 0: until Ctrl-C or a stop.
   std::string log_path;       ///< CSV, one row per UR5 cycle (written after the run).
+  std::string geometry_path;  ///< String geometry file; empty: the proposed geometry.
   rt::Ur5LoopConfig ur5;
 };
 

@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
   app.add_option("--kp", kp, "K_p of equation 1 (1/s), translation and rotation")
       ->check(CLI::PositiveNumber);
   app.add_option("--trajectory", sim.trajectory_path, "Head trajectory CSV for --simulate");
+  app.add_option("--geometry", sim.geometry_path,
+                 "String geometry file (default: the proposed 6-6 geometry)");
   app.add_option("--latency-ms", sim.robot_latency_ms,
                  "--simulate: command-to-motion latency of the robots (ms)")
       ->check(CLI::NonNegativeNumber);
@@ -137,6 +139,7 @@ int main(int argc, char** argv) {
   hw.realtime = realtime;
   hw.duration_s = sim.duration_s;
   hw.log_path = log_path;
+  hw.geometry_path = sim.geometry_path;
   hw.ur5 = sim.ur5;
   try {
     return petmoco::track::runHardware(hw, g_stop);

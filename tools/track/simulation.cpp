@@ -117,7 +117,9 @@ SimSummary runSimulation(const SimOptions& options, const std::atomic<bool>& sto
   const double length_s = trajectory.samples.back().t - trajectory.samples.front().t;
   const double duration_s = options.duration_s > 0.0 ? options.duration_s : length_s;
 
-  const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  const kin::StringPlatform platform = options.geometry_path.empty()
+                                           ? kin::StringPlatform::proposedGeometry()
+                                           : kin::StringPlatform::load(options.geometry_path);
   rt::EncoderInterface encoder(platform);
   rt::Ur5Loop loop(options.ur5);
   rt::LatestValue<control::HeadMeasurement> box;

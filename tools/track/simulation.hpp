@@ -15,6 +15,7 @@ namespace petmoco::track {
 /// Settings of the simulation.
 struct SimOptions {
   std::string trajectory_path;  ///< Head trajectory CSV (motion::readTrajectoryCsv).
+  std::string geometry_path;    ///< String geometry file; empty: the proposed geometry.
   double duration_s = 0.0;      ///< 0: the trajectory's length.
   double skip_s = 1.0;          ///< Left out of the error statistics (start-up).
   rt::Ur5LoopConfig ur5;        ///< The paper's controller and the safety limits.
