@@ -170,3 +170,34 @@ TEST(RtPacket, VersionNamesAndAliases) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RtPacket, DecodesTheReferencesCb2Packet) {
+  // Reference 1.5: values of a real 812-byte SW 1.8 packet printed in a README (code index file
+  // id 42820440447); placed here at the reference 1.5 offsets by the test's own builder.
+  auto p = urtest::blank(812);
+  urtest::putDouble(p, 4, 1504.03);
+  const double tool[6] = {0.32087, 0.193182, 0.603869, -1.22156, 1.20834, -1.22965};
+  for (int i = 0; i < 6; ++i) urtest::putDouble(p, 588 + 8 * i, tool[i]);
+  const double accel[3] = {9.98, 0.50, 0.86};
+  for (int i = 0; i < 3; ++i) urtest::putDouble(p, 396 + 8 * i, accel[i]);
+  urtest::putDouble(p, 692, 28.5);
+  urtest::putDouble(p, 692 + 40, 35.2);
+  urtest::putDouble(p, 740, 0.025572);
+  urtest::putDouble(p, 748, 8.0);
+  urtest::putDouble(p, 756, 0.0);  // CB2 RUNNING
+  for (int i = 0; i < 6; ++i) urtest::putDouble(p, 764 + 8 * i, 253.0);
+  RobotState s;
+  ASSERT_EQ(decodeRtPacket(p.data(), p.size(), s), DecodeStatus::kOk);
+  EXPECT_EQ(s.version, RtVersion::kV1_8);
+  EXPECT_EQ(s.time_s, 1504.03);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(s.tcp_pose[i], tool[i]);
+  EXPECT_EQ(s.motor_temperatures[0], 28.5);
+  EXPECT_EQ(s.motor_temperatures[5], 35.2);
+  EXPECT_EQ(s.robot_mode, petmoco::ur::robot_mode::kCb2Running);
+  for (int m : s.joint_modes) EXPECT_EQ(m, petmoco::ur::joint_mode::kRunning);
+  EXPECT_FALSE(s.has_safety_mode);
+}
+
+}  // namespace

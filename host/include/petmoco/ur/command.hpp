@@ -33,10 +33,10 @@ using Command = std::variant<SpeedL, StopL, StopJ>;
 
 /// What a command may ask for; it is clamped to these before it is formatted.
 struct CommandLimits {
-  double max_linear_speed = 0.25;           ///< m/s (the CB3 recovery-mode TCP limit).
+  double max_linear_speed = 0.5;            ///< m/s
   double max_angular_speed = 1.0;           ///< rad/s
-  double max_linear_acceleration = 3.0;     ///< m/s^2
-  double max_angular_acceleration = 6.0;    ///< rad/s^2
+  double max_linear_acceleration = 10.0;    ///< m/s^2
+  double max_angular_acceleration = 10.0;   ///< rad/s^2
   double max_time_s = 1.0;                  ///< Longest speedl time argument.
   double max_stop_deceleration = 10.0;      ///< m/s^2 (stopl) and rad/s^2 (stopj)
   double fallback_stop_deceleration = 2.0;  ///< Used when a command is not finite.
