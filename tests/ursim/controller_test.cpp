@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "petmoco/ur/rt_packet.hpp"
@@ -133,6 +134,68 @@ TEST(UrController, SpeedJAndStopJInJointSpace) {
   EXPECT_NEAR(travelled, 0.125 + 0.5 * t_hold + 0.5 * kDt + 0.0625, 1e-9);
 }
 
+TEST(UrController, MoveJFollowsTheTrapezoidOfItsLeadingJoint) {
+  // Leading joint 1.0 rad with a = 1.4 rad/s^2, v = 1.05 rad/s: accelerate 0.75 s (0.39375 rad),
+  // cruise, brake 0.75 s; T = 1.0 / 1.05 + 0.75 = 1.70238 s. Joint 2 moves half as far, in step.
+  UrController c(ideal());
+  auto q1 = c.state().q_actual;
+  const auto q0 = q1;
+  q1[0] += 1.0;
+  q1[1] -= 0.5;
+  char line[256];
+  std::snprintf(line, sizeof line, "movej([%.17g,%.17g,%.17g,%.17g,%.17g,%.17g], a=1.4, v=1.05)",
+                q1[0], q1[1], q1[2], q1[3], q1[4], q1[5]);
+  c.submitScript(line);
+  c.step();
+  const double T0 = c.time();  // read at the start of the next cycle
+  const double T = 1.0 / 1.05 + 0.75;
+  while (c.time() < T0 + 0.5) c.step();
+  double tau = c.time() - T0;
+  EXPECT_NEAR(c.state().qd_actual[0], 1.4 * tau, 1e-9);
+  EXPECT_NEAR(c.state().q_actual[0] - q0[0], 0.7 * tau * tau, 1e-9);
+  while (c.time() < T0 + 0.85) c.step();  // cruising: 0.75 s < tau < T - 0.75 s
+  tau = c.time() - T0;
+  EXPECT_NEAR(c.state().qd_actual[0], 1.05, 1e-9);
+  EXPECT_NEAR(c.state().qd_actual[1], -0.525, 1e-9);
+  EXPECT_NEAR(c.state().q_actual[0] - q0[0], 1.05 * (tau - 0.375), 1e-9);
+  while (c.time() < T0 + T - 1e-9) {
+    EXPECT_NE(c.state().q_actual[0], q1[0]);
+    c.step();
+  }
+  EXPECT_EQ(c.state().q_actual[0], q1[0]) << "arrives in the first cycle at or after T";
+  EXPECT_EQ(c.state().q_actual[1], q1[1]);
+  EXPECT_EQ(c.state().qd_actual[0], 0.0);
+  c.run(0.1);
+  EXPECT_EQ(c.state().q_actual, q1);
+}
+
+TEST(UrController, MoveJWithTimeAndShortMoves) {
+  UrController c(ideal());
+  auto q1 = c.state().q_actual;
+  q1[2] += 0.2;
+  char line[256];
+  std::snprintf(line, sizeof line, "movej([%.17g,%.17g,%.17g,%.17g,%.17g,%.17g],t=2.0)", q1[0],
+                q1[1], q1[2], q1[3], q1[4], q1[5]);
+  c.submitScript(line);
+  c.step();
+  const double T0 = c.time();
+  c.run(2.0 - kDt);
+  EXPECT_NE(c.state().q_actual[2], q1[2]);
+  // With t the thirds profile: v = 1.5 d / t = 0.15 rad/s, a = 4.5 d / t^2 = 0.225 rad/s^2; one
+  // cycle before the end the joint still moves at a * dt.
+  EXPECT_NEAR(c.state().qd_actual[2], 0.225 * kDt, 1e-9);
+  c.step();
+  EXPECT_NEAR(c.time() - T0, 2.0, 1e-9);
+  EXPECT_EQ(c.state().q_actual[2], q1[2]);
+  // A move while moving is refused (blending is not modelled).
+  c.submitScript("speedj([0.1,0,0,0,0,0],1,1)");
+  c.run(0.3);
+  const auto rejected = c.scriptsRejected();
+  c.submitScript(line);
+  c.run(2 * kDt);
+  EXPECT_EQ(c.scriptsRejected(), rejected + 1);
+}
+
 // The paper's ramp test (section 3.2): a ramp of 80 mm/s up to 200 mm, commanded cycle by cycle
 // with speedl of the ramp's velocity; lag = the time shift that best aligns the reported TCP
 // position with the ramp (least squares over the trajectory).
@@ -252,6 +315,36 @@ TEST(UrController, SingularityTriggersAProtectiveStopBeforeTheElbowStretches) {
   EXPECT_TRUE(logged);
 }
 
+TEST(UrController, JointPositionLimitTriggersAProtectiveStop) {
+  // Base at 3 rad/s from 0: it would pass +360 deg after about 2.1 s.
+  ControllerConfig cfg = ideal();
+  cfg.q_initial = petmoco::ursim::robotSpec(RobotModel::kUr5).q_home;
+  UrController c(cfg);
+  c.submitScript("speedj([3.0,0,0,0,0,0],10,5)");
+  c.run(3.0);
+  EXPECT_EQ(c.state().safety_mode, sm::kProtectiveStop);
+  EXPECT_EQ(c.lastStopReason(), StopReason::kJointPositionLimit);
+  // Detected in the cycle the target crosses the limit (<= 3 rad/s * 8 ms past it); the stop from
+  // 3 rad/s at 15 rad/s^2 adds 0.3 rad.
+  EXPECT_LT(c.state().q_actual[0], 2 * 3.14159265358979 + 3.0 * kDt + 0.3 + 1e-9);
+  EXPECT_GT(c.state().q_actual[0], 2 * 3.14159265358979 + 0.3 - 1e-9);
+  EXPECT_NEAR(c.state().qd_actual[0], 0.0, 1e-12);
+}
+
+TEST(UrController, InjectedProtectiveStopAbortsTheProgram) {
+  UrController c(ideal());
+  c.submitScript("speedl([0,0,0.05,0,0,0],1.0,10)");
+  c.run(0.5);
+  ASSERT_NEAR(c.state().tcp_speed[2], 0.05, 1e-9);
+  c.injectProtectiveStop();
+  c.step();
+  EXPECT_EQ(c.state().safety_mode, sm::kProtectiveStop);
+  EXPECT_EQ(c.lastStopReason(), StopReason::kInjectedProtectiveStop);
+  c.run(0.5);
+  EXPECT_NEAR(c.state().tcp_speed[2], 0.0, 1e-12);
+  EXPECT_EQ(c.state().robot_mode, petmoco::ur::robot_mode::kRunning) << "still powered";
+}
+
 TEST(UrController, EmergencyStopBrakesPowersOffAndRecovers) {
   ControllerConfig cfg = ideal();
   UrController c(cfg);
@@ -283,7 +376,9 @@ TEST(UrController, UnknownScriptIsRejectedWithALoggedErrorAndNeverRuns) {
   const auto q0 = c.state().q_actual;
   std::vector<std::string> seen;
   c.setLogSink([&](std::string_view l) { seen.emplace_back(l); });
-  const char* bad[] = {"movej([0,0,0,0,0,0],1.0,0.5)",
+  const char* bad[] = {"movej(p[0.1,0.2,0.3,0,3.14,0],1.0,0.5)",
+                       "movel(p[0.1,0.2,0.3,0,3.14,0],a=1.2,v=0.25)",
+                       "movej([0,-1.57,1.57,-1.57,-1.57,0],r=0.05)",
                        "def prog():",
                        "textmsg(\"hi\")",
                        "speedl([0.1,0,0],1.0,0.1)",

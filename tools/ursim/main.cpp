@@ -22,7 +22,7 @@ void onSignal(int) { g_stop = 1; }
 int main(int argc, char** argv) {
   CLI::App app{
       "Simulated UR controller: real-time interface packets at 125 Hz in the chosen software "
-      "version's layout, the URScript subset speedl/stopl/speedj/stopj (anything else is "
+      "version's layout, the URScript subset speedl/stopl/speedj/stopj/movej (anything else is "
       "rejected with a logged error), a minimal dashboard, safety stops and transport faults. "
       "Prints 'petmoco-ursim: rt ADDR:PORT dashboard ADDR:PORT' when listening."};
   petmoco::ursim::ServerConfig cfg;

@@ -178,6 +178,10 @@ void UrController::execute(const ScriptCommand& c, std::string_view line) {
   if (emergency_stop_) return reject(line, "robot is emergency stopped");
   if (protective_stop_) return reject(line, "robot is protective stopped");
   if (power_ != Power::kRunning) return reject(line, "robot is not running (power off or brakes)");
+  if (c.kind == ScriptKind::kMoveJ) {
+    if (startMoveJ(c, line)) ++accepted_;
+    return;
+  }
   ++accepted_;
   // A new top-level statement replaces the running program.
   const bool cartesian = c.kind == ScriptKind::kSpeedL || c.kind == ScriptKind::kStopL;
@@ -209,6 +213,70 @@ void UrController::execute(const ScriptCommand& c, std::string_view line) {
     default:
       break;
   }
+}
+
+bool UrController::startMoveJ(const ScriptCommand& c, std::string_view line) {
+  // Only from rest: blending into a running motion is not modelled.
+  if (qd_ref_.cwiseAbs().maxCoeff() > 1e-9 || v_ref_.cwiseAbs().maxCoeff() > 1e-9) {
+    reject(line, "movej while the robot moves is not supported by the simulator");
+    return false;
+  }
+  const Vector6 q1 = toVec(c.vector);
+  const auto& spec = kin_.spec();
+  for (int i = 0; i < 6; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (q1(i) < spec.q_min[k] || q1(i) > spec.q_max[k]) {
+      reject(line, "movej target outside the joint limits");
+      return false;
+    }
+  }
+  move_q0_ = q_ref_;
+  move_dq_ = q1 - q_ref_;
+  move_d_ = move_dq_.cwiseAbs().maxCoeff();  // the leading joint's distance
+  move_v_ = c.v;
+  move_a_ = c.a;
+  if (c.has_t) {
+    // With t, v and a are not used: a symmetric trapezoid of thirds (accelerate, cruise, brake).
+    move_v_ = 1.5 * move_d_ / c.t;
+    move_a_ = 4.5 * move_d_ / (c.t * c.t);
+  }
+  move_ta_ = move_v_ / move_a_;
+  if (!(move_d_ > 0.0)) {  // already there
+    move_ta_ = move_T_ = 0.0;
+  } else if (move_d_ < move_v_ * move_ta_) {  // never reaches v: triangular
+    move_ta_ = std::sqrt(move_d_ / move_a_);
+    move_v_ = move_a_ * move_ta_;
+    move_T_ = 2.0 * move_ta_;
+  } else {
+    move_T_ = move_d_ / move_v_ + move_ta_;
+  }
+  move_start_ = time_;
+  space_ = Space::kJoint;
+  program_ = Program::kMoveJ;
+  t_end_ = std::numeric_limits<double>::infinity();
+  return true;
+}
+
+void UrController::runMoveJ(double dt) noexcept {
+  const double tau = std::min(time_ + dt - move_start_, move_T_);
+  double s = 0.0, sd = 0.0;
+  if (tau < move_ta_) {
+    s = 0.5 * move_a_ * tau * tau;
+    sd = move_a_ * tau;
+  } else if (tau < move_T_ - move_ta_) {
+    s = move_v_ * (tau - 0.5 * move_ta_);
+    sd = move_v_;
+  } else {
+    const double r = move_T_ - tau;
+    s = move_d_ - 0.5 * move_a_ * r * r;
+    sd = move_a_ * r;
+  }
+  const double f = move_d_ > 0.0 ? 1.0 / move_d_ : 0.0;
+  const Vector6 q_new =
+      tau >= move_T_ ? Vector6(move_q0_ + move_dq_) : Vector6(move_q0_ + move_dq_ * (s * f));
+  qd_mean_ = (q_new - q_ref_) / dt;
+  qd_ref_ = tau >= move_T_ ? Vector6::Zero() : Vector6(move_dq_ * (sd * f));
+  if (tau >= move_T_) program_ = Program::kNone;
 }
 
 void UrController::rampCartesian(const Vector6& target, double a_lin, double a_rot,
@@ -279,6 +347,9 @@ void UrController::runProgram(double dt) {
     case Program::kStopJ:
       rampJoint(Vector6::Zero(), a_lin_, dt);
       if (qd_ref_.isZero(0.0)) program_ = Program::kNone;
+      break;
+    case Program::kMoveJ:
+      runMoveJ(dt);
       break;
     case Program::kNone:
       space_ = Space::kJoint;

@@ -141,14 +141,17 @@ bool parseScriptLine(std::string_view line, ScriptCommand& out, std::string& err
     out.kind = ScriptKind::kStopL;
     names = {"a", "aRot"};
     required = 1;
+  } else if (fn == "movej") {
+    out.kind = ScriptKind::kMoveJ;
+    names = {"q", "a", "v", "t", "r"};
+    required = 1;
   } else if (fn == "stopj") {
     out.kind = ScriptKind::kStopJ;
     names = {"a"};
     required = 1;
   } else {
     error = "unsupported URScript function '" + fn +
-            "' (the simulator runs speedl, stopl, speedj, "
-            "stopj only)";
+            "' (the simulator runs speedl, stopl, speedj, stopj, movej only)";
     return false;
   }
   std::vector<Arg> args;
@@ -199,7 +202,8 @@ bool parseScriptLine(std::string_view line, ScriptCommand& out, std::string& err
       return false;
     }
   }
-  const bool vector_first = out.kind == ScriptKind::kSpeedL || out.kind == ScriptKind::kSpeedJ;
+  const bool vector_first = out.kind == ScriptKind::kSpeedL || out.kind == ScriptKind::kSpeedJ ||
+                            out.kind == ScriptKind::kMoveJ;
   for (std::size_t n = 0; n < names.size(); ++n) {
     if (slot[n] == nullptr) continue;
     const bool want_vector = vector_first && n == 0;
@@ -213,6 +217,22 @@ bool parseScriptLine(std::string_view line, ScriptCommand& out, std::string& err
   if (vector_first) {
     for (std::size_t i = 0; i < 6; ++i) out.vector[i] = slot[0]->values[i];
     next = 1;
+  }
+  if (out.kind == ScriptKind::kMoveJ) {
+    // URScript defaults a = 1.4 rad/s^2, v = 1.05 rad/s; with t the move takes t.
+    out.a = slot[1] != nullptr ? slot[1]->values[0] : 1.4;
+    out.v = slot[2] != nullptr ? slot[2]->values[0] : 1.05;
+    out.t = slot[3] != nullptr ? slot[3]->values[0] : 0.0;
+    out.has_t = out.t > 0.0;
+    if (out.a <= 0.0 || out.v <= 0.0 || out.t < 0.0) {
+      error = "movej: a and v must be positive, t not negative";
+      return false;
+    }
+    if (slot[4] != nullptr && slot[4]->values[0] != 0.0) {
+      error = "movej: blend radius r is not supported";
+      return false;
+    }
+    return true;
   }
   out.a = slot[next]->values[0];
   if (out.a <= 0.0) {

@@ -98,7 +98,7 @@ class UrController {
   const ControllerConfig& config() const noexcept { return config_; }
 
  private:
-  enum class Program : std::uint8_t { kNone, kSpeedL, kStopL, kSpeedJ, kStopJ };
+  enum class Program : std::uint8_t { kNone, kSpeedL, kStopL, kSpeedJ, kStopJ, kMoveJ };
   enum class Space : std::uint8_t { kCartesian, kJoint };
   enum class Power : std::uint8_t { kOff, kIdle, kRunning };
 
@@ -112,6 +112,8 @@ class UrController {
   void rampJoint(const Vector6& target, double a, double dt) noexcept;
   void decelerateJoints(double a, double dt) noexcept;
   void updateState();
+  bool startMoveJ(const ScriptCommand& cmd, std::string_view line);
+  void runMoveJ(double dt) noexcept;
 
   ControllerConfig config_;
   UrKinematics kin_;
@@ -131,6 +133,15 @@ class UrController {
   double a_rot_ = 1.0;
   double t_end_ = std::numeric_limits<double>::infinity();
   bool returns_at_speed_ = false;
+  // movej: q(t) = move_q0_ + move_dq_ * s(t - move_start_) / move_d_, s a trapezoid (v, a).
+  Vector6 move_q0_ = Vector6::Zero();
+  Vector6 move_dq_ = Vector6::Zero();
+  double move_d_ = 0.0;
+  double move_v_ = 0.0;
+  double move_a_ = 0.0;
+  double move_ta_ = 0.0;
+  double move_T_ = 0.0;
+  double move_start_ = 0.0;
 
   Vector6 q_;                          // actual joint positions
   Vector6 qd_;                         // actual joint velocities (servo output)

@@ -14,8 +14,9 @@ enum class ScriptKind : std::uint8_t {
   kStopL,
   kSpeedJ,
   kStopJ,
-  kPowerOn,               ///< bare "power on" (sawUniversalRobot sends it on 30003)
-  kPowerOff,              ///< bare "power off"
+  kMoveJ,     ///< movej(q, a=1.4, v=1.05, t=0, r=0) with a joint vector (no pose, no blending)
+  kPowerOn,   ///< bare "power on" (sawUniversalRobot sends it on 30003)
+  kPowerOff,  ///< bare "power off"
   kUnlockProtectiveStop,  ///< bare "set unlock protective stop"
   kEmpty                  ///< blank line or comment
 };
@@ -26,6 +27,7 @@ struct ScriptCommand {
   double a = 0.0;                  ///< acceleration (stop: deceleration)
   double t = 0.0;                  ///< time argument, 0 when absent
   double a_rot = 0.0;              ///< speedl/stopl aRot, 0 when absent (= a)
+  double v = 0.0;                  ///< movej speed of the leading joint
   bool has_t = false;
 };
 
