@@ -3,12 +3,17 @@
 // command, and one simulator cycle (UR5, Cartesian speedl).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "petmoco/ur/command.hpp"
 #include "petmoco/ur/connection.hpp"
+#include "petmoco/ur/rt_client.hpp"
 #include "petmoco/ur/rt_packet.hpp"
 #include "petmoco/ursim/controller.hpp"
+#include "petmoco/ursim/server.hpp"
 
 namespace {
 
@@ -88,6 +93,66 @@ void BM_SimulatorCycle(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimulatorCycle);
+
+// petmoco-ursim's server on loopback with the socket client, in wall time: packet intervals
+// (pacing jitter) and the command-to-target latency (speedl sent right after a packet until the
+// first packet whose target TCP speed moved; the model says two cycles, ref. docs/ur.md).
+void BM_LoopbackServer(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  petmoco::ursim::ServerConfig cfg;
+  cfg.rt_port = 0;
+  cfg.dashboard_port = 0;
+  petmoco::ursim::UrSimServer server(cfg);
+  server.start();
+  petmoco::ur::RtClientConfig cc;
+  cc.port = server.rtPort();
+  petmoco::ur::RtClient client(cc);
+  client.connect();
+  std::vector<double> intervals, latencies;
+  for (auto _ : state) {
+    auto last = Clock::now();
+    client.waitForState(std::chrono::milliseconds(100));
+    last = Clock::now();
+    for (int i = 0; i < 250; ++i) {
+      client.waitForState(std::chrono::milliseconds(100));
+      const auto now = Clock::now();
+      intervals.push_back(std::chrono::duration<double, std::milli>(now - last).count());
+      last = now;
+    }
+    for (int trial = 0; trial < 10; ++trial) {
+      client.waitForState(std::chrono::milliseconds(100));
+      petmoco::ur::SpeedL s;
+      s.twist = {0.01, 0, 0, 0, 0, 0};
+      s.acceleration = 10.0;
+      s.time_s = 0.1;
+      const auto t0 = Clock::now();
+      client.send(s);
+      while (std::fabs(client.latest().tcp_speed_target[0]) == 0.0) {
+        client.waitForState(std::chrono::milliseconds(100));
+      }
+      latencies.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      client.send(petmoco::ur::StopL{10.0});
+      while (std::fabs(client.latest().tcp_speed[0]) > 0.0 ||
+             std::fabs(client.latest().tcp_speed_target[0]) > 0.0) {
+        client.waitForState(std::chrono::milliseconds(100));
+      }
+    }
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m += x;
+    return v.empty() ? 0.0 : m / static_cast<double>(v.size());
+  };
+  std::vector<double> dev;
+  for (double x : intervals) dev.push_back(std::fabs(x - 8.0));
+  std::sort(dev.begin(), dev.end());
+  state.counters["interval_mean_ms"] = mean(intervals);
+  state.counters["interval_dev_p99_ms"] = dev.empty() ? 0.0 : dev[dev.size() * 99 / 100];
+  state.counters["cmd_to_target_ms"] = mean(latencies);
+  state.counters["missed_cycles"] = static_cast<double>(client.stats().missed_cycles);
+  server.stop();
+}
+BENCHMARK(BM_LoopbackServer)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

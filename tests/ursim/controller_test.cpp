@@ -465,4 +465,33 @@ TEST(InProcessConnection, DrivesTheControllerThroughTheClientCodec) {
   EXPECT_EQ(std::string(conn.lastLine()).rfind("stopl(", 0), 0u);
 }
 
+TEST(InProcessConnection, RunLoopPacesTheCallbackByPackets) {
+  // In lock-step the controller must advance between looks: step it from the callback.
+  UrController c(ideal());
+  InProcessConnection conn(c);
+  int calls = 0;
+  const auto exit = petmoco::ur::runLoop(
+      conn,
+      [&](const RobotState& s, petmoco::ur::Command& cmd) {
+        ++calls;
+        if (s.time_s >= 0.4 - 1e-9) return false;
+        SpeedL sl;
+        sl.twist = {0, 0.02, 0, 0, 0, 0};
+        sl.acceleration = 1.0;
+        cmd = sl;
+        c.step();
+        return true;
+      },
+      std::chrono::microseconds(0));
+  EXPECT_EQ(exit, petmoco::ur::LoopExit::kStopped);
+  EXPECT_EQ(calls, 51);  // t = 0, 8 ms, ..., 400 ms
+  EXPECT_EQ(conn.stats().commands_sent, 50u);
+  EXPECT_NEAR(c.state().tcp_speed[1], 0.02, 1e-9);
+  // Without a new cycle the loop ends with a timeout.
+  EXPECT_EQ(petmoco::ur::runLoop(
+                conn, [](const RobotState&, petmoco::ur::Command&) { return true; },
+                std::chrono::microseconds(0)),
+            petmoco::ur::LoopExit::kTimeout);
+}
+
 }  // namespace

@@ -80,4 +80,21 @@ class RobotConnection {
   virtual const ConnectionStats& stats() const noexcept = 0;
 };
 
+/// Why runLoop() returned.
+enum class LoopExit : std::uint8_t { kStopped, kTimeout, kSendFailed };
+
+/// The library-paced loop (libfranka's run(callback)): waits for each new state and calls
+/// `step(state, command)`; `step` returns false to stop, otherwise `command` is sent. Paced by the
+/// controller's packets: no packet within `timeout` ends the loop with kTimeout (the caller then
+/// stops the robot: the last speedl runs out after its t). Allocation-free when `step` is.
+template <typename Step>
+LoopExit runLoop(RobotConnection& connection, Step&& step, std::chrono::microseconds timeout) {
+  for (;;) {
+    if (!connection.waitForState(timeout)) return LoopExit::kTimeout;
+    Command command = StopL{};
+    if (!step(connection.latest(), command)) return LoopExit::kStopped;
+    if (!connection.send(command)) return LoopExit::kSendFailed;
+  }
+}
+
 }  // namespace petmoco::ur
