@@ -66,7 +66,7 @@ TEST(UrSimServer, ClientReceivesStateAt125HzAndMovesTheRobot) {
   petmoco::ur::SpeedL s;
   s.twist = {0.05, 0, 0, 0, 0, 0};
   s.acceleration = 1.0;
-  s.time_s = 0.1;
+  s.time_s = 0.5;  // generous, so a stalled test process does not let the program run out
   for (int k = 0; k < 40; ++k) {  // one command per packet, as sawUniversalRobot does
     client.waitForState(100ms);
     ASSERT_TRUE(client.send(s));
@@ -118,7 +118,8 @@ TEST(UrSimServer, SplitCoalescedAndGarbledSendsAreReframed) {
   RtClient client(cc);
   client.connect();
   readPackets(client, 40);
-  EXPECT_EQ(client.stats().packets, 40u);
+  EXPECT_GE(client.stats().packets, 40u);  // coalesced pairs may bring one more
+  EXPECT_LE(client.stats().packets, 41u);
   EXPECT_EQ(client.stats().missed_cycles, 0u);
   EXPECT_EQ(client.stats().decode_errors, 0u);
   EXPECT_GE(client.stats().resyncs, 9u);
