@@ -24,5 +24,6 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.sh $<TARGET_FILE:petmoco-track>
                    $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
                    ${CMAKE_CURRENT_BINARY_DIR}/e2e)
-  set_tests_properties(petmoco_track.e2e_vboard_ursim PROPERTIES LABELS control TIMEOUT 30)
+  # Alone (not next to other tests): three processes and real-time pacing.
+  set_tests_properties(petmoco_track.e2e_vboard_ursim PROPERTIES LABELS control TIMEOUT 30 RUN_SERIAL TRUE)
 endif()

@@ -17,8 +17,10 @@ done
 bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
 rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
 [ -n "$bport" ] && [ -n "$rport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
+# A shared CI machine cannot keep a 1 kHz UDP loop on time; the test checks the plumbing, so it
+# allows a 200 ms measurement age (the default 20 ms stop is tested in tests/control).
 "$track" --board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes \
-  --preload-zero --duration 2 --log "$dir/track.csv"
+  --preload-zero --duration 2 --stale-ms 200 --log "$dir/track.csv"
 n=$(grep -c ",speedl," "$dir/track.csv")
 echo "speedl cycles: $n"
 [ "$n" -gt 100 ]

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -89,6 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--delta-r-max", sim.ur5.compensation.delta_r_max_deg,
                  "delta^R_max of K_e^R (deg, paper 14)")
       ->check(CLI::PositiveNumber);
+  double stale_ms = 20.0;
+  app.add_option("--stale-ms", stale_ms,
+                 "Stop when the newest measurement is older than this (ms; 20 = 20 samples at 1 kHz)")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
   app.set_version_flag("--version", std::string(petmoco::versionString()));
   try {
     app.parse(argc, argv);
@@ -96,6 +102,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  sim.ur5.safety.max_measurement_age_ns = static_cast<std::int64_t>(stale_ms * 1e6);
   sim.ur5.compensation.kp_translation_per_s = kp;
   sim.ur5.compensation.kp_rotation_per_s = kp;
 
