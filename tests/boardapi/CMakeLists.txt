@@ -26,4 +26,5 @@ if(TARGET petmoco-regs)
                              PETMOCO_REGS_EXE="$<TARGET_FILE:petmoco-regs>")
   add_dependencies(petmoco_test_boardapi petmoco-regs)
 endif()
-gtest_discover_tests(petmoco_test_boardapi PROPERTIES LABELS boardapi)
+# Alone: the end-to-end tests run petmoco-vboard children paced to wall time.
+gtest_discover_tests(petmoco_test_boardapi PROPERTIES LABELS boardapi RUN_SERIAL TRUE)

@@ -9,4 +9,5 @@ if(TARGET petmoco-ursim AND TARGET petmoco-ur)
     PETMOCO_URSIM_EXE="$<TARGET_FILE:petmoco-ursim>" PETMOCO_UR_EXE="$<TARGET_FILE:petmoco-ur>")
   add_dependencies(petmoco_test_ursim petmoco-ursim petmoco-ur)
 endif()
-gtest_discover_tests(petmoco_test_ursim PROPERTIES LABELS ursim)
+# Alone: loopback TCP at 125 Hz on wall time.
+gtest_discover_tests(petmoco_test_ursim PROPERTIES LABELS ursim RUN_SERIAL TRUE)
