@@ -192,8 +192,9 @@ TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
   // Step 4 of the derivation needs exactly 4 counts in tau. That holds whenever the five events
   // that bound the full cycle (q5's, the edge that starts it, and q4..q1's) have one direction:
   // then the crossings are p, p+1, ..., p+4 in order, whatever happened between them. The host
-  // sees it: PERIOD [29] = 0 (q1..q4 agree) and QTR5 [30] == PERIOD [30]. Step 5 is a Taylor
-  // expansion valid for any motion. So the bound is checked on every read with both.
+  // sees it: PERIOD [29] = 0, which in this firmware means q1..q5 agree (docs/rtl.md; firmware
+  // whose [29] covers only q1..q4 also needs QTR5 [30] == PERIOD [30]). Step 5 is a Taylor
+  // expansion valid for any motion. So the bound is checked on every read with [29] clear.
   const double amp_mm = 10.0;
   const double w = 2.0 * kPi * 2.0;
   const double l0 = 500.0;
@@ -219,15 +220,16 @@ TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
              const double n0 = std::ceil((w * t0 - kPi / 2) / kPi);
              const bool turnaround_in_window = kPi / 2 + n0 * kPi <= w * s.t_s;
              if (d.dir_change) {
-               // A reversal among the edges ending q1..q4 implies a turnaround inside the window.
+               // A reversal among the edges of q1..q5 implies a turnaround inside the window.
                EXPECT_TRUE(turnaround_in_window) << "t = " << s.t_s;
                EXPECT_EQ(d.velocity_cps, 0.0);
                ++dir_change;
                return;
              }
              if (d.qtr5_positive != d.positive) {
-               // The edge that starts the cycle went the other way: 3 counts in tau, not 4. The
-               // stock decode does not flag it; report its error here, and check the optional flag.
+               // The edge that starts the cycle went the other way (3 counts in tau, not 4) and
+               // [29] did not say so: this firmware must never do that (counted, expected 0 below);
+               // the host option would catch it for firmware that does.
                EXPECT_TRUE(turnaround_in_window) << "t = " << s.t_s;
                ++qtr5_reversal;
                worst_qtr5_reversal_mm_s =
@@ -251,6 +253,7 @@ TEST(VelocityVsTruth, HeadLikeSineIsWithinTheBoundAndPredictionIsCloser) {
            });
   EXPECT_GE(checked, 900);
   EXPECT_GE(dir_change, 2);  // 4 turnarounds in 1 s at 2 Hz
+  EXPECT_EQ(qtr5_reversal, 0);  // PERIOD [29] covers q5: no 3-count cycle goes unflagged
   ASSERT_GT(n_mean, 0);
   const double mean_plain = sum_plain / n_mean / kCountsPerMm;
   const double mean_pred = sum_pred / n_mean / kCountsPerMm;

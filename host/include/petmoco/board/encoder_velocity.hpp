@@ -28,10 +28,9 @@ struct EncoderVelocityConfig {
   /// it.
   double accel_qtr1_threshold = 1.0;
   /// Not in the stock host (off by default): also report velocity 0 when QTR5's direction differs
-  /// from PERIOD's. PERIOD [29] covers the directions of the edges that end q1..q4, not of the edge
-  /// that starts the full cycle (q5's), so a reversal right at the start of the cycle goes
-  /// unflagged and the cycle then spans 3 counts, not 4 (tests/model/velocity_vs_truth_test.cpp
-  /// measures the error this leaves near turnarounds).
+  /// from PERIOD's. Our firmware's PERIOD [29] already covers q5, the edge that starts the full
+  /// cycle; firmware whose [29] covers only q1..q4 leaves a reversal right at the start of the cycle
+  /// unflagged, and the cycle then spans 3 counts, not 4. This option catches that on the host.
   bool zero_on_qtr5_reversal = false;
 };
 
