@@ -4,4 +4,6 @@
 target_sources(petmoco_host PRIVATE
   encoder_interface.cpp
   ur5_loop.cpp
-  adapters.cpp)
+  adapters.cpp
+  head_replay_loop.cpp
+  run_log.cpp)

@@ -17,7 +17,10 @@ bool BoardMeasurementSource::read(EncoderSample& out) noexcept {
     const board::ChannelFeedback& ch = feedback_.channel[static_cast<std::size_t>(i)];
     out.counts[static_cast<std::size_t>(i)] = ch.count;
     out.count_rates_cps[i] = ch.velocity.velocity_cps;
+    out.count_accel_cps2[i] = ch.velocity.acceleration_cps2;
+    out.predicted_rates_cps[i] = ch.velocity.predicted_cps;
   }
+  out.board_time_s = feedback_.time_s;
   out.rates_valid = true;
   return true;
 }

@@ -20,7 +20,20 @@ EncoderInterface::EncoderInterface(const kin::StringPlatform& platform,
     : platform_(&platform),
       tracker_(platform, config.fk),
       pose_filters_(makeFilters(config.filter_window)),
-      twist_filters_(makeFilters(config.filter_window)) {}
+      twist_filters_(makeFilters(config.filter_window)),
+      rate_source_(config.rate_source) {}
+
+const char* toString(RateSource source) noexcept {
+  switch (source) {
+    case RateSource::kBoardVelocity:
+      return "board-velocity";
+    case RateSource::kBoardPredicted:
+      return "board-predicted";
+    case RateSource::kDifference:
+      return "difference";
+  }
+  return "?";
+}
 
 void EncoderInterface::reset(const kin::Pose& pose) noexcept {
   tracker_.reset(pose);
@@ -43,8 +56,10 @@ control::HeadMeasurement EncoderInterface::process(const control::EncoderSample&
   m.fk_condition = fk.condition;
   m.T_ring_helmet = fk.T_ring_helmet;
 
-  if (sample.rates_valid) {
-    m.rates_mm_s = platform_->stringRatesFromCountRates(sample.count_rates_cps);
+  if (sample.rates_valid && rate_source_ != RateSource::kDifference) {
+    m.rates_mm_s = platform_->stringRatesFromCountRates(
+        rate_source_ == RateSource::kBoardPredicted ? sample.predicted_rates_cps
+                                                    : sample.count_rates_cps);
   } else if (have_previous_ && sample.t_ns > previous_t_ns_) {
     const double dt_s = static_cast<double>(sample.t_ns - previous_t_ns_) * kSPerNs;
     m.rates_mm_s = (m.lengths_mm - previous_lengths_) / dt_s;

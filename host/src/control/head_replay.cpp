@@ -71,4 +71,9 @@ HeadReplayTerms HeadReplayController::step(std::size_t k, const RobotPose& measu
   return computeHeadReplay(target, feed_forward, measured, measured_twist, config_);
 }
 
+DesiredState HeadReplayController::desired(std::size_t k) const noexcept {
+  const std::size_t n = trajectory_.samples.size();
+  return desiredFromSample(trajectory_.samples[k < n ? k : n - 1], T_base_origin_);
+}
+
 }  // namespace petmoco::control

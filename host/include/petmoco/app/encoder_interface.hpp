@@ -14,9 +14,18 @@
 namespace petmoco::app {
 
 /// Settings of the encoder interface.
+/// Which string rate the encoder interface turns into the helmet twist.
+enum class RateSource : std::uint8_t {
+  kBoardVelocity,   ///< The board's edge-timing velocity 4/period (the paper's l_dot_m).
+  kBoardPredicted,  ///< The board's predicted velocity (extrapolated with RUN and QTR1/QTR5).
+  kDifference,      ///< Difference of consecutive lengths over their timestamps.
+};
+const char* toString(RateSource source) noexcept;
+
 struct EncoderInterfaceConfig {
   kin::FkOptions fk;       ///< FK settings (warm start is always used).
   int filter_window = 30;  ///< The paper's 30-sample moving average on e_x and e_x_dot.
+  RateSource rate_source = RateSource::kBoardVelocity;
 };
 
 /// Counters of the encoder interface.
@@ -64,6 +73,7 @@ class EncoderInterface {
   bool have_previous_ = false;
   std::uint64_t sequence_ = 0;
   EncoderInterfaceCounters counters_;
+  RateSource rate_source_;
 };
 
 }  // namespace petmoco::app

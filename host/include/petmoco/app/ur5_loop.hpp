@@ -56,6 +56,8 @@ class Ur5Loop {
   void requestStop(std::int64_t now_ns) noexcept;
 
   const Ur5Cycle& last() const noexcept { return cycle_; }
+  /// The robot state of the last runOnce() (for the log).
+  const control::RobotState& robot() const noexcept { return robot_; }
   control::SafetyMonitor& safety() noexcept { return safety_; }
   const control::SafetyMonitor& safety() const noexcept { return safety_; }
   bool stopped() const noexcept { return safety_.stopped(); }

@@ -51,6 +51,8 @@ class HeadReplayController {
   /// last pose.
   HeadReplayTerms step(std::size_t k, const RobotPose& measured,
                        const Vector6& measured_twist) const noexcept;
+  /// x_d and x_dot_d of sample k (the last sample past the end) in the UR3 base frame.
+  DesiredState desired(std::size_t k) const noexcept;
   std::size_t size() const noexcept { return trajectory_.samples.size(); }
   const HeadReplayConfig& config() const noexcept { return config_; }
 

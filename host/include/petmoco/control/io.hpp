@@ -21,9 +21,14 @@ struct RobotPose {
 struct EncoderSample {
   std::int64_t t_ns = 0;  ///< Time of the read (the encoder interface's clock).
   kin::Counts counts{};   ///< Counts relative to each string's offset (kin::StringPlatform).
-  /// Count rates (counts/s) from the board's edge timing; used when rates_valid.
+  /// Count rates (counts/s) from the board's edge timing (4/period); used when rates_valid.
   Vector6 count_rates_cps = Vector6::Zero();
+  /// The board's edge-timing acceleration (counts/s^2, from QTR1/QTR5) and predicted velocity
+  /// (counts/s, the rate extrapolated over the time since the last edge, RUN), as on the board.
+  Vector6 count_accel_cps2 = Vector6::Zero();
+  Vector6 predicted_rates_cps = Vector6::Zero();
   bool rates_valid = false;  ///< False: the encoder interface differentiates the lengths.
+  double board_time_s = 0.0;  ///< The board's time of the sample (its summed timestamps).
 };
 
 /// What the 1 kHz encoder interface publishes every cycle (the paper's l_m, l_dot_m through FK and

@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: MIT
+// The lab in one process: the whole system in lock step on simulated time, every layer real.
+//
+//   head trajectory -> HeadReplayController -> UrRobotIo -> InProcessConnection -> URScript ->
+//   UR3 (ursim UrController) -> helmet pose;  UR5 (ursim) -> ring pose;
+//   strings = IK(T_ring_helmet) -> plant::StringLines (60 counts/mm, drum index) -> A/B/I lines ->
+//   firmware (cosim::BoardStepper: the reference model or the Verilated RTL) -> Ethernet frames ->
+//   CoreDatagramHandler -> net::InProcessTransport -> board::Board::readFeedback ->
+//   BoardMeasurementSource -> EncoderInterface (1 kHz) -> LatestValue -> Ur5Loop (125 Hz, paced
+//   by the UR5's packets) -> UrRobotIo -> URScript -> UR5.
+//
+// The host side is the library a real deployment links; only the transports are in-process.
+// docs/experiments.md ("The lab") describes the scene, the schedule and why it is causal.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "petmoco/board/board.hpp"
+#include "petmoco/app/adapters.hpp"
+#include "petmoco/control/head_replay.hpp"
+#include "petmoco/cosim/board_stepper.hpp"
+#include "petmoco/cosim/core_transport.hpp"
+#include "petmoco/kin/string_platform.hpp"
+#include "petmoco/motion/trajectory.hpp"
+#include "petmoco/net/transport.hpp"
+#include "petmoco/plant/string_lines.hpp"
+#include "petmoco/rt/clock.hpp"
+#include "petmoco/app/encoder_interface.hpp"
+#include "petmoco/app/head_replay_loop.hpp"
+#include "petmoco/rt/latest_value.hpp"
+#include "petmoco/app/ur5_loop.hpp"
+#include "petmoco/ursim/controller.hpp"
+#include "petmoco/ursim/in_process.hpp"
+
+namespace petmoco::cosim {
+
+/// Where the robots stand and how the ring and helmet sit on them. The world frame is the UR5's
+/// base frame. At the start both robots are at rest and the helmet frame {H} coincides with the
+/// ring frame {R} (the string platform's nominal pose): z up, x anterior (the walking direction
+/// of the trajectory) at `heading_rad` about z from the UR5's x axis, y to the subject's left.
+/// The default stands the UR5 at the subject's right, reaching over the head: then head pitch (the
+/// largest slow rotation of walking) swings the ring's lever across the UR5's reach instead of
+/// along it.
+struct Scene {
+  double heading_rad = -1.5708;
+  /// UR5 joints at the start (rad): the CB3 home pose, flange pointing down.
+  std::array<double, 6> ur5_q{0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0};
+  /// UR3 joints at the start (rad): the home pose with the wrist turned so the flange points
+  /// horizontally at the back of the head.
+  std::array<double, 6> ur3_q{0.0, -1.5708, 1.5708, -3.14159, -1.5708, 0.0};
+  /// Distance from the UR5 flange to the ring centre along the flange's z axis (m).
+  double ring_offset_m = 0.20;
+  /// Distance from the UR3 flange to the helmet centre along the flange's z axis (m).
+  double helmet_offset_m = 0.12;
+};
+
+/// What a Scene works out to: each robot's TCP configuration (ring / helmet frame in the flange
+/// frame, as UR's set_tcp takes it) and the UR3's base in the world.
+struct SceneFrames {
+  std::array<double, 6> ur5_tcp{};
+  std::array<double, 6> ur3_tcp{};
+  Eigen::Isometry3d T_world_ur3 = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_world_ring0 = Eigen::Isometry3d::Identity();  ///< ring (= helmet) at start
+  Eigen::Isometry3d T_ur3_helmet0 = Eigen::Isometry3d::Identity();  ///< helmet at start, UR3 base
+};
+SceneFrames solveScene(const Scene& scene);
+
+/// Settings of one lab run. Defaults: the paper's system and plant (docs/experiments.md).
+struct LabConfig {
+  /// The motion the UR3 reproduces through the head-replay controller (x, y, z in mm and roll,
+  /// pitch, yaw in deg relative to the start, in the helmet's start frame). Its rate is the
+  /// replay controller's step (the paper: 60 Hz). Must not be empty.
+  motion::Trajectory head;
+  kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  Firmware firmware = Firmware::kModel;
+  /// Seeds the RTL's power-up state, the phases of the robots' and the replay's clocks against
+  /// the encoder reads, and each string's drum angle. Same seed, same run.
+  std::uint32_t seed = 1;
+  /// False: the UR5 loop still runs and logs, but its commands are not sent (the UR5 holds still:
+  /// the paper's sine test, where "the other components were inactive").
+  bool compensate = true;
+  app::EncoderInterfaceConfig encoder;
+  app::Ur5LoopConfig ur5;
+  control::HeadReplayConfig replay;  ///< period_s is set from the trajectory's rate
+  app::HeadReplayLoopConfig replay_loop;
+  /// The two controllers (robot model, version, latency, servo lag). q_initial and tcp are set
+  /// from the scene.
+  ursim::ControllerConfig ur3_robot{};
+  ursim::ControllerConfig ur5_robot{};
+  Scene scene;
+  plant::StringEncoderConfig encoder_hw{};  ///< 60 counts/mm, 50 mm drum; zero set per string
+  /// Period of the plant's knots (the strings are cubic Hermite curves between them), cycles.
+  std::uint64_t knot_cycles = 49152;
+  /// Preload channels 1-6 to 0 after discovery (the helmet is at nominal), as on hardware.
+  bool preload_zero = true;
+};
+
+/// One 1 kHz encoder cycle, with the truth at the read time (the plant's exact relative pose).
+struct EncoderRecord {
+  std::int64_t t_ns = 0;
+  bool read_ok = false;
+  const control::EncoderSample* sample = nullptr;
+  const control::HeadMeasurement* measurement = nullptr;
+  const board::Feedback* feedback = nullptr;
+  kin::Pose truth;                             ///< T_ring_helmet (mm)
+  kin::Vector6 truth_twist = kin::Vector6::Zero();  ///< [mm/s; rad/s] in {R}
+  kin::Vector6 truth_lengths = kin::Vector6::Zero();  ///< string lengths (mm)
+};
+
+/// One UR5 packet and what the loop did with it.
+struct Ur5Record {
+  std::int64_t t_ns = 0;
+  const ur::RobotState* state = nullptr;  ///< the packet as decoded by the client
+  const app::Ur5Cycle* cycle = nullptr;
+  bool sent = false;  ///< the command went to the robot (false with compensate = false)
+};
+
+/// One UR3 packet (the helmet as the UR3 reports it, 125 Hz).
+struct Ur3Record {
+  std::int64_t t_ns = 0;
+  const ur::RobotState* state = nullptr;
+};
+
+/// Receives the lab's records as they happen (all pointers valid during the call only).
+class LabObserver {
+ public:
+  virtual ~LabObserver() = default;
+  virtual void onEncoder(const EncoderRecord&) {}
+  virtual void onUr5(const Ur5Record&) {}
+  virtual void onReplay(const app::HeadReplayStep&) {}
+  virtual void onUr3(const Ur3Record&) {}
+  /// After every simulated millisecond (progress reports; returning false stops the run).
+  virtual bool onMillisecond(std::int64_t /*t_ns*/) { return true; }
+};
+
+/// Counters of a run.
+struct LabStats {
+  std::uint64_t encoder_cycles = 0, read_failures = 0, ur5_cycles = 0, replay_steps = 0;
+  std::uint64_t board_cycles = 0;
+  /// Of the 8 x board_cycles channel-cycles, those evaluated edge by edge (model firmware only).
+  std::uint64_t board_channel_cycles_evaluated = 0;
+  std::uint64_t string_edges = 0;
+  std::uint64_t lines_past_horizon = 0;  ///< must stay 0: the schedule is causal (tests)
+  std::uint64_t wedged = 0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+};
+
+class Lab {
+ public:
+  /// Builds the plant, the firmware and the host side, and runs the board discovery.
+  /// @throws ConfigError (bad trajectory, firmware not in the build), and what board discovery
+  ///         throws.
+  explicit Lab(LabConfig config);
+  ~Lab();
+  Lab(const Lab&) = delete;
+  Lab& operator=(const Lab&) = delete;
+
+  /// Runs until `duration_s` of simulated time, `stop` or an observer says stop. May be called
+  /// again to continue.
+  void run(double duration_s, LabObserver* observer = nullptr,
+           const std::atomic<bool>* stop = nullptr);
+  /// Latches an operator stop in the UR5 loop (the next UR5 cycle commands stopl).
+  void requestStop();
+
+  double now_s() const noexcept;
+  const LabStats& stats() const noexcept { return stats_; }
+  const LabConfig& config() const noexcept { return config_; }
+  const SceneFrames& frames() const noexcept { return frames_; }
+  const app::Ur5Loop& ur5Loop() const noexcept { return *ur5_loop_; }
+  const app::EncoderInterface& encoderInterface() const noexcept { return *encoder_; }
+  const board::Board& board() const noexcept { return *board_; }
+  const ursim::UrController& ur3() const noexcept { return ur3_.controller; }
+  const ursim::UrController& ur5() const noexcept { return ur5_.controller; }
+  /// The plant's exact helmet pose in the ring frame at a time the robots' motion is known for.
+  kin::Pose truthAt(std::int64_t t_ns) const;
+
+ private:
+  /// A simulated robot with its in-process link and its motion history.
+  struct Robot {
+    Robot(const ursim::ControllerConfig& c, std::uint64_t phase_cycles);
+    ursim::UrController controller;
+    ursim::InProcessConnection link;
+    std::uint64_t phase = 0;  ///< lab cycle of packet 0 (controller time 0)
+    struct Step {
+      std::uint64_t start = 0, end = 0;  ///< lab cycles
+      ursim::ServoStep servo;
+    };
+    std::deque<Step> steps;  ///< stepped motion still needed, oldest first
+    std::deque<std::vector<std::uint8_t>> packets;  ///< encoded, not yet delivered
+    std::uint64_t known = 0;        ///< lab cycle up to which the motion is known
+    std::uint64_t next_packet = 0;  ///< index of the next packet to deliver
+    std::uint64_t packetCycle(std::uint64_t j) const;
+    /// Delivers the next packet (at its cycle) to the link.
+    void deliverNext();
+    /// Forgets the motion before lab cycle `c`.
+    void trim(std::uint64_t c);
+    /// Steps the controller once more (the motion up to `known` + 8 ms becomes known).
+    void stepAhead();
+    /// Position/orientation (m) and twist [m/s; rad/s] of the TCP at lab cycle `c` (known).
+    void tcpAt(double c, Eigen::Isometry3d& T, kin::Vector6& twist) const;
+  };
+
+  void extendPlant(std::uint64_t cycle);
+  void advanceUr3To(std::uint64_t cycle);
+  void relativeAt(double cycle, kin::Pose& T_ring_helmet, kin::Vector6& twist) const;
+  void encoderEvent(std::uint64_t cycle, LabObserver* observer);
+  void ur5Event(std::uint64_t cycle, LabObserver* observer);
+  void replayEvent(std::uint64_t cycle, LabObserver* observer);
+  void setClock(std::uint64_t cycle);
+
+  LabConfig config_;
+  SceneFrames frames_;
+  std::unique_ptr<plant::StringLines> lines_;
+  std::unique_ptr<BoardStepper> stepper_;
+  std::unique_ptr<CoreDatagramHandler> handler_;
+  std::unique_ptr<net::InProcessTransport> transport_;
+  std::unique_ptr<board::Board> board_;
+  rt::SimulatedClock clock_;
+  std::unique_ptr<app::BoardMeasurementSource> board_source_;
+  std::unique_ptr<control::MeasurementSource> source_;  // board_source_, remembering the sample
+  control::EncoderSample sample_;
+  std::unique_ptr<app::EncoderInterface> encoder_;
+  rt::LatestValue<control::HeadMeasurement> box_;
+  std::unique_ptr<app::Ur5Loop> ur5_loop_;
+  Robot ur3_;
+  Robot ur5_;
+  std::unique_ptr<app::UrRobotIo> ur5_io_;
+  std::unique_ptr<control::RobotIo> ur5_gate_;  // drops the sends when compensate is false
+  rt::SimulatedClock ur3_clock_;                // the UR3 side runs ahead on its own clock
+  std::unique_ptr<app::UrRobotIo> ur3_io_;
+  std::unique_ptr<control::HeadReplayController> replay_;
+  std::unique_ptr<app::HeadReplayLoop> replay_loop_;
+  std::uint64_t replay_phase_ = 0;
+  std::uint64_t next_replay_ = 0;  ///< index of the next replay step
+  std::uint64_t next_read_ = 1;    ///< index of the next encoder read (at k ms)
+  std::uint64_t next_ur5_ = 0;
+  std::array<double, plant::kNumChannels> idle_lengths_{};
+  LabStats stats_;
+  bool stop_requested_ = false;
+  LabObserver* ur3_observer_ = nullptr;  // the UR3 side's records (it runs ahead)
+};
+
+}  // namespace petmoco::cosim

@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+// coarse: the UR5 compensates while the UR3 replays the head trajectory (the paper's section
+// "Coarse Motion Correction" and Fig. 8): tracking error, lag, clearance.
+#include <cmath>
+#include <cstdio>
+
+#include "analysis.hpp"
+#include "lab_run.hpp"
+#include "petmoco/app/run_log.hpp"
+#include "plot.hpp"
+#include "poses.hpp"
+
+namespace petmoco::experiment {
+namespace {
+
+constexpr double kSkipS = 1.0;  // left out of the error statistics (start-up from rest)
+
+/// The ring pose (UR5 base frame) at time t from the UR5's 125 Hz stream: position by cubic
+/// Hermite with the reported speed, rotation by slerp.
+PoseSample ringAt(const std::vector<PoseSample>& ring, double t, std::size_t& hint) {
+  while (hint + 2 < ring.size() && ring[hint + 1].t <= t) ++hint;
+  const PoseSample& a = ring[hint];
+  const PoseSample& b = ring[std::min(hint + 1, ring.size() - 1)];
+  PoseSample out = a;
+  out.t = t;
+  const double h = b.t - a.t;
+  if (!(h > 0.0) || t <= a.t) return out;
+  if (t >= b.t) return b;
+  const double u = (t - a.t) / h, u2 = u * u, u3 = u2 * u;
+  out.p = (2 * u3 - 3 * u2 + 1) * a.p + (u3 - 2 * u2 + u) * h * a.v + (-2 * u3 + 3 * u2) * b.p +
+          (u3 - u2) * h * b.v;
+  out.R = kin::expSo3(u * kin::logSo3(b.R * a.R.transpose())) * a.R;
+  out.v = a.v + u * (b.v - a.v);
+  out.w = a.w + u * (b.w - a.w);
+  return out;
+}
+
+void runCoarse(Context& ctx) {
+  double duration = ctx.options().duration_s;
+  const motion::Trajectory head = headTrajectory(ctx, &duration);
+  const cosim::LabConfig cfg = labConfig(ctx.options(), head);
+  const LabSeries s = runLab(ctx, cfg, duration);
+
+  // Tracking error over the entire travel: the helmet in the ring frame as the strings measure it
+  // (the relative pose the robots' data would give, without their calibration).
+  // From t = 1 s: the shipped trajectory starts in mid-stride (278 mm/s), so the first second is
+  // both robots catching up from rest (the entire run is reported as well).
+  std::vector<double> exy, exyz, erot, txy, txyz, trot, all_xy;
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    if (!s.fk_ok[i]) continue;
+    const Eigen::Vector3d& p = s.fk[i].translation_mm;
+    all_xy.push_back(p.head<2>().norm());
+    if (s.t[i] < kSkipS) continue;
+    exy.push_back(p.head<2>().norm());
+    exyz.push_back(p.norm());
+    erot.push_back(kRadToDeg * kin::logSo3(s.fk[i].rotation).norm());
+    const Eigen::Vector3d& q = s.truth[i].translation_mm;
+    txy.push_back(q.head<2>().norm());
+    txyz.push_back(q.norm());
+    trot.push_back(kRadToDeg * kin::logSo3(s.truth[i].rotation).norm());
+  }
+  // Lag: the helmet (ring pose composed with the strings' measurement) and the ring, per axis in
+  // the UR5 base frame, at 1 kHz; cross-correlation over sliding 2 s windows.
+  std::array<std::vector<double>, 6> helmet_ax, ring_ax;
+  std::size_t hint = 0;
+  PoseSample ring0, helmet0;
+  bool have0 = false;
+  {
+    app::CsvFile f(ctx.path("coarse_figure.csv"),
+                   "t_s,head_x_mm,head_y_mm,head_z_mm,head_rx_deg,head_ry_deg,head_rz_deg,ring_x_mm,"
+                   "ring_y_mm,ring_z_mm,ring_rx_deg,ring_ry_deg,ring_rz_deg");
+    for (std::size_t i = 0; i < s.t.size(); ++i) {
+      if (s.t[i] < s.ring.front().t || s.t[i] > s.ring.back().t) continue;
+      const PoseSample r = ringAt(s.ring, s.t[i], hint);
+      PoseSample h = r;
+      h.p = r.p + r.R * (1e-3 * s.fk[i].translation_mm);
+      h.R = r.R * s.fk[i].rotation;
+      if (!have0) {
+        ring0 = r;
+        helmet0 = h;
+        have0 = true;
+      }
+      // Base-frame displacement (mm) and rotation vector relative to the start (deg).
+      const Eigen::Vector3d hp = 1e3 * (h.p - helmet0.p), rp = 1e3 * (r.p - ring0.p);
+      const Eigen::Vector3d hr = kRadToDeg * kin::logSo3(h.R * helmet0.R.transpose());
+      const Eigen::Vector3d rr = kRadToDeg * kin::logSo3(r.R * ring0.R.transpose());
+      for (int k = 0; k < 3; ++k) {
+        helmet_ax[static_cast<std::size_t>(k)].push_back(hp[k]);
+        ring_ax[static_cast<std::size_t>(k)].push_back(rp[k]);
+        helmet_ax[static_cast<std::size_t>(k + 3)].push_back(hr[k]);
+        ring_ax[static_cast<std::size_t>(k + 3)].push_back(rr[k]);
+      }
+      f.row("%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", s.t[i], hp[0],
+            hp[1], hp[2], hr[0], hr[1], hr[2], rp[0], rp[1], rp[2], rr[0], rr[1], rr[2]);
+    }
+    f.close();
+  }
+  std::vector<double> lags_t, lags_all[6];
+  for (std::size_t k = 0; k < 6; ++k) {
+    lags_all[k] = slidingLags(helmet_ax[k], ring_ax[k], 1e-3, 2.0, 0.25, 0.25, k < 3 ? 2.0 : 0.5);
+    if (k < 3) lags_t.insert(lags_t.end(), lags_all[k].begin(), lags_all[k].end());
+  }
+  {
+    app::CsvFile f(ctx.path("coarse_clearance.csv"), "t_s,clearance_mm");
+    for (std::size_t i = 0; i < s.ring.size(); ++i) {
+      f.row("%.6f,%.3f", s.ring[i].t, s.clearance_mm[i]);
+    }
+    f.close();
+  }
+  std::vector<double> clear;
+  for (double c : s.clearance_mm) {
+    if (std::isfinite(c)) clear.push_back(c);
+  }
+
+  Report& r = ctx.report();
+  const std::string m_err = "|t_ring_helmet| of the strings' 1 kHz measurement, t >= 1 s";
+  r.metric({"x-y tracking error, max", "mm", maxOf(exy), NAN, 14.5, NAN, m_err + " (x-y part)"});
+  r.metric({"x-y tracking error, mean", "mm", meanSd(exy).mean, NAN, 5.8, NAN, m_err + " (x-y)"});
+  r.metric({"xyz tracking error, max", "mm", maxOf(exyz), NAN, 15.7, NAN, m_err});
+  r.metric({"xyz tracking error, mean", "mm", meanSd(exyz).mean, NAN, 6.6, NAN, m_err});
+  r.metric({"x-y tracking error, max over the entire run", "mm", maxOf(all_xy), NAN, NAN, NAN,
+            "including the start from rest into a trajectory that starts at 278 mm/s"});
+  r.metric({"rotation tracking error, max", "deg", maxOf(erot), NAN, 3.8, NAN,
+            "angle of R_ring_helmet (axis-angle)"});
+  r.metric({"rotation tracking error, mean", "deg", meanSd(erot).mean, NAN, 1.1, NAN,
+            "angle of R_ring_helmet (axis-angle)"});
+  const std::string m_lag =
+      "normalized cross-correlation of head and ring displacement per translation axis (UR5 base "
+      "frame, 1 kHz), 2 s windows every 0.25 s, peak refined by a parabola";
+  r.metric({"lag, typical (median)", "ms", 1e3 * quantile(lags_t, 0.5), NAN, 55.0, NAN, m_lag});
+  r.metric({"lag, worst (95th percentile)", "ms", 1e3 * quantile(lags_t, 0.95), NAN, 80.0, NAN,
+            m_lag});
+  r.metric({"lag, worst window", "ms", 1e3 * maxOf(lags_t), NAN, 80.0, NAN, m_lag});
+  static const char* kAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  for (std::size_t k = 0; k < 6; ++k) {
+    r.metric({std::string("lag, median on ") + kAxes[k], "ms", 1e3 * quantile(lags_all[k], 0.5),
+              NAN, NAN, NAN,
+              std::to_string(lags_all[k].size()) + " windows with motion"});
+  }
+  r.metric({"clearance, minimum", "mm", clear.empty() ? NAN : *std::min_element(clear.begin(), clear.end()),
+            NAN, NAN, NAN, "helmet-ring clearance of the safety monitor, every UR5 cycle"});
+  r.metric({"x-y error against the plant's truth, max", "mm", maxOf(txy), NAN, NAN, NAN,
+            "simulation only: the exact relative pose"});
+  r.metric({"xyz error against the plant's truth, mean", "mm", meanSd(txyz).mean, NAN, NAN, NAN,
+            "simulation only"});
+  r.metric({"rotation error against the plant's truth, mean", "deg", meanSd(trot).mean, NAN, NAN,
+            NAN, "simulation only"});
+  r.figure({"Fig. 8: UR5 (robot) position against UR3 (head) position for recorded head motion, "
+            "the trajectories (left) and their differences (right); x-y error max 14.5 / mean "
+            "5.8 mm, xyz 15.7 / 6.6 mm, rotation 3.8 / 1.1 deg, typical lag 55 ms (up to 80 ms)",
+            plot(ctx, "coarse", "coarse.png"),
+            "This run: head (helmet) and ring displacement per axis in the UR5 base frame, and "
+            "their differences"});
+  r.figure({"No figure in the paper (18 mm radial clearance between helmet and ring, sec. I)",
+            plot(ctx, "clearance", "clearance.png"),
+            "This run: the safety monitor's helmet-ring clearance at every UR5 cycle"});
+  for (const std::string& stop : s.stops) ctx.note("Safety stop: " + stop);
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "Controller: equation 1 with K_p = %.1f / %.1f 1/s (the paper gives no value), "
+                "delta_max %.0f mm / %.0f deg, %d-sample moving average, speedl a = %.1f m/s^2, "
+                "t = %.3f s.",
+                cfg.ur5.compensation.kp_translation_per_s, cfg.ur5.compensation.kp_rotation_per_s,
+                cfg.ur5.compensation.delta_t_max_mm, cfg.ur5.compensation.delta_r_max_deg,
+                cfg.encoder.filter_window, cfg.ur5.speedl_acceleration_m_s2,
+                cfg.ur5.speedl_time_s);
+  ctx.note(buf);
+}
+
+}  // namespace
+}  // namespace petmoco::experiment
+
+PETMOCO_EXPERIMENT(coarse, "UR5 compensating the replayed head motion: Fig. 8, errors and lag",
+                   0.0, &petmoco::experiment::runCoarse)

@@ -1,0 +1,254 @@
+// SPDX-License-Identifier: MIT
+// Running the lab for an experiment: logs, series, progress; the replay input.
+#include "lab_run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "petmoco/app/run_log.hpp"
+#include "petmoco/error.hpp"
+#include "petmoco/kin/pose.hpp"
+
+namespace petmoco::experiment {
+namespace {
+
+PoseSample fromState(std::int64_t t_ns, const control::RobotState& s) {
+  PoseSample p;
+  p.t = static_cast<double>(t_ns) * 1e-9;
+  p.p = s.tcp.p_m;
+  p.R = s.tcp.rotation;
+  p.v = s.tcp_twist.head<3>();
+  p.w = s.tcp_twist.tail<3>();
+  return p;
+}
+
+/// Logs every record and keeps the series.
+class Recorder final : public cosim::LabObserver {
+ public:
+  Recorder(Context& ctx, LabSeries& out, const kin::StringPlatform& platform, double duration_s)
+      : ctx_(ctx),
+        out_(out),
+        cpm_(platform.countsPerMm()),
+        duration_s_(duration_s),
+        encoder_(ctx.path("encoder.csv"), app::encoderLogHeader()),
+        ur5_(ctx.path("ur5.csv"), app::ur5LogHeader()),
+        ur3_(ctx.path("ur3.csv"), app::robotLogHeader()),
+        replay_(ctx.path("replay.csv"), app::replayLogHeader()),
+        truth_(ctx.path("truth.csv"), app::truthLogHeader()),
+        wall0_(std::chrono::steady_clock::now()) {}
+
+  void onEncoder(const cosim::EncoderRecord& r) override {
+    const control::HeadMeasurement& m = *r.measurement;
+    app::logEncoder(encoder_, r.t_ns, r.read_ok, *r.sample, m, cpm_);
+    app::logTruth(truth_, r.t_ns, r.truth, r.truth_twist, r.truth_lengths);
+    out_.t.push_back(static_cast<double>(r.t_ns) * 1e-9);
+    out_.fk.push_back(m.T_ring_helmet);
+    out_.twist.push_back(m.twist_raw);
+    out_.ex.push_back(m.e_x);
+    out_.exd.push_back(m.e_xdot);
+    out_.fk_ok.push_back(r.read_ok && m.fk_status == kin::FkStatus::kConverged);
+    out_.truth.push_back(r.truth);
+    out_.truth_twist.push_back(r.truth_twist);
+  }
+  void onUr5(const cosim::Ur5Record& r) override {
+    control::RobotState s;
+    app::UrRobotIo::convert(*r.state, s);
+    s.t_ns = r.t_ns;
+    s.sequence = r.cycle->robot_sequence;
+    app::logUr5(ur5_, *r.cycle, s, r.sent);
+    out_.ring.push_back(fromState(r.t_ns, s));
+    out_.clearance_mm.push_back(r.cycle->clearance_mm);
+    if (r.cycle->reason != control::SafetyReason::kNone && out_.stops.size() < 8) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "t=%.3f s: %s", static_cast<double>(r.t_ns) * 1e-9,
+                    control::toString(r.cycle->reason));
+      if (out_.stops.empty() || out_.stops.back().find(control::toString(r.cycle->reason)) ==
+                                    std::string::npos) {
+        out_.stops.push_back(buf);
+      }
+    }
+  }
+  void onUr3(const cosim::Ur3Record& r) override {
+    control::RobotState s;
+    app::UrRobotIo::convert(*r.state, s);
+    s.t_ns = r.t_ns;
+    s.sequence = ++ur3_seq_;
+    app::logRobot(ur3_, r.t_ns, s);
+    out_.helmet_ur3.push_back(fromState(r.t_ns, s));
+  }
+  void onReplay(const app::HeadReplayStep& s) override {
+    app::logReplay(replay_, s);
+    PoseSample d;
+    d.t = static_cast<double>(s.t_ns) * 1e-9;
+    d.p = s.desired.pose.p_m;
+    d.R = s.desired.pose.rotation;
+    d.v = s.desired.twist.head<3>();
+    d.w = s.desired.twist.tail<3>();
+    out_.desired.push_back(d);
+    out_.measured.push_back(fromState(s.t_ns, s.state));
+  }
+  bool onMillisecond(std::int64_t t_ns) override {
+    if (t_ns % 1'000'000'000 == 0) {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+      const double sim = static_cast<double>(t_ns) * 1e-9;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%.0f / %.1f s simulated, %.1f s wall (%.1fx real time)", sim,
+                    duration_s_, wall, wall > 0 ? sim / wall : 0.0);
+      ctx_.progress(buf);
+    }
+    return true;
+  }
+  void close() {
+    for (app::CsvFile* f : {&encoder_, &ur5_, &ur3_, &replay_, &truth_}) f->close();
+  }
+
+ private:
+  Context& ctx_;
+  LabSeries& out_;
+  kin::Vector6 cpm_;
+  double duration_s_;
+  app::CsvFile encoder_, ur5_, ur3_, replay_, truth_;
+  std::uint64_t ur3_seq_ = 0;
+  std::chrono::steady_clock::time_point wall0_;
+};
+
+bool readable(const std::string& path) { return access(path.c_str(), R_OK) == 0; }
+
+}  // namespace
+
+std::string defaultTrajectoryPath() {
+  const std::string source = std::string(PETMOCO_EXPERIMENT_DATA_DIR) +
+                             "/trajectories/opensim_walk1_treadmill_head.csv";
+  if (readable(source)) return source;
+  return std::string(PETMOCO_EXPERIMENT_INSTALLED_DATA_DIR) +
+         "/trajectories/opensim_walk1_treadmill_head.csv";
+}
+
+cosim::LabConfig labConfig(const Options& o, const motion::Trajectory& head) {
+  cosim::LabConfig c;
+  c.head = head;
+  if (!o.geometry_path.empty()) c.platform = kin::StringPlatform::load(o.geometry_path);
+  c.firmware = o.firmware;
+  c.seed = o.seed;
+  c.encoder = o.encoder;
+  c.ur5 = o.ur5;
+  c.replay = o.replay;
+  c.replay_loop = o.replay_loop;
+  c.ur3_robot = o.robot;
+  c.ur5_robot = o.robot;
+  return c;
+}
+
+LabSeries runLab(Context& ctx, const cosim::LabConfig& config, double duration_s) {
+  LabSeries out;
+  cosim::Lab lab(config);
+  out.frames = lab.frames();
+  Recorder rec(ctx, out, config.platform, duration_s);
+  lab.run(duration_s, &rec);
+  rec.close();
+  out.stats = lab.stats();
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "lab: %.3f s simulated in %.2f s wall (%.1fx real time), firmware %s, %llu string "
+                "edges, %llu encoder reads (%llu failed)",
+                out.stats.simulated_s, out.stats.wall_s,
+                out.stats.wall_s > 0 ? out.stats.simulated_s / out.stats.wall_s : 0.0,
+                cosim::firmwareName(config.firmware),
+                static_cast<unsigned long long>(out.stats.string_edges),
+                static_cast<unsigned long long>(out.stats.encoder_cycles),
+                static_cast<unsigned long long>(out.stats.read_failures));
+  ctx.progress(buf);
+  if (out.stats.lines_past_horizon != 0) {
+    throw Error("lab: the plant was asked past its horizon (a scheduling fault)");
+  }
+  return out;
+}
+
+motion::Trajectory synthetic(double rate_hz, double duration_s,
+                             const std::function<void(double, double*, double*, double*)>& f) {
+  motion::Trajectory tr;
+  tr.rate_hz = rate_hz;
+  const auto n = static_cast<std::size_t>(std::floor(duration_s * rate_hz)) + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    motion::TrajectorySample s;
+    s.t = static_cast<double>(i) / rate_hz;
+    f(s.t, s.pose.data(), s.velocity.data(), s.acceleration.data());
+    tr.samples.push_back(s);
+  }
+  return tr;
+}
+
+namespace {
+
+/// Cubic Hermite of one channel between two samples (values and derivatives) at fraction u.
+double hermite(double x0, double d0, double x1, double d1, double h, double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * x0 + (u3 - 2 * u2 + u) * h * d0 + (-2 * u3 + 3 * u2) * x1 +
+         (u3 - u2) * h * d1;
+}
+
+motion::Trajectory resample(const motion::Trajectory& in, double rate_hz) {
+  motion::Trajectory out;
+  out.rate_hz = rate_hz;
+  const double t0 = in.samples.front().t, t1 = in.samples.back().t;
+  const double h = 1.0 / in.rate_hz;
+  for (double t = t0; t <= t1 + 1e-9; t = t0 + static_cast<double>(out.samples.size()) / rate_hz) {
+    const double x = (t - t0) * in.rate_hz;
+    auto i = static_cast<std::size_t>(std::floor(x));
+    if (i + 1 >= in.samples.size()) i = in.samples.size() - 2;
+    const double u = std::min(1.0, x - static_cast<double>(i));
+    const auto& a = in.samples[i];
+    const auto& b = in.samples[i + 1];
+    motion::TrajectorySample s;
+    s.t = t - t0;
+    for (int k = 0; k < 6; ++k) {
+      const auto j = static_cast<std::size_t>(k);
+      s.pose[j] = hermite(a.pose[j], a.velocity[j], b.pose[j], b.velocity[j], h, u);
+      s.velocity[j] = hermite(a.velocity[j], a.acceleration[j], b.velocity[j], b.acceleration[j],
+                              h, u);
+      s.acceleration[j] = a.acceleration[j] + u * (b.acceleration[j] - a.acceleration[j]);
+    }
+    out.samples.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+motion::Trajectory headTrajectory(Context& ctx, double* duration_s) {
+  const Options& o = ctx.options();
+  const std::string path = o.trajectory_path.empty() ? defaultTrajectoryPath() : o.trajectory_path;
+  motion::Trajectory tr = motion::readTrajectoryCsv(path);
+  if (tr.samples.size() < 2) throw ConfigError(path + ": needs at least two samples");
+  if (std::fabs(tr.rate_hz - o.replay_rate_hz) > 1e-6 * o.replay_rate_hz) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "The trajectory %s is sampled at %.6g Hz; it was resampled to the replay rate "
+                  "%.6g Hz (cubic Hermite of pose and velocity, linear acceleration).",
+                  path.c_str(), tr.rate_hz, o.replay_rate_hz);
+    ctx.note(buf);
+    ctx.progress(buf);
+    tr = resample(tr, o.replay_rate_hz);
+  }
+  const double length = tr.samples.back().t - tr.samples.front().t;
+  if (duration_s != nullptr) {
+    if (*duration_s <= 0.0) *duration_s = length;
+    if (*duration_s > length + 1e-9) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "warning: --duration %.3f s is past the trajectory's end (%.3f s); the UR3 "
+                    "holds the last pose after it.",
+                    *duration_s, length);
+      ctx.note(buf);
+      std::fprintf(stderr, "petmoco-experiment: %s\n", buf);
+    }
+  }
+  return tr;
+}
+
+}  // namespace petmoco::experiment

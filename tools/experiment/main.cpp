@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+// petmoco-experiment: the paper's experiments on the lock-step lab, with CSV logs, figures and a
+// report beside the paper's figures (docs/experiments.md).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../common/controller_options.hpp"
+#include "experiment.hpp"
+#include "petmoco/error.hpp"
+#include "petmoco/version.hpp"
+#include "report.hpp"
+
+namespace ex = petmoco::experiment;
+
+int main(int argc, char** argv) {
+  std::string names_help;
+  for (const ex::Experiment& e : ex::registry()) names_help += "\n  " + e.name + ": " + e.title;
+  names_help += "\n  all: every experiment above, one report";
+  CLI::App app{
+      "petmoco-experiment: the paper's experiments on the lock-step lab (UR3 and UR5 simulators, "
+      "string plant, firmware, the host library), each writing CSV logs, PNG figures and "
+      "report.md / report.json with the paper's figures beside this run's.\nExperiments:" +
+      names_help};
+  app.set_version_flag("--version", std::string("petmoco-experiment ") + petmoco::versionString());
+  ex::Options o;
+  std::string name, firmware = "model";
+  bool no_plots = false, quiet = false;
+  petmoco::tools::ControllerOptionValues ctl;
+  petmoco::tools::RobotSimValues robots;
+  std::string sine_axis = "y", ramp_axis = "y";
+  app.add_option("experiment", name, "Experiment to run (see above), or all")->required();
+  app.add_option("--out", o.out_dir, "Output folder (created): one subfolder per experiment, "
+                                     "report.md and report.json")
+      ->required();
+  app.add_option("--trajectory", o.trajectory_path,
+                 "Head trajectory CSV (petmoco-headmotion); any rate, resampled to the replay "
+                 "rate (default: the shipped treadmill trial)");
+  app.add_option("--replay-rate", o.replay_rate_hz,
+                 "Replay step of the UR3 controller, Hz (the paper: the 60 Hz capture rate)")
+      ->check(CLI::Range(10.0, 500.0))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s,
+                 "Simulated seconds (0: the experiment's default; past a trajectory's end the UR3 "
+                 "holds its last pose, with a warning)")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--seed", o.seed,
+                 "Seed of the robots' clock phases, the drums' angles and the RTL's power-up state")
+      ->capture_default_str();
+  app.add_option("--firmware", firmware,
+                 "Firmware: model (the C++ reference model) or rtl (the Verilated board core)")
+      ->check(CLI::IsMember({"model", "rtl"}))
+      ->capture_default_str();
+  app.add_option("--geometry", o.geometry_path, "String geometry file (default: the proposed one)")
+      ->check(CLI::ExistingFile);
+  petmoco::tools::addCompensationOptions(app, o.ur5, o.encoder, ctl);
+  petmoco::tools::addReplayOptions(app, o.replay, o.replay_loop);
+  petmoco::tools::addRobotSimOptions(app, robots);
+  app.add_option("--amplitude-mm", o.sine_amplitude_mm, "sine: amplitude, mm")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  app.add_option("--frequency-hz", o.sine_frequency_hz, "sine: frequency, Hz (the paper: 2)")
+      ->check(CLI::Range(0.01, 20.0))
+      ->capture_default_str();
+  app.add_option("--axis", sine_axis, "sine: the helmet axis it moves along")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  app.add_option("--ramp-speed", o.ramp_speed_mm_s, "ramp: speed, mm/s (the paper: 80)")
+      ->check(CLI::Range(1.0, 500.0))
+      ->capture_default_str();
+  app.add_option("--ramp-distance", o.ramp_distance_mm, "ramp: distance, mm (the paper: 200)")
+      ->check(CLI::Range(1.0, 400.0))
+      ->capture_default_str();
+  app.add_option("--ramp-axis", ramp_axis, "ramp: the helmet axis it moves along")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  app.add_flag("--no-plots", no_plots, "Do not draw the PNG figures");
+  app.add_option("--python", o.python, "Python with matplotlib for the figures")
+      ->capture_default_str();
+  app.add_flag("-q,--quiet", quiet, "No progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::vector<const ex::Experiment*> selected;
+  for (const ex::Experiment& e : ex::registry()) {
+    if (name == "all" || e.name == name) selected.push_back(&e);
+  }
+  if (selected.empty()) {
+    std::fprintf(stderr, "petmoco-experiment: unknown experiment '%s'\n%s\n", name.c_str(),
+                 app.help().c_str());
+    return 2;
+  }
+  petmoco::cosim::parseFirmware(firmware, o.firmware);
+  petmoco::tools::applyCompensationOptions(ctl, o.ur5, o.encoder);
+  petmoco::tools::applyRobotSimOptions(robots, o.robot);
+  o.sine_axis = sine_axis[0];
+  o.ramp_axis = ramp_axis[0];
+  o.plots = !no_plots;
+  o.progress = !quiet;
+  std::string command = "petmoco-experiment";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+
+  int rc = 0;
+  ex::Report report;
+  try {
+    if (o.firmware == petmoco::cosim::Firmware::kRtl && !petmoco::cosim::rtlAvailable()) {
+      throw petmoco::ConfigError("--firmware rtl: the RTL is not in this build");
+    }
+    std::filesystem::create_directories(o.out_dir);
+    for (const ex::Experiment* e : selected) {
+      const std::string dir = o.out_dir + "/" + e->name;
+      std::filesystem::create_directories(dir);
+      report.begin(e->name, e->title, command, e->name);
+      ex::Context ctx(o, dir, report);
+      ctx.progress("running " + e->name + " (" + e->title + ")");
+      try {
+        e->run(ctx);
+      } catch (const petmoco::Error& err) {
+        std::fprintf(stderr, "petmoco-experiment: %s failed: %s\n", e->name.c_str(), err.what());
+        ctx.note(std::string("FAILED: ") + err.what());
+        rc = 1;
+      }
+    }
+    report.write(o.out_dir, "petmoco-experiment " + name);
+  } catch (const std::exception& err) {
+    std::fprintf(stderr, "petmoco-experiment: %s\n", err.what());
+    return 1;
+  }
+  std::printf("%s\n", report.sideBySide().c_str());
+  std::printf("report: %s/report.md\n", o.out_dir.c_str());
+  return rc;
+}

@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Figures of petmoco-experiment (like the paper's), from the figure CSVs an experiment writes.
+
+Usage: plot_experiment.py KIND DIR OUT.png   (KIND: sine, ramp, replay, coarse, clearance)
+Needs Debian's python3-numpy and python3-matplotlib (/usr/bin/python3).
+"""
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load(path):
+    return np.genfromtxt(path, delimiter=",", names=True)
+
+
+def sine(d, out):
+    x = load(d + "/sine_figure.csv")
+    t = x["t_s"]
+    fig, ax = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    ax[0, 0].plot(t, x["ur3_mm"], label="UR3")
+    ax[0, 0].plot(t, x["strings_mm"], "--", label="strings")
+    ax[0, 0].set_ylabel("displacement (mm)")
+    ax[0, 0].legend(loc="upper right")
+    ax[0, 0].set_title("(a) displacement")
+    ax[0, 1].plot(t, x["error_mm"], lw=0.6)
+    ax[0, 1].set_ylabel("difference (mm)")
+    ax[0, 1].set_title("(d) after latency correction")
+    ax[1, 0].plot(t, x["ur3_mm_s"], label="UR3")
+    ax[1, 0].plot(t, x["strings_mm_s"], lw=0.6, label="strings")
+    ax[1, 0].set_ylabel("velocity (mm/s)")
+    ax[1, 0].legend(loc="upper right")
+    ax[1, 0].set_title("(b) velocity")
+    ax[1, 1].plot(t, x["error_mm_s"], lw=0.6)
+    ax[1, 1].set_ylabel("difference (mm/s)")
+    ax[1, 1].set_title("(e)")
+    ax[2, 0].plot(t, x["ur3_mm_s"], label="UR3")
+    ax[2, 0].plot(t, x["filtered_mm_s"], label="strings, filtered")
+    ax[2, 0].set_ylabel("velocity (mm/s)")
+    ax[2, 0].legend(loc="upper right")
+    ax[2, 0].set_title("(c) filtered velocity")
+    ax[2, 1].plot(t, x["filtered_error_mm_s"], lw=0.6)
+    ax[2, 1].set_ylabel("difference (mm/s)")
+    ax[2, 1].set_title("(f) after measurement and filter latency")
+    for a in ax[2]:
+        a.set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def ramp(d, out):
+    x = load(d + "/ramp_figure.csv")
+    lag = load(d + "/ramp_lag.csv")
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax[0].plot(x["t_s"], x["commanded_mm"], label="commanded")
+    ax[0].plot(x["t_s"], x["ur3_mm"], "--", label="UR3 reported")
+    ax[0].set_ylabel("displacement (mm)")
+    ax[0].legend()
+    ax[1].plot(lag["t_s"], lag["lag_ms"])
+    ax[1].set_ylabel("lag (ms)")
+    ax[1].set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def replay(d, out):
+    x = load(d + "/replay_figure.csv")
+    t = x["t_s"]
+    axes = [("x", "mm"), ("y", "mm"), ("z", "mm"), ("roll", "deg"), ("pitch", "deg"),
+            ("yaw", "deg")]
+    fig, ax = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    for k, (name, unit) in enumerate(axes):
+        a = ax[k % 3, k // 3]
+        a.plot(t, x["d_%s_%s" % (name, unit)], label="desired (D)")
+        a.plot(t, x["m_%s_%s" % (name, unit)], "--", label="UR3 (M)")
+        a.set_ylabel("%s (%s)" % (name, unit))
+    ax[0, 0].legend()
+    for a in ax[2]:
+        a.set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def coarse(d, out):
+    x = load(d + "/coarse_figure.csv")
+    t = x["t_s"]
+    axes = [("x", "mm"), ("y", "mm"), ("z", "mm"), ("rx", "deg"), ("ry", "deg"), ("rz", "deg")]
+    fig, ax = plt.subplots(6, 2, figsize=(11, 13), sharex=True)
+    for k, (name, unit) in enumerate(axes):
+        h = x["head_%s_%s" % (name, unit)]
+        r = x["ring_%s_%s" % (name, unit)]
+        ax[k, 0].plot(t, h, label="UR3 (head)")
+        ax[k, 0].plot(t, r, "--", label="UR5 (ring)")
+        ax[k, 0].set_ylabel("%s (%s)" % (name, unit))
+        ax[k, 1].plot(t, h - r, lw=0.8)
+        ax[k, 1].set_ylabel("difference (%s)" % unit)
+    ax[0, 0].legend()
+    for a in ax[5]:
+        a.set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+
+
+def clearance(d, out):
+    x = load(d + "/coarse_clearance.csv")
+    fig, ax = plt.subplots(1, 1, figsize=(8, 3.5))
+    ax.plot(x["t_s"], x["clearance_mm"])
+    ax.set_ylabel("clearance (mm)")
+    ax.set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def main(argv):
+    if len(argv) != 4 or argv[1] not in ("sine", "ramp", "replay", "coarse", "clearance"):
+        sys.stderr.write(__doc__)
+        return 2
+    globals()[argv[1]](argv[2], argv[3])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
