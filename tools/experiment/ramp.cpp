@@ -2,6 +2,7 @@
 // ramp: the UR3 replays an 80 mm/s ramp up to 200 mm; its lag behind the command (the paper's
 // section "Accuracy of Reproducing Human Head Motion": a mean latency of about 16 ms).
 #include <cmath>
+#include <filesystem>
 
 #include "analysis.hpp"
 #include "lab_run.hpp"
@@ -24,11 +25,20 @@ void runRamp(Context& ctx) {
       synthetic(o.replay_rate_hz, duration + 0.5, [&](double t, double* p, double* vel, double*) {
         const double u = std::clamp(t - kStartS, 0.0, t_ramp);
         p[ax] = v * u;
-        vel[ax] = t > kStartS && t < kStartS + t_ramp ? v : 0.0;
+        vel[ax] = t >= kStartS && t < kStartS + t_ramp ? v : 0.0;  // the sample at the corner moves
       });
+  // The robot's open-loop response (the paper: the UR3 controller "serves as a representation of
+  // the open-loop response"): velocity feed-forward alone, K_p = 0. The position feedback of the
+  // replay controller would pull the lag towards zero on a long ramp (measured as well below).
   cosim::LabConfig cfg = labConfig(o, head);
   cfg.compensate = false;  // the UR3 alone
+  cfg.replay.kp_translation_per_s = cfg.replay.kp_rotation_per_s = 0.0;
   const LabSeries s = runLab(ctx, cfg, duration);
+  std::filesystem::create_directories(ctx.path("closed-loop"));
+  Context closed_ctx(o, ctx.path("closed-loop"), ctx.report());
+  cosim::LabConfig closed_cfg = labConfig(o, head);
+  closed_cfg.compensate = false;
+  const LabSeries closed = runLab(closed_ctx, closed_cfg, duration);
 
   // Commanded (the replay's x_d at each step) and reported (the UR3's 125 Hz stream), both in the
   // helmet's start frame.
@@ -47,6 +57,14 @@ void runRamp(Context& ctx) {
     x.push_back(displacementMm(u, u0)[ax]);
   }
   const ShiftFit fit = fitShift(t, x, cmd, -0.02, 0.1);
+  std::vector<double> tc, xc;
+  const PoseSample& c0 = closed.helmet_ur3.front();
+  for (const PoseSample& u : closed.helmet_ur3) {
+    if (u.t < kStartS || u.t > kStartS + t_ramp + 0.3) continue;
+    tc.push_back(u.t);
+    xc.push_back(displacementMm(u, c0)[ax]);
+  }
+  const ShiftFit fit_closed = fitShift(tc, xc, cmd, -0.02, 0.1);
   // The instantaneous lag on the constant-speed part: (commanded - reported) / speed.
   std::vector<double> inst_t;
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -71,6 +89,9 @@ void runRamp(Context& ctx) {
             "from the ramp's start to 0.3 s after its end"});
   r.metric({"UR3 lag on the constant-speed part", "ms", lag.mean, lag.sd, 16.0, NAN,
             "(commanded - reported) / speed, mean ± SD"});
+  r.metric({"UR3 lag with the replay's position feedback (K_p as configured)", "ms",
+            1e3 * fit_closed.tau_s, NAN, NAN, NAN,
+            "the same fit, the paper's UR3 controller with K_p; logs in closed-loop/"});
   r.figure({"No figure in the paper: the text reports a mean latency of about 16 ms for a ramp of "
             "80 mm/s up to 200 mm",
             plot(ctx, "ramp", "ramp.png"),
@@ -78,7 +99,8 @@ void runRamp(Context& ctx) {
   char buf[200];
   std::snprintf(buf, sizeof buf,
                 "Ramp: %.0f mm/s for %.0f mm along the helmet's %c axis through the paper's UR3 "
-                "controller (K_p %.1f/s on the predicted pose, speedl a = %.1f m/s^2).",
+                "controller, feed-forward only (K_p 0; the closed-loop run uses K_p %.1f/s), "
+                "speedl a = %.1f m/s^2 every replay step.",
                 v, d, o.ramp_axis, o.replay.kp_translation_per_s,
                 o.replay_loop.speedl_acceleration_m_s2);
   ctx.note(buf);
