@@ -2,7 +2,7 @@
 # Co-simulation: the board stepper (reference model, or the Verilated RTL when it is built) and an
 # in-process net::Transport to it, no sockets.
 add_library(petmoco_sim_cosim STATIC src/board_stepper.cpp src/model_board.cpp
-                                     src/core_transport.cpp src/lab.cpp)
+                                     src/core_transport.cpp src/lab.cpp src/lab_logger.cpp)
 add_library(petmoco::sim_cosim ALIAS petmoco_sim_cosim)
 target_include_directories(petmoco_sim_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_host petmoco::sim_model petmoco::sim_net

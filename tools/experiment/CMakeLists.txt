@@ -10,8 +10,8 @@ target_link_libraries(petmoco-experiment PRIVATE petmoco::sim_cosim petmoco::hos
                       petmoco::options)
 target_compile_definitions(petmoco-experiment PRIVATE
   PETMOCO_EXPERIMENT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_experiment.py"
-  PETMOCO_EXPERIMENT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  PETMOCO_EXPERIMENT_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/petmoco")
+  PETMOCO_TOOLS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  PETMOCO_TOOLS_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/petmoco")
 install(TARGETS petmoco-experiment RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES plot_experiment.py DESTINATION ${CMAKE_INSTALL_DATADIR}/petmoco)
 install(FILES ${PROJECT_SOURCE_DIR}/data/trajectories/opensim_walk1_treadmill_head.csv

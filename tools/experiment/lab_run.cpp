@@ -2,6 +2,8 @@
 // Running the lab for an experiment: logs, series, progress; the replay input.
 #include "lab_run.hpp"
 
+#include "../common/data_paths.hpp"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -10,6 +12,7 @@
 #include <fstream>
 
 #include "petmoco/app/run_log.hpp"
+#include "petmoco/cosim/lab_logger.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/kin/pose.hpp"
 
@@ -26,25 +29,19 @@ PoseSample fromState(std::int64_t t_ns, const control::RobotState& s) {
   return p;
 }
 
-/// Logs every record and keeps the series.
-class Recorder final : public cosim::LabObserver {
+/// Logs every record (cosim::LabLogger) and keeps the series.
+class Recorder final : public cosim::LabLogger {
  public:
   Recorder(Context& ctx, LabSeries& out, const kin::StringPlatform& platform, double duration_s)
-      : ctx_(ctx),
+      : cosim::LabLogger(ctx.dir(), platform),
+        ctx_(ctx),
         out_(out),
-        cpm_(platform.countsPerMm()),
         duration_s_(duration_s),
-        encoder_(ctx.path("encoder.csv"), app::encoderLogHeader()),
-        ur5_(ctx.path("ur5.csv"), app::ur5LogHeader()),
-        ur3_(ctx.path("ur3.csv"), app::robotLogHeader()),
-        replay_(ctx.path("replay.csv"), app::replayLogHeader()),
-        truth_(ctx.path("truth.csv"), app::truthLogHeader()),
         wall0_(std::chrono::steady_clock::now()) {}
 
   void onEncoder(const cosim::EncoderRecord& r) override {
+    cosim::LabLogger::onEncoder(r);
     const control::HeadMeasurement& m = *r.measurement;
-    app::logEncoder(encoder_, r.t_ns, r.read_ok, *r.sample, m, cpm_);
-    app::logTruth(truth_, r.t_ns, r.truth, r.truth_twist, r.truth_lengths);
     out_.t.push_back(static_cast<double>(r.t_ns) * 1e-9);
     out_.fk.push_back(m.T_ring_helmet);
     out_.twist.push_back(m.twist_raw);
@@ -55,11 +52,9 @@ class Recorder final : public cosim::LabObserver {
     out_.truth_twist.push_back(r.truth_twist);
   }
   void onUr5(const cosim::Ur5Record& r) override {
+    cosim::LabLogger::onUr5(r);
     control::RobotState s;
     app::UrRobotIo::convert(*r.state, s);
-    s.t_ns = r.t_ns;
-    s.sequence = r.cycle->robot_sequence;
-    app::logUr5(ur5_, *r.cycle, s, r.sent);
     out_.ring.push_back(fromState(r.t_ns, s));
     out_.clearance_mm.push_back(r.cycle->clearance_mm);
     if (r.cycle->reason != control::SafetyReason::kNone && out_.stops.size() < 8) {
@@ -73,15 +68,13 @@ class Recorder final : public cosim::LabObserver {
     }
   }
   void onUr3(const cosim::Ur3Record& r) override {
+    cosim::LabLogger::onUr3(r);
     control::RobotState s;
     app::UrRobotIo::convert(*r.state, s);
-    s.t_ns = r.t_ns;
-    s.sequence = ++ur3_seq_;
-    app::logRobot(ur3_, r.t_ns, s);
     out_.helmet_ur3.push_back(fromState(r.t_ns, s));
   }
   void onReplay(const app::HeadReplayStep& s) override {
-    app::logReplay(replay_, s);
+    cosim::LabLogger::onReplay(s);
     PoseSample d;
     d.t = static_cast<double>(s.t_ns) * 1e-9;
     d.p = s.desired.pose.p_m;
@@ -103,31 +96,17 @@ class Recorder final : public cosim::LabObserver {
     }
     return true;
   }
-  void close() {
-    for (app::CsvFile* f : {&encoder_, &ur5_, &ur3_, &replay_, &truth_}) f->close();
-  }
 
  private:
   Context& ctx_;
   LabSeries& out_;
-  kin::Vector6 cpm_;
   double duration_s_;
-  app::CsvFile encoder_, ur5_, ur3_, replay_, truth_;
-  std::uint64_t ur3_seq_ = 0;
   std::chrono::steady_clock::time_point wall0_;
 };
 
-bool readable(const std::string& path) { return access(path.c_str(), R_OK) == 0; }
-
 }  // namespace
 
-std::string defaultTrajectoryPath() {
-  const std::string source = std::string(PETMOCO_EXPERIMENT_DATA_DIR) +
-                             "/trajectories/opensim_walk1_treadmill_head.csv";
-  if (readable(source)) return source;
-  return std::string(PETMOCO_EXPERIMENT_INSTALLED_DATA_DIR) +
-         "/trajectories/opensim_walk1_treadmill_head.csv";
-}
+std::string defaultTrajectoryPath() { return tools::defaultTrajectoryPath(); }
 
 cosim::LabConfig labConfig(const Options& o, const motion::Trajectory& head) {
   cosim::LabConfig c;

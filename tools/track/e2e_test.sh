@@ -20,7 +20,7 @@ rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim
 # A shared CI machine cannot keep a 1 kHz UDP loop on time; the test checks the plumbing, so it
 # allows a 200 ms measurement age (the default 20 ms stop is tested in tests/host/control).
 "$track" --board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes \
-  --preload-zero --duration 2 --stale-ms 200 --log "$dir/track.csv"
-n=$(grep -c ",speedl," "$dir/track.csv")
+  --preload-zero --duration 2 --stale-ms 200 --log "$dir/log"
+n=$(grep -c ",speedl," "$dir/log/ur5.csv")
 echo "speedl cycles: $n"
 [ "$n" -gt 100 ]

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -12,13 +13,15 @@
 #include <thread>
 #include <vector>
 
-#include "petmoco/app/adapters.hpp"
-#include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/board/board.hpp"
+#include "petmoco/app/adapters.hpp"
+#include "petmoco/app/run_log.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/kin/string_platform.hpp"
 #include "petmoco/rt/clock.hpp"
+#include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/rt/periodic_task.hpp"
+#include "petmoco/rt/spsc_queue.hpp"
 #include "petmoco/ur/rt_client.hpp"
 
 namespace petmoco::track {
@@ -38,29 +41,80 @@ bool confirm(const HardwareOptions& o) {
   return answer == "y" || answer == "Y" || answer == "yes";
 }
 
-void writeLog(const std::string& path, const std::vector<app::Ur5Cycle>& cycles) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!f) throw ConfigError("cannot write " + path);
-  std::fprintf(f.get(),
-               "t_ns,robot_seq,meas_seq,meas_age_ms,e_x,e_y,e_z,e_rx,e_ry,e_rz,ed_x,ed_y,ed_z,"
-               "ed_rx,ed_ry,ed_rz,k_e_t,k_e_r,command,v_x,v_y,v_z,w_x,w_y,w_z,clearance_mm,"
-               "reason\n");
-  for (const app::Ur5Cycle& c : cycles) {
-    const auto& ex = c.terms.e_x;
-    const auto& ed = c.terms.e_xdot;
-    const auto& v = c.command.twist;
-    std::fprintf(f.get(),
-                 "%lld,%llu,%llu,%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
-                 "%.6f,%.5f,%.5f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f,%s\n",
-                 static_cast<long long>(c.t_ns), static_cast<unsigned long long>(c.robot_sequence),
-                 static_cast<unsigned long long>(c.measurement_sequence),
-                 static_cast<double>(c.measurement_age_ns) * 1e-6, ex[0], ex[1], ex[2], ex[3],
-                 ex[4], ex[5], ed[0], ed[1], ed[2], ed[3], ed[4], ed[5], c.terms.k_e_t,
-                 c.terms.k_e_r,
-                 c.command.kind == control::RobotCommand::Kind::kSpeedl ? "speedl" : "stop", v[0],
-                 v[1], v[2], v[3], v[4], v[5], c.clearance_mm, control::toString(c.reason));
+/// The rows the real-time threads hand to the log writer (values; no I/O on those threads).
+struct EncoderRow {
+  std::int64_t t_ns = 0;
+  bool ok = false;
+  control::EncoderSample sample;
+  control::HeadMeasurement measurement;
+};
+struct Ur5Row {
+  app::Ur5Cycle cycle;
+  control::RobotState robot;
+};
+struct RobotRow {
+  std::int64_t t_ns = 0;
+  control::RobotState robot;
+};
+
+/// The run's logs (app/run_log.hpp, the schema of the simulation): files created before anything
+/// moves, rows streamed by a writer thread from lock-free queues.
+class StreamedLog {
+ public:
+  StreamedLog(const std::string& dir, bool head_robot, const kin::Vector6& cpm)
+      : cpm_(cpm),
+        encoder_(dir + "/encoder.csv", app::encoderLogHeader()),
+        ur5_(dir + "/ur5.csv", app::ur5LogHeader()) {
+    if (head_robot) ur3_ = std::make_unique<app::CsvFile>(dir + "/ur3.csv", app::robotLogHeader());
+    thread_ = std::thread([this] { loop(); });
   }
-}
+  ~StreamedLog() { stopThread(); }
+  rt::SpscQueue<EncoderRow, 4096>& encoder() { return encoder_q_; }
+  rt::SpscQueue<Ur5Row, 1024>& ur5() { return ur5_q_; }
+  rt::SpscQueue<RobotRow, 1024>& ur3() { return ur3_q_; }
+  /// Writes what is left and closes. @throws ConfigError if a write failed or rows were dropped.
+  void finish() {
+    stopThread();
+    drain();
+    encoder_.close();
+    ur5_.close();
+    if (ur3_) ur3_->close();
+    const std::uint64_t dropped = encoder_q_.dropped() + ur5_q_.dropped() + ur3_q_.dropped();
+    if (dropped > 0) {
+      throw ConfigError("the log writer fell behind: " + std::to_string(dropped) + " rows lost");
+    }
+  }
+
+ private:
+  void stopThread() {
+    done_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  void drain() {
+    EncoderRow e;
+    while (encoder_q_.pop(e)) app::logEncoder(encoder_, e.t_ns, e.ok, e.sample, e.measurement, cpm_);
+    Ur5Row u;
+    while (ur5_q_.pop(u)) app::logUr5(ur5_, u.cycle, u.robot, true);
+    RobotRow r;
+    while (ur3_q_.pop(r)) {
+      if (ur3_) app::logRobot(*ur3_, r.t_ns, r.robot);
+    }
+  }
+  void loop() {
+    while (!done_.load()) {
+      drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  kin::Vector6 cpm_;
+  app::CsvFile encoder_, ur5_;
+  std::unique_ptr<app::CsvFile> ur3_;
+  rt::SpscQueue<EncoderRow, 4096> encoder_q_;
+  rt::SpscQueue<Ur5Row, 1024> ur5_q_;
+  rt::SpscQueue<RobotRow, 1024> ur3_q_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
 
 void printEvent(const control::SafetyEvent& e, std::int64_t start_ns) {
   std::fprintf(stderr, "petmoco-track: %s %s at t=%.3f s (value %g, limit %g)\n",
@@ -99,10 +153,39 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   std::fprintf(stderr, "petmoco-track: UR controller at %s:%u streaming\n", o.robot_ip.c_str(),
                o.robot_port);
 
+  // The log exists before anything moves.
+  std::unique_ptr<StreamedLog> log;
+  if (!o.log_dir.empty()) {
+    std::filesystem::create_directories(o.log_dir);
+    log = std::make_unique<StreamedLog>(o.log_dir, !o.head_robot_ip.empty(),
+                                        platform.countsPerMm());
+  }
+  // The UR3's stream, read only, for the log.
+  std::unique_ptr<ur::RtClient> head;
+  if (!o.head_robot_ip.empty()) {
+    ur::RtClientConfig hc;
+    hc.host = o.head_robot_ip;
+    hc.port = o.head_robot_port;
+    head = std::make_unique<ur::RtClient>(hc);
+    head->connect();
+  }
+
   app::BoardMeasurementSource source(*b, clock);
   app::UrRobotIo robot(client, clock);
-  app::EncoderInterface encoder(platform);
+  app::EncoderInterface encoder(platform, o.encoder);
   rt::LatestValue<control::HeadMeasurement> box;
+  control::EncoderSample last_sample;
+  struct RecordingSource final : control::MeasurementSource {
+    control::MeasurementSource* inner;
+    control::EncoderSample* last;
+    bool read(control::EncoderSample& out) noexcept override {
+      const bool ok = inner->read(out);
+      if (ok) *last = out;
+      return ok;
+    }
+  } recording;
+  recording.inner = &source;
+  recording.last = &last_sample;
 
   // Start the 1 kHz encoder interface and let the filters fill before asking.
   std::atomic<bool> encoder_stop{false};
@@ -112,14 +195,40 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
     if (o.realtime) fifo = rt::tryRealtimePriority(80);
     encoder_task.run(
         [&](std::int64_t) {
-          encoder.runOnce(source, box);
+          const bool ok = encoder.runOnce(recording, box);
+          if (log) {
+            EncoderRow row;
+            row.t_ns = clock.nowNs();
+            row.ok = ok;
+            row.sample = last_sample;
+            row.measurement = encoder.last();
+            log->encoder().push(row);
+          }
           return true;
         },
         encoder_stop);
   });
+  std::atomic<bool> head_stop{false};
+  std::thread head_thread;
+  if (head) {
+    head_thread = std::thread([&] {
+      std::uint64_t seq = 0;
+      while (!head_stop.load()) {
+        if (!head->waitForState(std::chrono::microseconds(100'000))) continue;
+        RobotRow row;
+        row.t_ns = clock.nowNs();
+        app::UrRobotIo::convert(head->latest(), row.robot);
+        row.robot.t_ns = row.t_ns;
+        row.robot.sequence = ++seq;
+        if (log) log->ur3().push(row);
+      }
+    });
+  }
   auto stop_encoder = [&] {
     encoder_stop = true;
     if (encoder_thread.joinable()) encoder_thread.join();
+    head_stop = true;
+    if (head_thread.joinable()) head_thread.join();
   };
 
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -129,10 +238,7 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   }
 
   app::Ur5Loop loop(o.ur5);
-  const std::size_t capacity =
-      static_cast<std::size_t>((o.duration_s > 0.0 ? o.duration_s : 600.0) * 130.0) + 16;
-  std::vector<app::Ur5Cycle> cycles;
-  cycles.reserve(capacity);
+  std::uint64_t cycles = 0;
   std::vector<control::SafetyEvent> events;
   events.reserve(4096);
   rt::DurationHistogram ur5_compute;
@@ -149,7 +255,8 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
     const std::int64_t t0 = clock.nowNs();
     loop.runOnce(robot, box, clock, 100 * kMs);
     ur5_compute.record(clock.nowNs() - t0);
-    if (cycles.size() < cycles.capacity()) cycles.push_back(loop.last());
+    ++cycles;
+    if (log) log->ur5().push(Ur5Row{loop.last(), loop.robot()});
     control::SafetyEvent e;
     while (loop.safety().log().pop(e)) {
       if (events.size() < events.capacity()) events.push_back(e);
@@ -170,9 +277,10 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
                enc.p50_us, enc.p99_us,
                static_cast<unsigned long long>(encoder.counters().read_failures),
                static_cast<unsigned long long>(encoder_task.stats().overruns));
-  std::fprintf(stderr, "petmoco-track: UR5 loop %zu cycles logged, packets missed %llu\n",
-               cycles.size(), static_cast<unsigned long long>(client.stats().missed_cycles));
-  if (!o.log_path.empty()) writeLog(o.log_path, cycles);
+  std::fprintf(stderr, "petmoco-track: UR5 loop %llu cycles, packets missed %llu\n",
+               static_cast<unsigned long long>(cycles),
+               static_cast<unsigned long long>(client.stats().missed_cycles));
+  if (log) log->finish();
   const control::SafetyReason first = loop.safety().firstStop().reason;
   return first == control::SafetyReason::kOperatorStop ? 0 : 1;
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/ur5_loop.hpp"
 
 namespace petmoco::track {
@@ -21,9 +22,15 @@ struct HardwareOptions {
   bool preload_zero = false;  ///< Preload channels 1-6 to 0 (the helmet is at nominal now).
   bool realtime = false;      ///< Try SCHED_FIFO for the 1 kHz thread.
   double duration_s = 0.0;    ///< 0: until Ctrl-C or a stop.
-  std::string log_path;       ///< CSV, one row per UR5 cycle (written after the run).
+  /// Log folder (created before anything moves; rows streamed while running): encoder.csv,
+  /// ur5.csv and, with a head robot, ur3.csv (app/run_log.hpp). Empty: no logs.
+  std::string log_dir;
   std::string geometry_path;  ///< String geometry file; empty: the proposed geometry.
+  /// The UR3's real-time stream, read only for the log (ur3.csv); empty: none.
+  std::string head_robot_ip;
+  std::uint16_t head_robot_port = 30003;
   app::Ur5LoopConfig ur5;
+  app::EncoderInterfaceConfig encoder;
 };
 
 /// Connects to both, asks before moving (unless yes), runs the encoder interface at 1 kHz in its

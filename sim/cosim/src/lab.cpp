@@ -394,14 +394,17 @@ void Lab::ur5Event(std::uint64_t cycle, LabObserver* observer) {
 void Lab::run(double duration_s, LabObserver* observer, const std::atomic<bool>* stop) {
   const auto wall0 = std::chrono::steady_clock::now();
   ur3_observer_ = observer;
-  const auto end = static_cast<std::uint64_t>(std::llround(duration_s * kSysclkHz));
-  bool go = true;
+  auto end = static_cast<std::uint64_t>(std::llround(duration_s * kSysclkHz));
+  bool go = true, stopping = false;
   while (go) {
     const std::uint64_t read_at = next_read_ * kCyclesPerMs;
     const std::uint64_t ur5_at = ur5_.packetCycle(ur5_.next_packet);
     if (std::min(read_at, ur5_at) > end) break;
-    if (stop != nullptr && stop->load(std::memory_order_relaxed) && !stop_requested_) {
+    if (stop != nullptr && !stopping && stop->load(std::memory_order_relaxed)) {
+      // An operator stop: the UR5 loop latches it at its next cycle; 0.2 s more, then end.
       requestStop();
+      stopping = true;
+      end = std::min(end, std::min(read_at, ur5_at) + 200 * kCyclesPerMs);
     }
     if (read_at <= ur5_at) {
       encoderEvent(read_at, observer);
