@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
-# petmoco::app: the encoder interface, the UR5 loop, the two in a closed loop, their allocation
+# petmoco::app: the encoder interface, the UR5 loop, their allocation
 # freedom, and the adapters (the board adapter over the in-process board-core model).
 # allocation_test.cpp replaces the global operator new of this executable to count allocations.
 petmoco_add_test(petmoco_test_host_app
-  SOURCES encoder_interface_test.cpp ur5_loop_test.cpp closed_loop_test.cpp allocation_test.cpp
+  SOURCES encoder_interface_test.cpp ur5_loop_test.cpp allocation_test.cpp
           adapters_test.cpp
   LIBS petmoco::host petmoco::sim_cosim)

@@ -9,8 +9,8 @@
 
 #include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/ur5_loop.hpp"
+#include "fakes.hpp"
 #include "petmoco/rt/periodic_task.hpp"
-#include "test_plant.hpp"
 
 namespace {
 std::atomic<long> g_news{0};

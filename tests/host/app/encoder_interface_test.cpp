@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "test_plant.hpp"
+#include "fakes.hpp"
 
 namespace petmoco::app {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "test_plant.hpp"
+#include "fakes.hpp"
 
 namespace petmoco::app {
 namespace {

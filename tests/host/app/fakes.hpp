@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Test helpers: encoder samples from a known helmet pose, fake measurement source and robot.
+// Test doubles: a fake measurement source and a fake robot; samples of a pose from the plant.
 #pragma once
 
 #include <cmath>
@@ -8,19 +8,15 @@
 
 #include "petmoco/control/io.hpp"
 #include "petmoco/kin/string_platform.hpp"
+#include "petmoco/plant/ideal_counts.hpp"
 
 namespace petmoco::test {
 
-/// The counts a real encoder would read at this pose (IK, then rounded to whole counts).
+/// Encoder samples of a pose come from the plant's count model.
+using plant::idealSample;
 inline control::EncoderSample sampleAt(const kin::StringPlatform& platform,
                                        const kin::Pose& T_ring_helmet, std::int64_t t_ns) {
-  control::EncoderSample s;
-  s.t_ns = t_ns;
-  const kin::Vector6 c = platform.countsFromLengths(platform.lengths(T_ring_helmet));
-  for (int i = 0; i < kin::kNumStrings; ++i) {
-    s.counts[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::lround(c[i]));
-  }
-  return s;
+  return idealSample(platform, T_ring_helmet, t_ns);
 }
 
 /// A source that replays prepared samples; read() fails when told to or when empty.
