@@ -76,7 +76,9 @@ void runReplay(Context& ctx) {
       mv[static_cast<std::size_t>(k + 3)].push_back(w[k]);
     }
   }
-  for (std::size_t k = 0; k < 6; ++k) {
+  const bool long_enough = t_all.size() >= 17;  // the Savitzky-Golay frame
+  if (!long_enough) ctx.note("The run is shorter than one Savitzky-Golay frame: no accelerations.");
+  for (std::size_t k = 0; k < 6 && long_enough; ++k) {
     const std::vector<double> acc = savgolDerivative(vel_all[k], ctx.options().replay_rate_hz);
     for (std::size_t i = 0; i < acc.size(); ++i) {
       if (t_all[i] - m0.t >= kSkipS) ma[k].push_back(acc[i]);

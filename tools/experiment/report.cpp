@@ -96,6 +96,23 @@ void Report::figure(const Figure& f) { current().figures.push_back(f); }
 void Report::table(const Table& t) { current().tables.push_back(t); }
 void Report::note(const std::string& text) { current().notes.push_back(text); }
 
+double Report::value(const std::string& experiment, const std::string& metric) const {
+  for (const Section& s : sections_) {
+    if (s.name != experiment) continue;
+    for (const Metric& m : s.metrics) {
+      if (m.name == metric) return m.run;
+    }
+  }
+  return NAN;
+}
+
+std::vector<std::string> Report::notes(const std::string& experiment) const {
+  for (const Section& s : sections_) {
+    if (s.name == experiment) return s.notes;
+  }
+  return {};
+}
+
 std::string Report::sideBySide() const {
   std::ostringstream md;
   md << "| experiment | figure | paper | this run | deviation |\n| --- | --- | --- | --- | --- |\n";

@@ -49,6 +49,10 @@ class Report {
   /// The side-by-side table (every metric with a paper value) as Markdown.
   std::string sideBySide() const;
   bool empty() const { return sections_.empty(); }
+  /// The run value of a metric of an experiment (NaN if there is none), for tests.
+  double value(const std::string& experiment, const std::string& metric) const;
+  /// The notes of an experiment, for tests.
+  std::vector<std::string> notes(const std::string& experiment) const;
 
  private:
   struct Section {

@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: MIT
+# petmoco-experiment: short versions of every experiment on both firmwares against bounds from
+# the models, the report's files, and the command line end to end.
+petmoco_add_test(petmoco_test_tools_experiment
+  SOURCES experiment_test.cpp
+  LIBS petmoco_experiments petmoco::sim_cosim petmoco::host
+  DEFINITIONS PETMOCO_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+if(TARGET petmoco-experiment)
+  # The command line: `all` in a very short version writes the report and the side-by-side table.
+  add_test(NAME petmoco_experiment.all_short
+           COMMAND petmoco-experiment all --duration 1.2 --out ${CMAKE_CURRENT_BINARY_DIR}/all -q)
+  set_tests_properties(petmoco_experiment.all_short PROPERTIES LABELS "tools;tools/experiment"
+                       PASS_REGULAR_EXPRESSION "coarse \\| x-y tracking error, max")
+  add_test(NAME petmoco_experiment.unknown_name_is_a_usage_error
+           COMMAND petmoco-experiment nosuch --out ${CMAKE_CURRENT_BINARY_DIR}/x)
+  set_tests_properties(petmoco_experiment.unknown_name_is_a_usage_error PROPERTIES
+                       LABELS "tools;tools/experiment" WILL_FAIL TRUE)
+endif()

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+// Short versions of every experiment on both firmwares, checked against bounds that follow from
+// the models (not from this run's results): the measurement latency is within one 1 kHz read, the
+// moving average delays by (N - 1)/2 samples, the UR3's lag is between its servo lag plus half the
+// speedl ramp and one controller cycle more, the coarse lag is at least the filter's delay plus
+// the UR5's command and servo delays and below the 100 ms the paper requires, the helmet stays
+// inside the 18 mm design clearance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "experiment.hpp"
+#include "report.hpp"
+
+namespace petmoco::experiment {
+namespace {
+
+const Experiment& find(const std::string& name) {
+  for (const Experiment& e : registry()) {
+    if (e.name == name) return e;
+  }
+  throw std::runtime_error("no experiment " + name);
+}
+
+/// Runs one experiment with the default options (no plots) into the test's folder.
+Report run(const std::string& name, cosim::Firmware firmware, double duration_s) {
+  Options o;
+  o.firmware = firmware;
+  o.duration_s = duration_s;
+  o.plots = false;
+  o.progress = false;
+  o.out_dir = std::string(PETMOCO_TEST_OUT) + "/" + cosim::firmwareName(firmware);
+  const std::string dir = o.out_dir + "/" + name;
+  std::filesystem::create_directories(dir);
+  Report report;
+  report.begin(name, "", "", name);
+  Context ctx(o, dir, report);
+  find(name).run(ctx);
+  for (const char* f : {"encoder.csv", "ur5.csv", "ur3.csv", "replay.csv", "truth.csv"}) {
+    EXPECT_GT(std::filesystem::file_size(dir + "/" + f), 200u) << name << ": " << f;
+  }
+  return report;
+}
+
+class Experiments : public ::testing::TestWithParam<cosim::Firmware> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == cosim::Firmware::kRtl && !cosim::rtlAvailable()) {
+      GTEST_SKIP() << "the RTL is not in this build";
+    }
+  }
+  bool rtl() const { return GetParam() == cosim::Firmware::kRtl; }
+};
+
+// The Verilated board core runs at about 1 M cycles/s (55 s per simulated second), so each
+// experiment runs 0.15 s on the RTL: it must run end to end and log. That the RTL gives the same
+// host-side data as the model (tests/sim/cosim: Lab.TheRtlAndTheModelFirmwareGiveIdenticalHostData)
+// carries the model's bounds over to it.
+constexpr double kRtlSeconds = 0.15;
+
+TEST_P(Experiments, SineLatencyIsWithinOneReadAndTheFilterDelaysByHalfItsWindow) {
+  const Report r = run("sine", GetParam(), rtl() ? kRtlSeconds : 2.0);
+  if (rtl()) return;
+  EXPECT_LE(std::fabs(r.value("sine", "measurement latency")), 1.0);  // ms: one 1 kHz period
+  // The displacement error after the shift: within one count of the strings (1/60 mm).
+  EXPECT_LE(r.value("sine", "position error after latency correction"), 1.0 / 60.0);
+  // The 30-sample moving average at 1 kHz: a group delay of 14.5 ms (+- one read).
+  EXPECT_NEAR(r.value("sine", "filter latency"), 14.5, 1.0);
+}
+
+TEST_P(Experiments, RampLagIsTheServoLagPlusHalfTheRampUpToOneCycleMore) {
+  if (rtl()) {
+    // The firmware plays no part in the UR3's lag; the short run checks it runs on the RTL.
+    run("ramp", GetParam(), kRtlSeconds);
+    return;
+  }
+  const Report r = run("ramp", GetParam(), 0.0);
+  // docs/ur.md: a line waits for the next 8 ms cycle (0..8 ms), then the speedl ramp at
+  // a = 10 m/s^2 to 80 mm/s lags by v / 2a = 4 ms and the servo by 4 ms.
+  const double lag = r.value("ramp", "UR3 lag, 80 mm/s ramp (least-squares shift)");
+  EXPECT_GE(lag, 8.0 - 0.5);
+  EXPECT_LE(lag, 16.0 + 0.5);
+}
+
+TEST_P(Experiments, ReplayReproducesTheVelocitySpreadWithinTheLagsAmplitudeError) {
+  const Report r = run("replay", GetParam(), rtl() ? kRtlSeconds : 3.0);
+  if (rtl()) return;
+  // A follower with lag tau misses at most |1 - exp(-i w tau)| = 2 sin(w tau / 2) of a component
+  // at w: tau <= 16 ms (the ramp's bound) at the 1.7 Hz gait frequency gives 0.17.
+  const double bound = 2.0 * std::sin(3.14159265358979 * 1.7 * 0.016);
+  for (const char* axis : {"X", "Y", "Z", "Roll", "Pitch", "Yaw"}) {
+    const double ratio = r.value("replay", std::string(axis) + " velocity SD, M/D");
+    EXPECT_NEAR(ratio, 1.0, bound) << axis;
+  }
+}
+
+TEST_P(Experiments, CoarseLagAndErrorAreWithinTheDesignsBounds) {
+  const Report r = run("coarse", GetParam(), rtl() ? kRtlSeconds : 3.0);
+  if (rtl()) return;
+  // The helmet stays inside the 18 mm radial clearance of the design (sec. I of the paper).
+  EXPECT_LT(r.value("coarse", "x-y tracking error, max"), 18.0);
+  // Lag: at least the moving average's 14.5 ms, plus the command's wait for the next UR5 cycle
+  // (>= 0) and the servo's 4 ms; at most the 100 ms within which compensation is feasible.
+  const double lag = r.value("coarse", "lag, typical (median)");
+  EXPECT_GE(lag, 14.5 + 4.0);
+  EXPECT_LE(lag, 100.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Firmware, Experiments,
+                         ::testing::Values(cosim::Firmware::kModel, cosim::Firmware::kRtl),
+                         [](const auto& param_info) { return cosim::firmwareName(param_info.param); });
+
+TEST(ExperimentRegistry, HoldsThePapersExperimentsInOrder) {
+  std::vector<std::string> names;
+  for (const Experiment& e : registry()) names.push_back(e.name);
+  const std::vector<std::string> expected = {"sine", "ramp", "replay", "coarse"};
+  ASSERT_GE(names.size(), expected.size());
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), names.begin()));
+}
+
+}  // namespace
+}  // namespace petmoco::experiment
