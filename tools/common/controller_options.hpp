@@ -94,9 +94,8 @@ inline void addReplayOptions(CLI::App& app, control::HeadReplayConfig& replay,
   app.add_option("--replay-kp", replay.kp_translation_per_s,
                  "K_p (1/s) of the UR3 head replay (the paper gives no value)")
       ->check(CLI::Range(0.0, 100.0))
-      ->each([&replay](const std::string&) {
-        replay.kp_rotation_per_s = replay.kp_translation_per_s;
-      })
+      ->each(
+          [&replay](const std::string&) { replay.kp_rotation_per_s = replay.kp_translation_per_s; })
       ->capture_default_str();
   app.add_option("--replay-a", loop.speedl_acceleration_m_s2, "speedl a of the UR3 replay, m/s^2")
       ->check(CLI::Range(0.01, 40.0))

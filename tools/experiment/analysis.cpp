@@ -124,7 +124,8 @@ std::vector<double> slidingLags(const std::vector<double>& a_in, const std::vect
                                 double dt_in, double window_s, double step_s, double max_lag_s,
                                 double min_sd) {
   // Decimated to at most 500 Hz (the parabola through the peak keeps sub-sample resolution).
-  const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(2e-3 / dt_in)));
+  const std::size_t every =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(2e-3 / dt_in)));
   std::vector<double> a, b;
   for (std::size_t i = 0; i < a_in.size() && i < b_in.size(); i += every) {
     a.push_back(a_in[i]);

@@ -66,9 +66,10 @@ void runCoarse(Context& ctx) {
   PoseSample ring0, helmet0;
   bool have0 = false;
   {
-    app::CsvFile f(ctx.path("coarse_figure.csv"),
-                   "t_s,head_x_mm,head_y_mm,head_z_mm,head_rx_deg,head_ry_deg,head_rz_deg,ring_x_mm,"
-                   "ring_y_mm,ring_z_mm,ring_rx_deg,ring_ry_deg,ring_rz_deg");
+    app::CsvFile f(
+        ctx.path("coarse_figure.csv"),
+        "t_s,head_x_mm,head_y_mm,head_z_mm,head_rx_deg,head_ry_deg,head_rz_deg,ring_x_mm,"
+        "ring_y_mm,ring_z_mm,ring_rx_deg,ring_ry_deg,ring_rz_deg");
     for (std::size_t i = 0; i < s.t.size(); ++i) {
       if (s.t[i] < s.ring.front().t || s.t[i] > s.ring.back().t) continue;
       const PoseSample r = ringAt(s.ring, s.t[i], hint);
@@ -128,29 +129,30 @@ void runCoarse(Context& ctx) {
       "normalized cross-correlation of head and ring displacement per translation axis (UR5 base "
       "frame, 1 kHz), 2 s windows every 0.25 s, peak refined by a parabola";
   r.metric({"lag, typical (median)", "ms", 1e3 * quantile(lags_t, 0.5), NAN, 55.0, NAN, m_lag});
-  r.metric({"lag, worst (95th percentile)", "ms", 1e3 * quantile(lags_t, 0.95), NAN, 80.0, NAN,
-            m_lag});
+  r.metric(
+      {"lag, worst (95th percentile)", "ms", 1e3 * quantile(lags_t, 0.95), NAN, 80.0, NAN, m_lag});
   r.metric({"lag, worst window", "ms", 1e3 * maxOf(lags_t), NAN, 80.0, NAN, m_lag});
   static const char* kAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
   for (std::size_t k = 0; k < 6; ++k) {
     r.metric({std::string("lag, median on ") + kAxes[k], "ms", 1e3 * quantile(lags_all[k], 0.5),
-              NAN, NAN, NAN,
-              std::to_string(lags_all[k].size()) + " windows with motion"});
+              NAN, NAN, NAN, std::to_string(lags_all[k].size()) + " windows with motion"});
   }
-  r.metric({"clearance, minimum", "mm", clear.empty() ? NAN : *std::min_element(clear.begin(), clear.end()),
-            NAN, NAN, NAN, "helmet-ring clearance of the safety monitor, every UR5 cycle"});
+  r.metric({"clearance, minimum", "mm",
+            clear.empty() ? NAN : *std::min_element(clear.begin(), clear.end()), NAN, NAN, NAN,
+            "helmet-ring clearance of the safety monitor, every UR5 cycle"});
   r.metric({"x-y error against the plant's truth, max", "mm", maxOf(txy), NAN, NAN, NAN,
             "simulation only: the exact relative pose"});
   r.metric({"xyz error against the plant's truth, mean", "mm", meanSd(txyz).mean, NAN, NAN, NAN,
             "simulation only"});
   r.metric({"rotation error against the plant's truth, mean", "deg", meanSd(trot).mean, NAN, NAN,
             NAN, "simulation only"});
-  r.figure({"Fig. 8: UR5 (robot) position against UR3 (head) position for recorded head motion, "
-            "the trajectories (left) and their differences (right); x-y error max 14.5 / mean "
-            "5.8 mm, xyz 15.7 / 6.6 mm, rotation 3.8 / 1.1 deg, typical lag 55 ms (up to 80 ms)",
-            plot(ctx, "coarse", "coarse.png"),
-            "This run: head (helmet) and ring displacement per axis in the UR5 base frame, and "
-            "their differences"});
+  r.figure(
+      {"Fig. 8: UR5 (robot) position against UR3 (head) position for recorded head motion, "
+       "the trajectories (left) and their differences (right); x-y error max 14.5 / mean "
+       "5.8 mm, xyz 15.7 / 6.6 mm, rotation 3.8 / 1.1 deg, typical lag 55 ms (up to 80 ms)",
+       plot(ctx, "coarse", "coarse.png"),
+       "This run: head (helmet) and ring displacement per axis in the UR5 base frame, and "
+       "their differences"});
   r.figure({"No figure in the paper (18 mm radial clearance between helmet and ring, sec. I)",
             plot(ctx, "clearance", "clearance.png"),
             "This run: the safety monitor's helmet-ring clearance at every UR5 cycle"});
@@ -162,13 +164,12 @@ void runCoarse(Context& ctx) {
                 "t = %.3f s.",
                 cfg.ur5.compensation.kp_translation_per_s, cfg.ur5.compensation.kp_rotation_per_s,
                 cfg.ur5.compensation.delta_t_max_mm, cfg.ur5.compensation.delta_r_max_deg,
-                cfg.encoder.filter_window, cfg.ur5.speedl_acceleration_m_s2,
-                cfg.ur5.speedl_time_s);
+                cfg.encoder.filter_window, cfg.ur5.speedl_acceleration_m_s2, cfg.ur5.speedl_time_s);
   ctx.note(buf);
 }
 
 }  // namespace
 }  // namespace petmoco::experiment
 
-PETMOCO_EXPERIMENT(coarse, "UR5 compensating the replayed head motion: Fig. 8, errors and lag",
-                   0.0, &petmoco::experiment::runCoarse)
+PETMOCO_EXPERIMENT(coarse, "UR5 compensating the replayed head motion: Fig. 8, errors and lag", 0.0,
+                   &petmoco::experiment::runCoarse)

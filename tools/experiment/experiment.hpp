@@ -26,7 +26,7 @@ namespace petmoco::experiment {
 /// paper's values or the documented choice as default.
 struct Options {
   std::string out_dir;
-  std::string trajectory_path;  ///< head trajectory; empty: the shipped one
+  std::string trajectory_path;   ///< head trajectory; empty: the shipped one
   double replay_rate_hz = 60.0;  ///< the UR3 replay step (the paper: the 60 Hz capture rate)
   double duration_s = 0.0;       ///< 0: the experiment's default
   std::uint32_t seed = 1;
@@ -44,8 +44,8 @@ struct Options {
   double ramp_speed_mm_s = 80.0;
   double ramp_distance_mm = 200.0;
   char ramp_axis = 'y';
-  bool plots = true;      ///< draw the PNG figures (needs /usr/bin/python3 with matplotlib)
-  bool progress = true;   ///< progress lines on stderr
+  bool plots = true;     ///< draw the PNG figures (needs /usr/bin/python3 with matplotlib)
+  bool progress = true;  ///< progress lines on stderr
   std::string python = "/usr/bin/python3";
 };
 
@@ -71,8 +71,8 @@ class Context {
 };
 
 struct Experiment {
-  std::string name;     ///< the command-line name
-  std::string title;    ///< one line for --help and the report
+  std::string name;                 ///< the command-line name
+  std::string title;                ///< one line for --help and the report
   double default_duration_s = 0.0;  ///< 0: the trajectory's length
   std::function<void(Context&)> run;
 };
@@ -87,8 +87,8 @@ struct Registrar {
 }  // namespace petmoco::experiment
 
 /// Registers an experiment from its file: PETMOCO_EXPERIMENT(sine, "title", 4.0, &runSine);
-#define PETMOCO_EXPERIMENT(id, title, duration, fn)                                   \
-  namespace {                                                                         \
-  const ::petmoco::experiment::Registrar registrar_##id{                               \
-      ::petmoco::experiment::Experiment{#id, title, duration, fn}};                    \
+#define PETMOCO_EXPERIMENT(id, title, duration, fn)                 \
+  namespace {                                                       \
+  const ::petmoco::experiment::Registrar registrar_##id{            \
+      ::petmoco::experiment::Experiment{#id, title, duration, fn}}; \
   }

@@ -2,8 +2,6 @@
 // Running the lab for an experiment: logs, series, progress; the replay input.
 #include "lab_run.hpp"
 
-#include "../common/data_paths.hpp"
-
 #include <unistd.h>
 
 #include <chrono>
@@ -11,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "../common/data_paths.hpp"
 #include "petmoco/app/run_log.hpp"
 #include "petmoco/cosim/lab_logger.hpp"
 #include "petmoco/error.hpp"
@@ -61,8 +60,8 @@ class Recorder final : public cosim::LabLogger {
       char buf[96];
       std::snprintf(buf, sizeof buf, "t=%.3f s: %s", static_cast<double>(r.t_ns) * 1e-9,
                     control::toString(r.cycle->reason));
-      if (out_.stops.empty() || out_.stops.back().find(control::toString(r.cycle->reason)) ==
-                                    std::string::npos) {
+      if (out_.stops.empty() ||
+          out_.stops.back().find(control::toString(r.cycle->reason)) == std::string::npos) {
         out_.stops.push_back(buf);
       }
     }
@@ -188,8 +187,8 @@ motion::Trajectory resample(const motion::Trajectory& in, double rate_hz) {
     for (int k = 0; k < 6; ++k) {
       const auto j = static_cast<std::size_t>(k);
       s.pose[j] = hermite(a.pose[j], a.velocity[j], b.pose[j], b.velocity[j], h, u);
-      s.velocity[j] = hermite(a.velocity[j], a.acceleration[j], b.velocity[j], b.acceleration[j],
-                              h, u);
+      s.velocity[j] =
+          hermite(a.velocity[j], a.acceleration[j], b.velocity[j], b.acceleration[j], h, u);
       s.acceleration[j] = a.acceleration[j] + u * (b.acceleration[j] - a.acceleration[j]);
     }
     out.samples.push_back(s);

@@ -59,9 +59,9 @@ motion::Trajectory headTrajectory(Context& context, double* duration_s);
 
 /// A synthetic trajectory at `rate_hz` for the test signals: pose(t) in mm / deg with its first
 /// and second derivatives, from 0 to duration_s.
-motion::Trajectory synthetic(double rate_hz, double duration_s,
-                             const std::function<void(double t, double pos[6], double vel[6],
-                                                      double acc[6])>& f);
+motion::Trajectory synthetic(
+    double rate_hz, double duration_s,
+    const std::function<void(double t, double pos[6], double vel[6], double acc[6])>& f);
 
 /// The path of the shipped head trajectory (data/trajectories), found next to the source tree or
 /// the installation.

@@ -33,8 +33,9 @@ int main(int argc, char** argv) {
   petmoco::tools::RobotSimValues robots;
   std::string sine_axis = "y", ramp_axis = "y";
   app.add_option("experiment", name, "Experiment to run (see above), or all")->required();
-  app.add_option("--out", o.out_dir, "Output folder (created): one subfolder per experiment, "
-                                     "report.md and report.json")
+  app.add_option("--out", o.out_dir,
+                 "Output folder (created): one subfolder per experiment, "
+                 "report.md and report.json")
       ->required();
   app.add_option("--trajectory", o.trajectory_path,
                  "Head trajectory CSV (petmoco-headmotion); any rate, resampled to the replay "

@@ -92,10 +92,11 @@ void runRamp(Context& ctx) {
   r.metric({"UR3 lag with the replay's position feedback (K_p as configured)", "ms",
             1e3 * fit_closed.tau_s, NAN, NAN, NAN,
             "the same fit, the paper's UR3 controller with K_p; logs in closed-loop/"});
-  r.figure({"No figure in the paper: the text reports a mean latency of about 16 ms for a ramp of "
-            "80 mm/s up to 200 mm",
-            plot(ctx, "ramp", "ramp.png"),
-            "This run: commanded ramp and the UR3's reported position; the lag over time"});
+  r.figure(
+      {"No figure in the paper: the text reports a mean latency of about 16 ms for a ramp of "
+       "80 mm/s up to 200 mm",
+       plot(ctx, "ramp", "ramp.png"),
+       "This run: commanded ramp and the UR3's reported position; the lag over time"});
   char buf[200];
   std::snprintf(buf, sizeof buf,
                 "Ramp: %.0f mm/s for %.0f mm along the helmet's %c axis through the paper's UR3 "

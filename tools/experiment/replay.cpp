@@ -88,8 +88,9 @@ void runReplay(Context& ctx) {
   table.title =
       "Table 1: mean and SD of position, velocity and acceleration, desired (D) and measured (M); "
       "mm, mm/s, mm/s^2 (deg for the rotations); the paper's values, then this run's";
-  table.header = {"axis",        "paper displ. mean", "SD", "vel. mean", "SD", "acc. mean", "SD",
-                  "run displ. mean", "SD",     "vel. mean", "SD", "acc. mean", "SD"};
+  table.header = {"axis", "paper displ. mean", "SD", "vel. mean", "SD", "acc. mean",
+                  "SD",   "run displ. mean",   "SD", "vel. mean", "SD", "acc. mean",
+                  "SD"};
   double vel_sd_ratio[6] = {};
   for (std::size_t k = 0; k < 6; ++k) {
     const MeanSd d[3] = {meanSd(dp[k]), meanSd(dv[k]), meanSd(da[k])};
@@ -108,18 +109,19 @@ void runReplay(Context& ctx) {
     table.rows.push_back(rm);
     vel_sd_ratio[k] = d[1].sd / kTable1[k].d[3];
     // The fidelity of the reproduction: M against D of this run (the paper's M against its D).
-    ctx.report().metric({std::string(kTable1[k].axis) + " velocity SD, M/D", "",
-                         m[1].sd / d[1].sd, NAN, kTable1[k].m[3] / kTable1[k].d[3], NAN,
+    ctx.report().metric({std::string(kTable1[k].axis) + " velocity SD, M/D", "", m[1].sd / d[1].sd,
+                         NAN, kTable1[k].m[3] / kTable1[k].d[3], NAN,
                          "ratio of the measured to the desired velocity SD"});
   }
   ctx.report().table(table);
   char buf[400];
-  std::snprintf(buf, sizeof buf,
-                "This run's input moves faster than the paper's: the desired velocity SD is "
-                "%.1f / %.1f / %.1f times the paper's in x / y / z and %.1f / %.1f / %.1f in roll / "
-                "pitch / yaw (Table 1, D rows). The coarse-correction errors scale with it.",
-                vel_sd_ratio[0], vel_sd_ratio[1], vel_sd_ratio[2], vel_sd_ratio[3], vel_sd_ratio[4],
-                vel_sd_ratio[5]);
+  std::snprintf(
+      buf, sizeof buf,
+      "This run's input moves faster than the paper's: the desired velocity SD is "
+      "%.1f / %.1f / %.1f times the paper's in x / y / z and %.1f / %.1f / %.1f in roll / "
+      "pitch / yaw (Table 1, D rows). The coarse-correction errors scale with it.",
+      vel_sd_ratio[0], vel_sd_ratio[1], vel_sd_ratio[2], vel_sd_ratio[3], vel_sd_ratio[4],
+      vel_sd_ratio[5]);
   ctx.note(buf);
   {
     app::CsvFile f(ctx.path("replay_figure.csv"),

@@ -120,9 +120,8 @@ std::string Report::sideBySide() const {
     for (const Metric& m : s.metrics) {
       if (!std::isfinite(m.paper)) continue;
       const int d = std::max(digitsFor(m.paper), digitsFor(m.run));
-      md << "| " << s.name << " | " << cell(m.name) << " | "
-         << formatValue(m.paper, m.paper_sd, d) << " " << m.unit << " | "
-         << formatValue(m.run, m.run_sd, d) << " " << m.unit << " | "
+      md << "| " << s.name << " | " << cell(m.name) << " | " << formatValue(m.paper, m.paper_sd, d)
+         << " " << m.unit << " | " << formatValue(m.run, m.run_sd, d) << " " << m.unit << " | "
          << formatDeviation(m.run, m.paper) << " |\n";
     }
   }
@@ -179,8 +178,8 @@ void Report::write(const std::string& dir, const std::string& heading) const {
   for (std::size_t i = 0; i < sections_.size(); ++i) {
     const Section& s = sections_[i];
     js << "    {\n      \"name\": " << json(s.name) << ",\n      \"title\": " << json(s.title)
-       << ",\n      \"command\": " << json(s.command) << ",\n      \"folder\": "
-       << json(s.folder) << ",\n      \"metrics\": [";
+       << ",\n      \"command\": " << json(s.command) << ",\n      \"folder\": " << json(s.folder)
+       << ",\n      \"metrics\": [";
     for (std::size_t k = 0; k < s.metrics.size(); ++k) {
       const Metric& m = s.metrics[k];
       js << (k ? "," : "") << "\n        {\"name\": " << json(m.name)

@@ -94,8 +94,8 @@ void runSine(Context& ctx) {
       "least-squares time shift of the strings' displacement onto the UR3's reported one "
       "(1 kHz against the UR3's 125 Hz stream, Hermite interpolation), t >= 1 s";
   r.metric({"measurement latency", "ms", 1e3 * lat.tau_s, NAN, 4.0, NAN, method_lat});
-  r.metric({"position error after latency correction", "mm", lat.abs_error.mean,
-            lat.abs_error.sd, 0.19, 0.09, "|strings - UR3(t - latency)|, mean ± SD"});
+  r.metric({"position error after latency correction", "mm", lat.abs_error.mean, lat.abs_error.sd,
+            0.19, 0.09, "|strings - UR3(t - latency)|, mean ± SD"});
   r.metric({"velocity error, raw", "mm/s", vel_err.mean, vel_err.sd, 12.0, 13.0,
             "|edge-timing velocity through the Jacobian - UR3 TCP speed(t - latency)|"});
   r.metric({"velocity error, filtered", "mm/s", filt_fit.abs_error.mean, filt_fit.abs_error.sd,
@@ -107,13 +107,14 @@ void runSine(Context& ctx) {
             "simulation only: the strings against the exact helmet pose"});
   r.metric({"position error against the plant's truth", "mm", lat_truth.abs_error.mean,
             lat_truth.abs_error.sd, NAN, NAN, "simulation only: quantization of 1/60 mm counts"});
-  r.figure({"Fig. 5: dynamic position and velocity measurements of the string encoder system "
-            "against the actual UR3 motion, 2 Hz sine: (a) displacement (latency around 4 ms), "
-            "(d) difference after latency correction 0.19 ± 0.09 mm, (b, e) velocity, error "
-            "12 ± 13 mm/s, (c, f) filtered velocity, error 11 ± 12 mm/s",
-            plot(ctx, "sine", "sine.png"),
-            "This run: UR3 vs strings, displacement, velocity and filtered velocity, with the "
-            "differences after latency correction"});
+  r.figure(
+      {"Fig. 5: dynamic position and velocity measurements of the string encoder system "
+       "against the actual UR3 motion, 2 Hz sine: (a) displacement (latency around 4 ms), "
+       "(d) difference after latency correction 0.19 ± 0.09 mm, (b, e) velocity, error "
+       "12 ± 13 mm/s, (c, f) filtered velocity, error 11 ± 12 mm/s",
+       plot(ctx, "sine", "sine.png"),
+       "This run: UR3 vs strings, displacement, velocity and filtered velocity, with the "
+       "differences after latency correction"});
   char buf[240];
   std::snprintf(buf, sizeof buf,
                 "Sine: %.1f mm at %.2f Hz along the helmet's %c axis (the paper gives neither "

@@ -5,21 +5,21 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "petmoco/board/board.hpp"
 #include "petmoco/app/adapters.hpp"
+#include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/run_log.hpp"
+#include "petmoco/board/board.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/kin/string_platform.hpp"
 #include "petmoco/rt/clock.hpp"
-#include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/rt/periodic_task.hpp"
 #include "petmoco/rt/spsc_queue.hpp"
 #include "petmoco/ur/rt_client.hpp"
@@ -92,7 +92,8 @@ class StreamedLog {
   }
   void drain() {
     EncoderRow e;
-    while (encoder_q_.pop(e)) app::logEncoder(encoder_, e.t_ns, e.ok, e.sample, e.measurement, cpm_);
+    while (encoder_q_.pop(e))
+      app::logEncoder(encoder_, e.t_ns, e.ok, e.sample, e.measurement, cpm_);
     Ur5Row u;
     while (ur5_q_.pop(u)) app::logUr5(ur5_, u.cycle, u.robot, true);
     RobotRow r;
@@ -157,8 +158,8 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   std::unique_ptr<StreamedLog> log;
   if (!o.log_dir.empty()) {
     std::filesystem::create_directories(o.log_dir);
-    log = std::make_unique<StreamedLog>(o.log_dir, !o.head_robot_ip.empty(),
-                                        platform.countsPerMm());
+    log =
+        std::make_unique<StreamedLog>(o.log_dir, !o.head_robot_ip.empty(), platform.countsPerMm());
   }
   // The UR3's stream, read only, for the log.
   std::unique_ptr<ur::RtClient> head;

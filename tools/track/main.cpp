@@ -27,14 +27,15 @@ std::atomic<bool> g_stop{false};
 extern "C" void onSignal(int) { g_stop.store(true); }
 
 void printSummary(const petmoco::track::SimSummary& s, double skip_s) {
-  std::printf("simulated %.3f s in %.2f s wall (%.1fx real time): encoder %llu cycles (1 kHz, %llu "
-              "read failures), UR5 %llu (125 Hz), replay %llu steps\n",
-              s.stats.simulated_s, s.stats.wall_s,
-              s.stats.wall_s > 0 ? s.stats.simulated_s / s.stats.wall_s : 0.0,
-              static_cast<unsigned long long>(s.stats.encoder_cycles),
-              static_cast<unsigned long long>(s.stats.read_failures),
-              static_cast<unsigned long long>(s.stats.ur5_cycles),
-              static_cast<unsigned long long>(s.stats.replay_steps));
+  std::printf(
+      "simulated %.3f s in %.2f s wall (%.1fx real time): encoder %llu cycles (1 kHz, %llu "
+      "read failures), UR5 %llu (125 Hz), replay %llu steps\n",
+      s.stats.simulated_s, s.stats.wall_s,
+      s.stats.wall_s > 0 ? s.stats.simulated_s / s.stats.wall_s : 0.0,
+      static_cast<unsigned long long>(s.stats.encoder_cycles),
+      static_cast<unsigned long long>(s.stats.read_failures),
+      static_cast<unsigned long long>(s.stats.ur5_cycles),
+      static_cast<unsigned long long>(s.stats.replay_steps));
   std::printf(
       "helmet-ring residual (the strings' measurement) after %.1f s: x-y mean %.2f / max %.2f mm, "
       "xyz mean %.2f / max %.2f mm, rotation mean %.2f / max %.2f deg\n",

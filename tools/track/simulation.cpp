@@ -29,7 +29,8 @@ class Observer final : public cosim::LabObserver {
     }
     const Eigen::Vector3d& p = r.measurement->T_ring_helmet.translation_mm;
     const double xy = p.head<2>().norm(), xyz = p.norm();
-    const double rot = kin::logSo3(r.measurement->T_ring_helmet.rotation).norm() * 57.29577951308232;
+    const double rot =
+        kin::logSo3(r.measurement->T_ring_helmet.rotation).norm() * 57.29577951308232;
     sum_xy_ += xy;
     sum_xyz_ += xyz;
     sum_rot_ += rot;

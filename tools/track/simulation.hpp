@@ -17,7 +17,7 @@ struct SimOptions {
   double skip_s = 1.0;          ///< left out of the error summary (start-up from rest)
   std::string log_dir;          ///< empty: no logs
   bool progress = true;
-  cosim::LabConfig lab;         ///< head is filled from trajectory_path
+  cosim::LabConfig lab;  ///< head is filled from trajectory_path
 };
 
 /// What a run measured (the helmet-ring residual from the strings' measurement).

@@ -57,9 +57,9 @@ control::HeadMeasurement EncoderInterface::process(const control::EncoderSample&
   m.T_ring_helmet = fk.T_ring_helmet;
 
   if (sample.rates_valid && rate_source_ != RateSource::kDifference) {
-    m.rates_mm_s = platform_->stringRatesFromCountRates(
-        rate_source_ == RateSource::kBoardPredicted ? sample.predicted_rates_cps
-                                                    : sample.count_rates_cps);
+    m.rates_mm_s = platform_->stringRatesFromCountRates(rate_source_ == RateSource::kBoardPredicted
+                                                            ? sample.predicted_rates_cps
+                                                            : sample.count_rates_cps);
   } else if (have_previous_ && sample.t_ns > previous_t_ns_) {
     const double dt_s = static_cast<double>(sample.t_ns - previous_t_ns_) * kSPerNs;
     m.rates_mm_s = (m.lengths_mm - previous_lengths_) / dt_s;

@@ -38,8 +38,7 @@ std::string makeUr5Header() {
   return "t_s,robot_seq,meas_seq,meas_age_ms,sent" + sixColumns("tcp", "m", "rad", true) +
          sixColumns("tcpv", "m_s", "rad_s", false) + sixColumns("ex", "m", "rad", true) +
          sixColumns("exd", "m_s", "rad_s", false) + sixColumns("xdm", "m_s", "rad_s", false) +
-         ",k_e_t,k_e_r,command" + sixColumns("cmd", "m_s", "rad_s", false) +
-         ",clearance_mm,reason";
+         ",k_e_t,k_e_r,command" + sixColumns("cmd", "m_s", "rad_s", false) + ",clearance_mm,reason";
 }
 std::string makeRobotHeader() {
   return "t_s,seq,ready" + sixColumns("tcp", "m", "rad", true) +
@@ -48,8 +47,8 @@ std::string makeRobotHeader() {
 std::string makeReplayHeader() {
   return "t_s,step,fresh,sent" + sixColumns("xd", "m", "rad", true) +
          sixColumns("xdd", "m_s", "rad_s", false) + sixColumns("xm", "m", "rad", true) +
-         sixColumns("xmd", "m_s", "rad_s", false) + sixColumns("e", "m", "rad", true) +
-         ",command" + sixColumns("cmd", "m_s", "rad_s", false);
+         sixColumns("xmd", "m_s", "rad_s", false) + sixColumns("e", "m", "rad", true) + ",command" +
+         sixColumns("cmd", "m_s", "rad_s", false);
 }
 std::string makeTruthHeader() {
   return "t_s" + sixColumns("x", "mm", "rad", true) + sixColumns("tw", "mm_s", "rad_s", false) +
@@ -131,8 +130,8 @@ void CsvRow::separator() {
 CsvRow& CsvRow::num(double value, int decimals) {
   separator();
   if (!std::isfinite(value)) return text(std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf");
-  const auto r = std::to_chars(buf_ + n_, buf_ + sizeof buf_ - 1, value, std::chars_format::fixed,
-                               decimals);
+  const auto r =
+      std::to_chars(buf_ + n_, buf_ + sizeof buf_ - 1, value, std::chars_format::fixed, decimals);
   if (r.ec != std::errc()) {
     overflow_ = true;
   } else {
@@ -174,7 +173,8 @@ CsvRow& CsvRow::six(const double* v, int linear, int angular) {
 }
 
 CsvFile::CsvFile(const std::string& path, const std::string& header)
-    : path_(path), columns_(static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1) {
+    : path_(path),
+      columns_(static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) {
     throw ConfigError("cannot create " + path + ": " + std::strerror(errno));

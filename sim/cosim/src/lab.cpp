@@ -16,10 +16,10 @@
 namespace petmoco::cosim {
 namespace {
 
-constexpr std::uint64_t kCyclesPerMs = 49152;         // 49.152 MHz
-constexpr std::uint64_t kUrPeriodCycles = 393216;     // 8 ms
-constexpr std::uint32_t kBoardIp = 0x7F000001;        // 127.0.0.1 (what the IP assignment writes)
-constexpr double kIdleLengthMm = 100.0;               // channels 7 and 8: no string, still
+constexpr std::uint64_t kCyclesPerMs = 49152;      // 49.152 MHz
+constexpr std::uint64_t kUrPeriodCycles = 393216;  // 8 ms
+constexpr std::uint32_t kBoardIp = 0x7F000001;     // 127.0.0.1 (what the IP assignment writes)
+constexpr double kIdleLengthMm = 100.0;            // channels 7 and 8: no string, still
 
 std::int64_t cyclesToNs(double c) {
   return static_cast<std::int64_t>(std::llround(c * (1e9 / kSysclkHz)));
@@ -112,9 +112,7 @@ Lab::Robot::Robot(const ursim::ControllerConfig& c, std::uint64_t phase_cycles)
   known = phase;                    // at rest before its clock starts
 }
 
-std::uint64_t Lab::Robot::packetCycle(std::uint64_t j) const {
-  return phase + j * kUrPeriodCycles;
-}
+std::uint64_t Lab::Robot::packetCycle(std::uint64_t j) const { return phase + j * kUrPeriodCycles; }
 
 void Lab::Robot::stepAhead() {
   controller.step();
@@ -261,9 +259,7 @@ Lab::Lab(LabConfig config)
 
 Lab::~Lab() = default;
 
-double Lab::now_s() const noexcept {
-  return static_cast<double>(stepper_->cycle()) / kSysclkHz;
-}
+double Lab::now_s() const noexcept { return static_cast<double>(stepper_->cycle()) / kSysclkHz; }
 
 void Lab::requestStop() { stop_requested_ = true; }
 

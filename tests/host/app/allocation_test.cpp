@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "fakes.hpp"
 #include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/ur5_loop.hpp"
-#include "fakes.hpp"
 #include "petmoco/rt/periodic_task.hpp"
 
 namespace {

@@ -49,8 +49,9 @@ struct Residual : LabObserver {
     sum_sq += e * e;
     max_mm = std::fmax(max_mm, e);
     ++n;
-    max_fk_error_mm = std::fmax(
-        max_fk_error_mm, (r.measurement->T_ring_helmet.translation_mm - r.truth.translation_mm).norm());
+    max_fk_error_mm =
+        std::fmax(max_fk_error_mm,
+                  (r.measurement->T_ring_helmet.translation_mm - r.truth.translation_mm).norm());
   }
   double rms() const { return std::sqrt(sum_sq / n); }
 };

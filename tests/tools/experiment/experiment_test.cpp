@@ -5,13 +5,14 @@
 // speedl ramp and one controller cycle more, the coarse lag is at least the filter's delay plus
 // the UR5's command and servo delays and below the 100 ms the paper requires, the helmet stays
 // inside the 18 mm design clearance.
+#include "experiment.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <string>
 
-#include "experiment.hpp"
 #include "report.hpp"
 
 namespace petmoco::experiment {
@@ -110,7 +111,9 @@ TEST_P(Experiments, CoarseLagAndErrorAreWithinTheDesignsBounds) {
 
 INSTANTIATE_TEST_SUITE_P(Firmware, Experiments,
                          ::testing::Values(cosim::Firmware::kModel, cosim::Firmware::kRtl),
-                         [](const auto& param_info) { return cosim::firmwareName(param_info.param); });
+                         [](const auto& param_info) {
+                           return cosim::firmwareName(param_info.param);
+                         });
 
 TEST(ExperimentRegistry, HoldsThePapersExperimentsInOrder) {
   std::vector<std::string> names;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The UR3 head-replay component: every replay step (the paper: 16.7 ms) the newest UR3 state, the
-// head-replay controller, one speedl. The same code runs in the lock-step lab and in petmoco-replay.
+// head-replay controller, one speedl. The same code runs in the lock-step lab and in
+// petmoco-replay.
 #pragma once
 
 #include <cstddef>
@@ -24,11 +25,11 @@ struct HeadReplayLoopConfig {
 struct HeadReplayStep {
   std::int64_t t_ns = 0;
   std::size_t step = 0;
-  bool fresh = false;                 ///< a new robot state arrived since the previous step
-  control::RobotState state;          ///< the state used (x_m, x_dot_m)
-  control::DesiredState desired;      ///< x_d, x_dot_d of this step's sample
-  control::HeadReplayTerms terms;     ///< prediction, e_x, x_dot_c
-  control::RobotCommand command;      ///< what was sent
+  bool fresh = false;              ///< a new robot state arrived since the previous step
+  control::RobotState state;       ///< the state used (x_m, x_dot_m)
+  control::DesiredState desired;   ///< x_d, x_dot_d of this step's sample
+  control::HeadReplayTerms terms;  ///< prediction, e_x, x_dot_c
+  control::RobotCommand command;   ///< what was sent
   bool sent = false;
 };
 

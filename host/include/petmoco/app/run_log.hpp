@@ -70,8 +70,9 @@ class CsvFile {
 /// encoder.csv: every 1 kHz cycle of the encoder interface.
 const std::string& encoderLogHeader();
 /// `counts_per_mm` converts the board's count rates to string rates.
-bool logEncoder(CsvFile& file, std::int64_t t_ns, bool read_ok, const control::EncoderSample& sample,
-                const control::HeadMeasurement& m, const kin::Vector6& counts_per_mm);
+bool logEncoder(CsvFile& file, std::int64_t t_ns, bool read_ok,
+                const control::EncoderSample& sample, const control::HeadMeasurement& m,
+                const kin::Vector6& counts_per_mm);
 
 /// ur5.csv: every UR5 cycle (the state used, equation 1's terms, the command).
 const std::string& ur5LogHeader();

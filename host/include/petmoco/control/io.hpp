@@ -27,7 +27,7 @@ struct EncoderSample {
   /// (counts/s, the rate extrapolated over the time since the last edge, RUN), as on the board.
   Vector6 count_accel_cps2 = Vector6::Zero();
   Vector6 predicted_rates_cps = Vector6::Zero();
-  bool rates_valid = false;  ///< False: the encoder interface differentiates the lengths.
+  bool rates_valid = false;   ///< False: the encoder interface differentiates the lengths.
   double board_time_s = 0.0;  ///< The board's time of the sample (its summed timestamps).
 };
 

@@ -20,8 +20,11 @@
 #include <memory>
 #include <vector>
 
-#include "petmoco/board/board.hpp"
 #include "petmoco/app/adapters.hpp"
+#include "petmoco/app/encoder_interface.hpp"
+#include "petmoco/app/head_replay_loop.hpp"
+#include "petmoco/app/ur5_loop.hpp"
+#include "petmoco/board/board.hpp"
 #include "petmoco/control/head_replay.hpp"
 #include "petmoco/cosim/board_stepper.hpp"
 #include "petmoco/cosim/core_transport.hpp"
@@ -30,10 +33,7 @@
 #include "petmoco/net/transport.hpp"
 #include "petmoco/plant/string_lines.hpp"
 #include "petmoco/rt/clock.hpp"
-#include "petmoco/app/encoder_interface.hpp"
-#include "petmoco/app/head_replay_loop.hpp"
 #include "petmoco/rt/latest_value.hpp"
-#include "petmoco/app/ur5_loop.hpp"
 #include "petmoco/ursim/controller.hpp"
 #include "petmoco/ursim/in_process.hpp"
 
@@ -107,8 +107,8 @@ struct EncoderRecord {
   const control::EncoderSample* sample = nullptr;
   const control::HeadMeasurement* measurement = nullptr;
   const board::Feedback* feedback = nullptr;
-  kin::Pose truth;                             ///< T_ring_helmet (mm)
-  kin::Vector6 truth_twist = kin::Vector6::Zero();  ///< [mm/s; rad/s] in {R}
+  kin::Pose truth;                                    ///< T_ring_helmet (mm)
+  kin::Vector6 truth_twist = kin::Vector6::Zero();    ///< [mm/s; rad/s] in {R}
   kin::Vector6 truth_lengths = kin::Vector6::Zero();  ///< string lengths (mm)
 };
 
@@ -191,10 +191,10 @@ class Lab {
       std::uint64_t start = 0, end = 0;  ///< lab cycles
       ursim::ServoStep servo;
     };
-    std::deque<Step> steps;  ///< stepped motion still needed, oldest first
+    std::deque<Step> steps;                         ///< stepped motion still needed, oldest first
     std::deque<std::vector<std::uint8_t>> packets;  ///< encoded, not yet delivered
-    std::uint64_t known = 0;        ///< lab cycle up to which the motion is known
-    std::uint64_t next_packet = 0;  ///< index of the next packet to deliver
+    std::uint64_t known = 0;                        ///< lab cycle up to which the motion is known
+    std::uint64_t next_packet = 0;                  ///< index of the next packet to deliver
     std::uint64_t packetCycle(std::uint64_t j) const;
     /// Delivers the next packet (at its cycle) to the link.
     void deliverNext();
