@@ -161,43 +161,6 @@ motion::Trajectory synthetic(double rate_hz, double duration_s,
   return tr;
 }
 
-namespace {
-
-/// Cubic Hermite of one channel between two samples (values and derivatives) at fraction u.
-double hermite(double x0, double d0, double x1, double d1, double h, double u) {
-  const double u2 = u * u, u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * x0 + (u3 - 2 * u2 + u) * h * d0 + (-2 * u3 + 3 * u2) * x1 +
-         (u3 - u2) * h * d1;
-}
-
-motion::Trajectory resample(const motion::Trajectory& in, double rate_hz) {
-  motion::Trajectory out;
-  out.rate_hz = rate_hz;
-  const double t0 = in.samples.front().t, t1 = in.samples.back().t;
-  const double h = 1.0 / in.rate_hz;
-  for (double t = t0; t <= t1 + 1e-9; t = t0 + static_cast<double>(out.samples.size()) / rate_hz) {
-    const double x = (t - t0) * in.rate_hz;
-    auto i = static_cast<std::size_t>(std::floor(x));
-    if (i + 1 >= in.samples.size()) i = in.samples.size() - 2;
-    const double u = std::min(1.0, x - static_cast<double>(i));
-    const auto& a = in.samples[i];
-    const auto& b = in.samples[i + 1];
-    motion::TrajectorySample s;
-    s.t = t - t0;
-    for (int k = 0; k < 6; ++k) {
-      const auto j = static_cast<std::size_t>(k);
-      s.pose[j] = hermite(a.pose[j], a.velocity[j], b.pose[j], b.velocity[j], h, u);
-      s.velocity[j] =
-          hermite(a.velocity[j], a.acceleration[j], b.velocity[j], b.acceleration[j], h, u);
-      s.acceleration[j] = a.acceleration[j] + u * (b.acceleration[j] - a.acceleration[j]);
-    }
-    out.samples.push_back(s);
-  }
-  return out;
-}
-
-}  // namespace
-
 motion::Trajectory headTrajectory(Context& ctx, double* duration_s) {
   const Options& o = ctx.options();
   const std::string path = o.trajectory_path.empty() ? defaultTrajectoryPath() : o.trajectory_path;
@@ -211,7 +174,7 @@ motion::Trajectory headTrajectory(Context& ctx, double* duration_s) {
                   path.c_str(), tr.rate_hz, o.replay_rate_hz);
     ctx.note(buf);
     ctx.progress(buf);
-    tr = resample(tr, o.replay_rate_hz);
+    tr = motion::resampleTrajectory(tr, o.replay_rate_hz);
   }
   const double length = tr.samples.back().t - tr.samples.front().t;
   if (duration_s != nullptr) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "../common/controller_options.hpp"
+#include "../common/robot_sim_options.hpp"
 #include "experiment.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"

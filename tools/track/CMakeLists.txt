@@ -29,3 +29,13 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
   # Alone (not next to other tests): three processes and real-time pacing.
   set_tests_properties(petmoco_track.e2e_vboard_ursim PROPERTIES LABELS "tools;tools/track" TIMEOUT 30 RUN_SERIAL TRUE)
 endif()
+if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TARGET petmoco-replay)
+  # The closed virtual lab: two petmoco-ursim, petmoco-vboard --robots, petmoco-replay and
+  # petmoco-track, five processes over UDP and TCP (docs/vboard.md, "The virtual lab").
+  add_test(NAME petmoco_track.virtual_lab_closed_loop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/virtual_lab_test.sh $<TARGET_FILE:petmoco-ursim>
+                   $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-replay>
+                   $<TARGET_FILE:petmoco-track> ${CMAKE_CURRENT_BINARY_DIR}/virtual_lab 4)
+  set_tests_properties(petmoco_track.virtual_lab_closed_loop PROPERTIES
+                       LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE)
+endif()

@@ -61,8 +61,10 @@ struct RobotRow {
 /// moves, rows streamed by a writer thread from lock-free queues.
 class StreamedLog {
  public:
-  StreamedLog(const std::string& dir, bool head_robot, const kin::Vector6& cpm)
-      : cpm_(cpm),
+  /// Times in the files count from `t0_ns` (the run's start), as in the simulation's logs.
+  StreamedLog(const std::string& dir, bool head_robot, const kin::Vector6& cpm, std::int64_t t0_ns)
+      : t0_(t0_ns),
+        cpm_(cpm),
         encoder_(dir + "/encoder.csv", app::encoderLogHeader()),
         ur5_(dir + "/ur5.csv", app::ur5LogHeader()) {
     if (head_robot) ur3_ = std::make_unique<app::CsvFile>(dir + "/ur3.csv", app::robotLogHeader());
@@ -107,6 +109,7 @@ class StreamedLog {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
+  std::int64_t t0_;
   kin::Vector6 cpm_;
   app::CsvFile encoder_, ur5_;
   std::unique_ptr<app::CsvFile> ur3_;
@@ -158,8 +161,8 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   std::unique_ptr<StreamedLog> log;
   if (!o.log_dir.empty()) {
     std::filesystem::create_directories(o.log_dir);
-    log =
-        std::make_unique<StreamedLog>(o.log_dir, !o.head_robot_ip.empty(), platform.countsPerMm());
+    log = std::make_unique<StreamedLog>(o.log_dir, !o.head_robot_ip.empty(), platform.countsPerMm(),
+                                        clock.nowNs());
   }
   // The UR3's stream, read only, for the log.
   std::unique_ptr<ur::RtClient> head;
@@ -254,7 +257,7 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
       operator_stop = true;
     }
     const std::int64_t t0 = clock.nowNs();
-    loop.runOnce(robot, box, clock, 100 * kMs);
+    loop.runOnce(robot, box, clock, o.robot_timeout_ns);
     ur5_compute.record(clock.nowNs() - t0);
     ++cycles;
     if (log) log->ur5().push(Ur5Row{loop.last(), loop.robot()});

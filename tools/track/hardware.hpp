@@ -29,6 +29,8 @@ struct HardwareOptions {
   /// The UR3's real-time stream, read only for the log (ur3.csv); empty: none.
   std::string head_robot_ip;
   std::uint16_t head_robot_port = 30003;
+  /// No UR5 packet for this long: a robot-stale stop.
+  std::int64_t robot_timeout_ns = 100'000'000;
   app::Ur5LoopConfig ur5;
   app::EncoderInterfaceConfig encoder;
 };

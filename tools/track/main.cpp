@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +16,7 @@
 
 #include "../common/controller_options.hpp"
 #include "../common/data_paths.hpp"
+#include "../common/robot_sim_options.hpp"
 #include "hardware.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
@@ -79,6 +81,11 @@ int main(int argc, char** argv) {
   app.add_flag("--preload-zero", preload_zero,
                "Preload encoder channels 1-6 to 0 (declares the helmet at nominal now)");
   app.add_flag("--rt", realtime, "Run the 1 kHz encoder thread SCHED_FIFO if permitted");
+  double robot_timeout_ms = 100.0;
+  app.add_option("--robot-timeout-ms", robot_timeout_ms,
+                 "Stop when no UR5 packet arrived for this long, ms")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--log", log_dir,
                  "Log folder (created): encoder.csv, ur5.csv, ur3.csv (and replay.csv, "
                  "truth.csv with --simulate); the schema of docs/experiments.md");
@@ -150,6 +157,7 @@ int main(int argc, char** argv) {
         hw.head_robot_port = static_cast<std::uint16_t>(port);
       }
     }
+    hw.robot_timeout_ns = static_cast<std::int64_t>(std::llround(robot_timeout_ms * 1e6));
     hw.yes = yes;
     hw.preload_zero = preload_zero;
     hw.realtime = realtime;

@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "petmoco/cosim/lab.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/ursim/server.hpp"
 #include "petmoco/version.hpp"
@@ -56,6 +57,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--servo-lag-ms", servo_ms, "Servo first-order time constant")
       ->check(CLI::Range(0.0, 1000.0));
+  bool lab_scene = false;
+  app.add_flag("--lab-scene", lab_scene,
+               "Start in the lab's scene (docs/experiments.md): the robot's start joints and its "
+               "TCP configuration (the UR3 holds the helmet, the UR5 the ring), as petmoco-vboard "
+               "--robots and the lock-step lab assume");
   app.add_option("--singularity-limit", cfg.controller.singularity_condition_limit,
                  "Protective stop when cond(J) exceeds this");
   app.add_option("--drop-every", cfg.faults.drop_every, "Fault: skip every N-th packet");
@@ -83,6 +89,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!petmoco::ursim::parseRobotModel(robot, cfg.controller.robot)) return 2;
+  if (lab_scene) {
+    const petmoco::cosim::Scene scene;
+    const petmoco::cosim::SceneFrames frames = petmoco::cosim::solveScene(scene);
+    const bool ur3 = cfg.controller.robot == petmoco::ursim::RobotModel::kUr3;
+    cfg.controller.q_initial = ur3 ? scene.ur3_q : scene.ur5_q;
+    cfg.controller.tcp = ur3 ? frames.ur3_tcp : frames.ur5_tcp;
+  }
   if (!sw_version.empty()) {
     cfg.controller.version = petmoco::ur::parseRtVersion(sw_version);
     if (cfg.controller.version == petmoco::ur::RtVersion::kUnknown) {

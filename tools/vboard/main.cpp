@@ -11,6 +11,7 @@
 
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
+#include "robot_lines.hpp"
 #include "vboard.hpp"
 
 namespace {
@@ -101,6 +102,17 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->excludes(sine)
       ->excludes(freq);
+  std::string robots, geometry;
+  auto* robots_opt =
+      app.add_option("--robots", robots,
+                     "Strings from two robots' real-time streams, UR3_HOST[:PORT],UR5_HOST[:PORT] "
+                     "(the UR3 holds the helmet, the UR5 the ring, in the lab's scene: run "
+                     "petmoco-ursim --lab-scene); the closed virtual lab")
+          ->excludes(sine)
+          ->excludes(freq);
+  app.add_option("--geometry", geometry, "--robots: string geometry file (default: the proposed)")
+      ->check(CLI::ExistingFile)
+      ->needs(robots_opt);
   app.add_option("--counts-per-mm", cfg.encoder.counts_per_mm, "Encoder resolution, x4 counts/mm")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
@@ -126,7 +138,14 @@ int main(int argc, char** argv) {
                                         : petmoco::vboard::PcapClock::kSimulated;
 
   try {
-    if (!trajectory.empty()) {
+    if (!robots.empty()) {
+      petmoco::vboard::RobotAddress ur3, ur5;
+      petmoco::vboard::parseRobots(robots, ur3, ur5);
+      const petmoco::kin::StringPlatform platform =
+          geometry.empty() ? petmoco::kin::StringPlatform::proposedGeometry()
+                           : petmoco::kin::StringPlatform::load(geometry);
+      cfg.lines = std::make_shared<petmoco::vboard::RobotLines>(ur3, ur5, platform, cfg.encoder);
+    } else if (!trajectory.empty()) {
       cfg.stimulus = std::make_shared<petmoco::vboard::TrajectoryStimulus>(trajectory);
     } else {
       cfg.stimulus =

@@ -197,7 +197,8 @@ VirtualBoard::VirtualBoard(const VboardConfig& config)
     config_.stimulus =
         std::make_shared<SineStimulus>(std::vector<double>{0.0}, std::vector<double>{1.0}, 120.0);
   }
-  lines_ = std::make_unique<StimulusLines>(config_.stimulus, config_.encoder);
+  lines_ = config_.lines ? config_.lines
+                         : std::make_shared<StimulusLines>(config_.stimulus, config_.encoder);
   backend_ = cosim::makeBoardStepper(config_.backend, config_.board_id, *lines_, config_.seed);
   impl_->bind_ip = parseIp(config_.bind_ip, "--bind");
   if (config_.broadcast_ip != "none" && impl_->bind_ip != 0) {

@@ -32,7 +32,9 @@ struct VboardConfig {
   std::string pcap_path;    ///< empty = no pcap
   PcapClock pcap_clock = PcapClock::kSimulated;
   std::shared_ptr<const Stimulus> stimulus;  ///< null = every string at 120 mm, still
-  plant::StringEncoderConfig encoder;        ///< 60 counts/mm, 50 mm drum (index every 3000)
+  /// The lines themselves (e.g. RobotLines from two robots' streams); overrides `stimulus`.
+  std::shared_ptr<plant::LineSource> lines;
+  plant::StringEncoderConfig encoder;  ///< 60 counts/mm, 50 mm drum (index every 3000)
 };
 
 /// What the board saw and did. The core's own counters are read at the end of run() through its
@@ -85,7 +87,7 @@ class VirtualBoard {
  private:
   struct Impl;
   VboardConfig config_;
-  std::unique_ptr<StimulusLines> lines_;
+  std::shared_ptr<plant::LineSource> lines_;
   std::unique_ptr<cosim::BoardStepper> backend_;
   std::unique_ptr<Impl> impl_;
   std::uint16_t port_ = 0;

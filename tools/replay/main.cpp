@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: MIT
+// petmoco-replay: the UR3 replaying a head trajectory through the paper's head-replay controller,
+// as its own process (a real UR3, or petmoco-ursim), with the replay log of docs/experiments.md.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "../common/controller_options.hpp"
+#include "../common/data_paths.hpp"
+#include "petmoco/app/adapters.hpp"
+#include "petmoco/app/head_replay_loop.hpp"
+#include "petmoco/app/run_log.hpp"
+#include "petmoco/error.hpp"
+#include "petmoco/motion/trajectory.hpp"
+#include "petmoco/rt/clock.hpp"
+#include "petmoco/rt/periodic_task.hpp"
+#include "petmoco/ur/rt_client.hpp"
+#include "petmoco/version.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) { g_stop.store(true); }
+
+bool confirm(const std::string& robot) {
+  if (isatty(STDIN_FILENO) == 0) {
+    std::cerr << "petmoco-replay: not moving the robot without --yes (stdin is not a terminal)\n";
+    return false;
+  }
+  std::cerr << "Move the UR3 at " << robot << " through the trajectory? [y/N] " << std::flush;
+  std::string answer;
+  std::getline(std::cin, answer);
+  return answer == "y" || answer == "Y" || answer == "yes";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "petmoco-replay: the UR3 reproducing a head trajectory with the paper's head-replay "
+      "controller (velocity feed-forward plus K_p times the error to the predicted pose, one "
+      "speedl every replay step), against a UR3 or petmoco-ursim. The trajectory is relative to "
+      "the robot's TCP pose at the start."};
+  app.set_version_flag("--version", std::string("petmoco-replay ") + petmoco::versionString());
+  std::string robot, trajectory = petmoco::tools::defaultTrajectoryPath(), log_dir;
+  std::uint16_t port = 30003;
+  double rate_hz = 60.0, duration_s = 0.0;
+  bool yes = false, quiet = false;
+  petmoco::control::HeadReplayConfig replay;
+  petmoco::app::HeadReplayLoopConfig loop_cfg;
+  app.add_option("--robot", robot, "UR3 controller IP address (real UR3 or petmoco-ursim)")
+      ->required();
+  app.add_option("--robot-port", port, "UR3 real-time interface port")->capture_default_str();
+  app.add_option("--trajectory", trajectory,
+                 "Head trajectory CSV (petmoco-headmotion); any rate, resampled to --replay-rate")
+      ->capture_default_str();
+  app.add_option("--replay-rate", rate_hz, "Replay step, Hz (the paper: the 60 Hz capture rate)")
+      ->check(CLI::Range(10.0, 500.0))
+      ->capture_default_str();
+  app.add_option("--duration", duration_s,
+                 "Seconds to run (0: the trajectory's length; past it the UR3 holds the last pose)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  petmoco::tools::addReplayOptions(app, replay, loop_cfg);
+  double stale_ms = static_cast<double>(loop_cfg.stale_ns) * 1e-6;
+  app.add_option("--stale-ms", stale_ms,
+                 "Stop (stopl, latched) when no robot packet arrived for this long, ms")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--log", log_dir, "Log folder (created): replay.csv (docs/experiments.md)");
+  app.add_flag("--yes", yes, "Do not ask before moving the robot");
+  app.add_flag("-q,--quiet", quiet, "No progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  loop_cfg.stale_ns = static_cast<std::int64_t>(std::llround(stale_ms * 1e6));
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    petmoco::motion::Trajectory tr = petmoco::motion::readTrajectoryCsv(trajectory);
+    if (tr.samples.size() < 2) throw petmoco::ConfigError(trajectory + ": needs two samples");
+    if (std::fabs(tr.rate_hz - rate_hz) > 1e-6 * rate_hz) {
+      std::fprintf(stderr, "petmoco-replay: %s is at %.6g Hz: resampled to %.6g Hz\n",
+                   trajectory.c_str(), tr.rate_hz, rate_hz);
+      tr = petmoco::motion::resampleTrajectory(tr, rate_hz);
+    }
+    const double length = tr.samples.back().t - tr.samples.front().t;
+    if (duration_s <= 0.0) duration_s = length;
+    if (duration_s > length + 1e-9) {
+      std::fprintf(stderr,
+                   "petmoco-replay: warning: --duration %.3f s is past the trajectory's end "
+                   "(%.3f s); the UR3 holds the last pose after it\n",
+                   duration_s, length);
+    }
+    replay.period_s = 1.0 / rate_hz;
+
+    std::unique_ptr<petmoco::app::CsvFile> log;
+    if (!log_dir.empty()) {
+      std::filesystem::create_directories(log_dir);
+      log = std::make_unique<petmoco::app::CsvFile>(log_dir + "/replay.csv",
+                                                    petmoco::app::replayLogHeader());
+    }
+    petmoco::ur::RtClientConfig rc;
+    rc.host = robot;
+    rc.port = port;
+    petmoco::ur::RtClient client(rc);
+    client.connect();
+    if (!client.waitForState(std::chrono::microseconds(1'000'000))) {
+      throw petmoco::TimeoutError("no real-time packet from " + robot + " within 1 s");
+    }
+    petmoco::rt::SteadyClock clock;
+    petmoco::app::UrRobotIo io(client, clock);
+    petmoco::control::RobotState start;
+    petmoco::app::UrRobotIo::convert(client.latest(), start);
+    const petmoco::control::HeadReplayController controller(tr, start.tcp, replay);
+    petmoco::app::HeadReplayLoop loop(controller, loop_cfg);
+    if (!yes && !confirm(robot)) return 2;
+
+    const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+    const auto steps = static_cast<std::size_t>(std::llround(duration_s * rate_hz));
+    petmoco::rt::PeriodicTask task(clock, period_ns);
+    std::size_t k = 0;
+    const std::int64_t t0 = clock.nowNs() + period_ns;  // the first deadline
+    std::atomic<bool> done{false};
+    task.run(
+        [&](std::int64_t deadline) {
+          // The step of this deadline (a late cycle skips steps rather than slowing the replay).
+          k = static_cast<std::size_t>((deadline - t0 + period_ns / 2) / period_ns);
+          if (g_stop.load() || k >= steps || loop.stopped()) return false;
+          const petmoco::app::HeadReplayStep& s = loop.runOnce(io, k, deadline - t0);
+          if (log) petmoco::app::logReplay(*log, s);  // 60 rows/s, not a real-time path
+          if (!quiet && k % static_cast<std::size_t>(rate_hz) == 0) {
+            std::fprintf(stderr, "petmoco-replay: %.0f / %.1f s\n", static_cast<double>(k) / rate_hz,
+                         duration_s);
+          }
+          return true;
+        },
+        done);
+    // Stop the robot: stopl, then let the line take effect.
+    petmoco::control::RobotCommand stop;
+    stop.kind = petmoco::control::RobotCommand::Kind::kStop;
+    stop.acceleration_m_s2 = loop_cfg.stop_acceleration_m_s2;
+    const bool sent = io.send(stop);
+    if (log) log->close();
+    std::fprintf(stderr, "petmoco-replay: %zu steps, %llu packets, %llu missed cycles%s\n", k,
+                 static_cast<unsigned long long>(client.stats().packets),
+                 static_cast<unsigned long long>(client.stats().missed_cycles),
+                 loop.stopped() ? ", STOPPED: the robot's stream went stale" : "");
+    if (!sent) throw petmoco::NetworkError("the final stopl could not be sent");
+    return loop.stopped() ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "petmoco-replay: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# The closed virtual lab over UDP and TCP, each part its own process: two petmoco-ursim in the
+# lab's scene (UR3 with the helmet, UR5 with the ring), petmoco-vboard taking its strings from the
+# two robots' streams, petmoco-replay moving the UR3 through the head trajectory, petmoco-track
+# compensating with the UR5. Passes if the track run ends without a safety stop (exit 0), logged
+# speedl cycles, and the strings saw the head move (the ring-frame x-y of the helmet left 1 mm).
+# Usage: virtual_lab_test.sh URSIM VBOARD REPLAY TRACK DIR [SECONDS]
+set -euo pipefail
+ursim=$1 vboard=$2 replay=$3 track=$4 dir=$5 seconds=${6:-4}
+mkdir -p "$dir"
+"$ursim" --robot ur3 --lab-scene --rt-port 0 --dashboard-port 0 --duration-s 60 >"$dir/ur3.out" 2>&1 &
+p3=$!
+"$ursim" --robot ur5 --lab-scene --rt-port 0 --dashboard-port 0 --duration-s 60 >"$dir/ur5.out" 2>&1 &
+p5=$!
+trap 'kill $p3 $p5 ${pv:-} ${pr:-} 2>/dev/null || true' EXIT
+rtport() { sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$1" | head -1; }
+for _ in $(seq 50); do
+  [ -n "$(rtport "$dir/ur3.out")" ] && [ -n "$(rtport "$dir/ur5.out")" ] && break
+  sleep 0.1
+done
+r3=$(rtport "$dir/ur3.out") r5=$(rtport "$dir/ur5.out")
+[ -n "$r3" ] && [ -n "$r5" ] || { cat "$dir/ur3.out" "$dir/ur5.out"; exit 1; }
+"$vboard" --firmware model --port 0 --robots "127.0.0.1:$r3,127.0.0.1:$r5" \
+  --duration 60 >"$dir/vboard.out" 2>&1 &
+pv=$!
+for _ in $(seq 50); do grep -q "listening on" "$dir/vboard.out" && break; sleep 0.1; done
+bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
+[ -n "$bport" ] || { cat "$dir/vboard.out"; exit 1; }
+# The compensation first (it declares the helmet at nominal), then the head replay.
+# A shared CI machine cannot keep the 1 kHz UDP loop on time: 200 ms measurement age and 500 ms
+# robot silence allowed (the stops themselves are tested in tests/host/control).
+"$track" --board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$r5" \
+  --head-robot "127.0.0.1:$r3" --preload-zero --yes --duration "$seconds" --stale-ms 200 \
+  --robot-timeout-ms 500 \
+  --log "$dir/track" -q &
+pt=$!
+sleep 0.3
+"$replay" --robot 127.0.0.1 --robot-port "$r3" --yes --duration "$seconds" --stale-ms 200 \
+  --log "$dir/replay" -q &
+pr=$!
+wait $pt
+wait $pr || true
+n=$(grep -c ",speedl," "$dir/track/ur5.csv")
+echo "speedl cycles: $n"
+[ "$n" -gt 100 ]
+# The helmet's x-y in the ring frame, measured by the strings, moved by more than 1 mm.
+moved=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "fk_x_mm") x = i; if ($i == "fk_y_mm") y = i }; next }
+                 { r = sqrt($x * $x + $y * $y); if (r > m) m = r } END { print (m > 1.0) ? 1 : 0 }' \
+        "$dir/track/encoder.csv")
+echo "strings followed the robots: $moved"
+[ "$moved" = 1 ]
