@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The main job: build, then run the encoder demo (the 8-channel firmware in Verilator driven by
-# string motions). Extra arguments go to petmoco-encdemo (see its --help).
+# The main job: build, then run every experiment of the paper on the lock-step lab with the
+# shipped head trajectory (petmoco-experiment all) and print the side-by-side table of the paper's
+# figures and this run's. The report, logs and figures go to build/experiments/ (report.md).
+# Extra arguments go to petmoco-experiment (e.g. --firmware rtl --duration 3; see its --help).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="${PETMOCO_BUILD_DIR:-$root/build}"
 "$root/tools/build.sh"
-exec "$build/tools/encdemo/petmoco-encdemo" "$@"
+exec "$build/tools/experiment/petmoco-experiment" all --out "$build/experiments" "$@"

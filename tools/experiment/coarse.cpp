@@ -113,6 +113,18 @@ void runCoarse(Context& ctx) {
     if (std::isfinite(c)) clear.push_back(c);
   }
 
+  // What a pure delay by this run's typical lag leaves on this input (the input's share of the
+  // error): the head's own x-y displacement over the lag, from t = 1 s.
+  std::vector<double> delay_xy;
+  const double tau = quantile(lags_t, 0.5);
+  if (std::isfinite(tau)) {
+    const auto d = static_cast<std::size_t>(std::llround(tau / 1e-3));
+    for (std::size_t i = d; i < helmet_ax[0].size(); ++i) {
+      if (static_cast<double>(i) * 1e-3 < kSkipS) continue;
+      delay_xy.push_back(
+          std::hypot(helmet_ax[0][i] - helmet_ax[0][i - d], helmet_ax[1][i] - helmet_ax[1][i - d]));
+    }
+  }
   Report& r = ctx.report();
   const std::string m_err = "|t_ring_helmet| of the strings' 1 kHz measurement, t >= 1 s";
   r.metric({"x-y tracking error, max", "mm", maxOf(exy), NAN, 14.5, NAN, m_err + " (x-y part)"});
@@ -137,6 +149,12 @@ void runCoarse(Context& ctx) {
     r.metric({std::string("lag, median on ") + kAxes[k], "ms", 1e3 * quantile(lags_all[k], 0.5),
               NAN, NAN, NAN, std::to_string(lags_all[k].size()) + " windows with motion"});
   }
+  r.metric({"x-y error of a pure delay by the typical lag, mean", "mm", meanSd(delay_xy).mean, NAN,
+            NAN, NAN,
+            "|head x-y(t) - head x-y(t - lag)|: what any follower with this lag leaves on this "
+            "input"});
+  r.metric({"x-y error of a pure delay by the typical lag, max", "mm", maxOf(delay_xy), NAN, NAN,
+            NAN, "the same, max"});
   r.metric({"clearance, minimum", "mm",
             clear.empty() ? NAN : *std::min_element(clear.begin(), clear.end()), NAN, NAN, NAN,
             "helmet-ring clearance of the safety monitor, every UR5 cycle"});
@@ -157,6 +175,17 @@ void runCoarse(Context& ctx) {
             plot(ctx, "clearance", "clearance.png"),
             "This run: the safety monitor's helmet-ring clearance at every UR5 cycle"});
   for (const std::string& stop : s.stops) ctx.note("Safety stop: " + stop);
+  {
+    char fid[600];
+    std::snprintf(fid, sizeof fid,
+                  "Fidelity: a pure delay by this run's typical lag (%.0f ms) leaves a mean x-y "
+                  "error of %.1f mm on this input (the run: %.1f mm). The paper reports 5.8 mm at "
+                  "55 ms, so its trajectory moved less over the lag than this one: the mean errors "
+                  "follow the input (the replay section compares the trajectories' statistics with "
+                  "Table 1), not the loop, whose lag is compared directly.",
+                  1e3 * tau, meanSd(delay_xy).mean, meanSd(exy).mean);
+    ctx.note(fid);
+  }
   char buf[300];
   std::snprintf(buf, sizeof buf,
                 "Controller: equation 1 with K_p = %.1f / %.1f 1/s (the paper gives no value), "

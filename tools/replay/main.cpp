@@ -141,8 +141,8 @@ int main(int argc, char** argv) {
           const petmoco::app::HeadReplayStep& s = loop.runOnce(io, k, deadline - t0);
           if (log) petmoco::app::logReplay(*log, s);  // 60 rows/s, not a real-time path
           if (!quiet && k % static_cast<std::size_t>(rate_hz) == 0) {
-            std::fprintf(stderr, "petmoco-replay: %.0f / %.1f s\n", static_cast<double>(k) / rate_hz,
-                         duration_s);
+            std::fprintf(stderr, "petmoco-replay: %.0f / %.1f s\n",
+                         static_cast<double>(k) / rate_hz, duration_s);
           }
           return true;
         },

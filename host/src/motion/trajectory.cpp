@@ -2,6 +2,7 @@
 // Trajectory CSV writer and reader, and the per-axis mean/SD table.
 #include "petmoco/motion/trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -207,6 +208,47 @@ std::string formatStatsTable(const TrajectoryStats& st) {
     out << buf;
   }
   return out.str();
+}
+
+namespace {
+
+double hermite(double x0, double d0, double x1, double d1, double h, double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * x0 + (u3 - 2 * u2 + u) * h * d0 + (-2 * u3 + 3 * u2) * x1 +
+         (u3 - u2) * h * d1;
+}
+
+}  // namespace
+
+Trajectory resampleTrajectory(const Trajectory& in, double rate_hz) {
+  if (in.samples.size() < 2 || !(in.rate_hz > 0.0) || !(rate_hz > 0.0)) {
+    throw ConfigError("resampleTrajectory: needs two samples and positive rates");
+  }
+  Trajectory out;
+  out.rate_hz = rate_hz;
+  const double t0 = in.samples.front().t, t1 = in.samples.back().t;
+  const double h = 1.0 / in.rate_hz;
+  const auto n = static_cast<std::size_t>(std::floor((t1 - t0) * rate_hz + 1e-9)) + 1;
+  out.samples.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = t0 + static_cast<double>(k) / rate_hz;
+    const double x = (t - t0) * in.rate_hz;
+    auto i = static_cast<std::size_t>(std::floor(x));
+    if (i + 1 >= in.samples.size()) i = in.samples.size() - 2;
+    const double u = std::min(1.0, x - static_cast<double>(i));
+    const TrajectorySample& a = in.samples[i];
+    const TrajectorySample& b = in.samples[i + 1];
+    TrajectorySample s;
+    s.t = t - t0;
+    for (std::size_t j = 0; j < 6; ++j) {
+      s.pose[j] = hermite(a.pose[j], a.velocity[j], b.pose[j], b.velocity[j], h, u);
+      s.velocity[j] =
+          hermite(a.velocity[j], a.acceleration[j], b.velocity[j], b.acceleration[j], h, u);
+      s.acceleration[j] = a.acceleration[j] + u * (b.acceleration[j] - a.acceleration[j]);
+    }
+    out.samples.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace petmoco::motion

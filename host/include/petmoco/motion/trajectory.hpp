@@ -41,6 +41,13 @@ void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
 /// @throws petmoco::ConfigError naming the file, the line, the column and why.
 Trajectory readTrajectoryCsv(const std::string& path);
 
+/// The trajectory at another rate: samples every 1/rate_hz from the first to the last time, pose
+/// and velocity by cubic Hermite between the original samples (with their velocity and
+/// acceleration as the derivatives), acceleration linearly. Times restart at 0.
+/// @throws petmoco::ConfigError if the trajectory has fewer than two samples or a rate is not
+/// positive.
+Trajectory resampleTrajectory(const Trajectory& trajectory, double rate_hz);
+
 /// Mean and standard deviation (population, ddof = 0 as numpy's std).
 struct AxisStats {
   double mean = 0.0;
