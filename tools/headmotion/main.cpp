@@ -92,6 +92,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "four", "temples-top", "top-front-rear"}));
   app.add_option("--progression", progression, "What removes overground progression")
       ->check(CLI::IsMember({"auto", "none", "c7", "shoulders", "head"}));
+  std::vector<std::string> head_markers;
+  std::string progression_marker;
+  app.add_option("--head-markers", head_markers,
+                 "Head markers by name, any lab: four as LEFT_FRONT,RIGHT_FRONT,LEFT_BACK,"
+                 "RIGHT_BACK (the paper's set) or three as RIGHT_TEMPLE,LEFT_TEMPLE,MIDLINE (a "
+                 "marker on the top, the front or the chin); overrides --markers")
+      ->delimiter(',')
+      ->expected(3, 4);
+  app.add_option("--progression-marker", progression_marker,
+                 "A trunk marker (e.g. C7) whose linear fit removes overground progression; "
+                 "overrides --progression");
   app.add_option("--up", up, "Lab axis that points up")->check(CLI::IsMember({"auto", "y", "z"}));
   app.add_option("--skip", skip_s, "Seconds left out of the table at the start (paper: 1)")
       ->check(CLI::NonNegativeNumber);
@@ -133,6 +144,8 @@ int main(int argc, char** argv) {
     options.progression = progressions.at(progression);
     options.up = ups.at(up);
     options.zero_start = !keep_offset;
+    options.head_markers = head_markers;
+    options.progression_marker = progression_marker;
     motion::HeadPoseReport report;
     const motion::Trajectory trajectory = motion::computeHeadTrajectory(data, options, &report);
     char line[256];

@@ -129,6 +129,8 @@ std::string toString(HeadMarkerSet set) {
       return "four";
     case HeadMarkerSet::kTemplesTop:
       return "temples-top";
+    case HeadMarkerSet::kCustom:
+      return "custom";
     case HeadMarkerSet::kTopFrontRear:
       return "top-front-rear";
     case HeadMarkerSet::kAuto:
@@ -147,6 +149,8 @@ std::string toString(Progression progression) {
       return "shoulders";
     case Progression::kHeadCentre:
       return "head";
+    case Progression::kMarker:
+      return "marker";
     case Progression::kAuto:
     default:
       return "auto";
@@ -170,7 +174,24 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
   const std::string where = d.source + ": head motion: ";
   // Marker set.
   const SetDef* set = nullptr;
+  SetDef custom{HeadMarkerSet::kCustom, {"", "", "", ""}, 0};
+  if (!o.head_markers.empty() || o.markers == HeadMarkerSet::kCustom) {
+    if (o.head_markers.size() != 3 && o.head_markers.size() != 4) {
+      throw ConfigError(where + "custom head markers: give 3 (right temple, left temple, midline) "
+                                "or 4 (left front, right front, left back, right back), got " +
+                        std::to_string(o.head_markers.size()));
+    }
+    custom.count = o.head_markers.size();
+    for (std::size_t i = 0; i < custom.count; ++i) {
+      custom.names[i] = o.head_markers[i].c_str();
+      if (!d.find(o.head_markers[i])) {
+        throw ConfigError(where + "head marker '" + o.head_markers[i] + "' is not in the file");
+      }
+    }
+    set = &custom;
+  }
   for (const SetDef& s : kSets) {
+    if (set != nullptr) break;
     if (o.markers == HeadMarkerSet::kAuto ? hasAll(d, s) : s.set == o.markers) {
       set = &s;
       break;
@@ -208,12 +229,31 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
   rep.up = o.up != UpAxis::kAuto
                ? o.up
                : (set->set == HeadMarkerSet::kTemplesTop ? UpAxis::kY : UpAxis::kZ);
+  if (o.up == UpAxis::kAuto && set->set == HeadMarkerSet::kCustom) {
+    // Named markers from any lab: the up axis is the one (y or z) on which the head sits highest
+    // (a head is about 1.5 m up; the horizontal coordinates are where the lab put its origin).
+    double y = 0.0, z = 0.0;
+    for (const Eigen::Vector3d& c : centre) {
+      y += c.y();
+      z += c.z();
+    }
+    rep.up = y > z ? UpAxis::kY : UpAxis::kZ;
+  }
   const Eigen::Vector3d up =
       rep.up == UpAxis::kY ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   auto horizontal = [&up](const Eigen::Vector3d& v) -> Eigen::Vector3d {
     return v - v.dot(up) * up;
   };
-  rep.progression = o.progression;
+  rep.progression = o.progression_marker.empty() ? o.progression : Progression::kMarker;
+  if (rep.progression == Progression::kMarker) {
+    if (o.progression_marker.empty()) {
+      throw ConfigError(where + "progression by a marker, but no marker named");
+    }
+    if (!d.find(o.progression_marker)) {
+      throw ConfigError(where + "progression marker '" + o.progression_marker +
+                        "' is not in the file");
+    }
+  }
   if (rep.progression == Progression::kAuto) {
     if (d.find("C7")) {
       rep.progression = Progression::kC7;
@@ -242,6 +282,9 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
     }
     case Progression::kHeadCentre:
       fit = fitLine(centre, d.rate_hz);
+      break;
+    case Progression::kMarker:
+      fit = fitLine(filledSeries(d, o.progression_marker, ignored), d.rate_hz);
       break;
     case Progression::kNone:
     case Progression::kAuto:
@@ -273,7 +316,24 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
     Eigen::Vector3d x;
     Eigen::Vector3d y;
     Eigen::Vector3d z;
-    if (set->set == HeadMarkerSet::kFourMarker) {
+    const bool four = set->count == 4;
+    if (set->set == HeadMarkerSet::kCustom && !four) {
+      // Two temples and a midline marker: y = right-to-left temple; the plane through the three
+      // has its normal forward (a marker on top) or vertical (a marker at the front or the chin):
+      // whichever it is closer to, with its sign forward or up; the third axis completes it.
+      const Eigen::Vector3d rt = m[0][f];
+      const Eigen::Vector3d lt = m[1][f];
+      const Eigen::Vector3d mid = m[2][f];
+      y = (lt - rt).normalized();
+      Eigen::Vector3d nrm = (lt - rt).cross(mid - rt).normalized();
+      if (std::fabs(nrm.dot(up)) > std::fabs(nrm.dot(fwd))) {
+        z = nrm.dot(up) < 0 ? Eigen::Vector3d(-nrm) : nrm;
+        x = y.cross(z);
+      } else {
+        x = nrm.dot(fwd) < 0 ? Eigen::Vector3d(-nrm) : nrm;
+        z = x.cross(y);
+      }
+    } else if (four) {
       // Paper: z = normal of the best-fit plane of the 4 markers (positive up), x along
       // (LF + RF) - (LB + RB), projected into the plane so R is a rotation, y = z × x.
       Eigen::Matrix<double, 3, 4> p;

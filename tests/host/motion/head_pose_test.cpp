@@ -224,6 +224,84 @@ TEST(HeadPose, RecoversKnownMotionOfTopFrontRearSetWithShoulderProgression) {
   expectKnownMotion(tr);
 }
 
+TEST(HeadPose, RecoversKnownMotionFromFourMarkersUnderOtherNamesAtAnyRate) {
+  // Another lab's names for the paper's four markers, a progression marker of its own, at the
+  // capture rates of common systems.
+  for (const double rate : {60.0, 100.0, 120.0, 240.0}) {
+    Scene s;
+    s.loc.setIdentity();
+    s.body_velocity = Eigen::Vector3d(1100, 0, 0);
+    s.head_labels = {"HeadFrontLeft", "HeadFrontRight", "HeadBackLeft", "HeadBackRight"};
+    s.head_points = {{95, 40, 10}, {95, -40, 10}, {-95, 36, -10}, {-95, -36, -10}};
+    s.trunk_labels = {"Neck"};
+    s.trunk_points = {{0, 0, 0}};
+    s.mount = rotationFromEulerZyx({0.1, -0.2, 0.05});
+    const MarkerData d = makeMarkers(s, rate, static_cast<std::size_t>(4 * rate));
+    HeadPoseOptions o;
+    o.head_markers = s.head_labels;
+    o.progression_marker = "Neck";
+    HeadPoseReport rep;
+    const Trajectory tr = computeHeadTrajectory(d, o, &rep);
+    EXPECT_EQ(rep.markers, HeadMarkerSet::kCustom);
+    EXPECT_EQ(rep.progression, Progression::kMarker);
+    EXPECT_NEAR(rep.progression_speed_mm_s, 1100.0, 1e-6);
+    EXPECT_DOUBLE_EQ(tr.rate_hz, rate);
+    // The same interior bounds hold at every rate for positions and angles (the SG fit is exact
+    // to well below them on these slow sines); derivatives are checked at 100 Hz above.
+    double pos = 0, ang = 0;
+    for (std::size_t i = 8; i + 8 < tr.samples.size(); ++i) {
+      const auto& x = tr.samples[i];
+      for (int k = 0; k < 3; ++k) {
+        pos = std::max(pos, std::abs(x.pose[static_cast<std::size_t>(k)] - Motion::osc(x.t)[k]));
+        ang = std::max(ang, std::abs(x.pose[static_cast<std::size_t>(k) + 3] -
+                                     Motion::ang(x.t)[k] * kDeg));
+      }
+    }
+    EXPECT_LT(pos, 1e-3) << rate << " Hz";
+    EXPECT_LT(ang, 1e-3) << rate << " Hz";
+  }
+}
+
+TEST(HeadPose, RecoversKnownMotionFromTwoTemplesAndAMidlineMarkerTopFrontOrChin) {
+  // Three markers under any names: the temples and one on the midline; the frame's axes follow
+  // from where the midline marker sits, so all three placements give the known motion.
+  const std::vector<Eigen::Vector3d> midlines = {{-10, 0, 80}, {85, 0, 30}, {60, 0, -110}};
+  for (const Eigen::Vector3d& mid : midlines) {
+    Scene s;
+    s.loc << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // y up (OpenSim-like)
+    s.body_velocity = Eigen::Vector3d::Zero();
+    s.head_labels = {"RTMP", "LTMP", "MID"};
+    s.head_points = {{5, -70, -20}, {5, 70, -20}, mid};
+    s.mount = rotationFromEulerZyx({-0.05, 0.15, 0.1});
+    const MarkerData d = makeMarkers(s, 100.0, 400);
+    HeadPoseOptions o;
+    o.head_markers = {"RTMP", "LTMP", "MID"};
+    o.progression = Progression::kNone;
+    HeadPoseReport rep;
+    const Trajectory tr = computeHeadTrajectory(d, o, &rep);
+    EXPECT_EQ(rep.up, UpAxis::kY);  // found from where the head is
+    expectKnownMotion(tr);
+  }
+}
+
+TEST(HeadPose, CustomMarkersMustBeThreeOrFourAndPresent) {
+  Scene s;
+  s.loc.setIdentity();
+  s.body_velocity = Eigen::Vector3d::Zero();
+  s.head_labels = {"A", "B", "C"};
+  s.head_points = {{5, -70, -20}, {5, 70, -20}, {-10, 0, 80}};
+  s.mount.setIdentity();
+  const MarkerData d = makeMarkers(s, 100.0, 100);
+  HeadPoseOptions o;
+  o.head_markers = {"A", "B"};
+  EXPECT_THROW(computeHeadTrajectory(d, o), petmoco::ConfigError);
+  o.head_markers = {"A", "B", "X"};
+  EXPECT_THROW(computeHeadTrajectory(d, o), petmoco::ConfigError);
+  o.head_markers = {"A", "B", "C"};
+  o.progression_marker = "Nope";
+  EXPECT_THROW(computeHeadTrajectory(d, o), petmoco::ConfigError);
+}
+
 TEST(HeadPose, FillsGapsByInterpolationAndReportsThem) {
   Scene s;
   s.loc.setIdentity();

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "petmoco/motion/markers.hpp"
 #include "petmoco/motion/trajectory.hpp"
@@ -17,6 +18,10 @@ enum class HeadMarkerSet {
   kFourMarker,    ///< LFHD, RFHD, LBHD, RBHD (Plug-in Gait; the paper's LEYE, REYE, LEAR, REAR).
   kTemplesTop,    ///< R.Temple, L.Temple, Top.Head (OpenSim gait models).
   kTopFrontRear,  ///< THEA, FHEA, RHEA (Helen Hayes / Motion Analysis).
+  /// HeadPoseOptions::head_markers, named by the caller: four markers as the paper's set (left
+  /// front, right front, left back, right back), or three (right temple, left temple, and one on
+  /// the midline: top, front or chin).
+  kCustom,
 };
 
 /// What is subtracted to remove overground progression (the paper: a linear fit of C7).
@@ -27,6 +32,7 @@ enum class Progression {
   kC7,          ///< Linear fit of C7 over time (the paper).
   kShoulders,   ///< Linear fit of the mid-point of RSHO and LSHO.
   kHeadCentre,  ///< Linear fit of the head centre itself.
+  kMarker,      ///< Linear fit of HeadPoseOptions::progression_marker (any trunk marker).
 };
 
 /// The lab axis that points up.
@@ -41,6 +47,11 @@ struct HeadPoseOptions {
   /// Subtract the first frame's head centre, so the trajectory starts at the origin (the rotation
   /// always starts at identity, as in the paper).
   bool zero_start = true;
+  /// With markers == kCustom (or non-empty: then used whatever `markers` says): 3 or 4 marker
+  /// names in the order of HeadMarkerSet::kCustom.
+  std::vector<std::string> head_markers;
+  /// With progression == kMarker (or non-empty): the marker whose linear fit is removed.
+  std::string progression_marker;
 };
 
 /// What computeHeadTrajectory() chose and found.
