@@ -177,8 +177,9 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
   SetDef custom{HeadMarkerSet::kCustom, {"", "", "", ""}, 0};
   if (!o.head_markers.empty() || o.markers == HeadMarkerSet::kCustom) {
     if (o.head_markers.size() != 3 && o.head_markers.size() != 4) {
-      throw ConfigError(where + "custom head markers: give 3 (right temple, left temple, midline) "
-                                "or 4 (left front, right front, left back, right back), got " +
+      throw ConfigError(where +
+                        "custom head markers: give 3 (right temple, left temple, midline) "
+                        "or 4 (left front, right front, left back, right back), got " +
                         std::to_string(o.head_markers.size()));
     }
     custom.count = o.head_markers.size();
@@ -229,16 +230,6 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
   rep.up = o.up != UpAxis::kAuto
                ? o.up
                : (set->set == HeadMarkerSet::kTemplesTop ? UpAxis::kY : UpAxis::kZ);
-  if (o.up == UpAxis::kAuto && set->set == HeadMarkerSet::kCustom) {
-    // Named markers from any lab: the up axis is the one (y or z) on which the head sits highest
-    // (a head is about 1.5 m up; the horizontal coordinates are where the lab put its origin).
-    double y = 0.0, z = 0.0;
-    for (const Eigen::Vector3d& c : centre) {
-      y += c.y();
-      z += c.z();
-    }
-    rep.up = y > z ? UpAxis::kY : UpAxis::kZ;
-  }
   const Eigen::Vector3d up =
       rep.up == UpAxis::kY ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   auto horizontal = [&up](const Eigen::Vector3d& v) -> Eigen::Vector3d {

@@ -253,8 +253,8 @@ TEST(HeadPose, RecoversKnownMotionFromFourMarkersUnderOtherNamesAtAnyRate) {
       const auto& x = tr.samples[i];
       for (int k = 0; k < 3; ++k) {
         pos = std::max(pos, std::abs(x.pose[static_cast<std::size_t>(k)] - Motion::osc(x.t)[k]));
-        ang = std::max(ang, std::abs(x.pose[static_cast<std::size_t>(k) + 3] -
-                                     Motion::ang(x.t)[k] * kDeg));
+        ang = std::max(
+            ang, std::abs(x.pose[static_cast<std::size_t>(k) + 3] - Motion::ang(x.t)[k] * kDeg));
       }
     }
     EXPECT_LT(pos, 1e-3) << rate << " Hz";
@@ -271,15 +271,19 @@ TEST(HeadPose, RecoversKnownMotionFromTwoTemplesAndAMidlineMarkerTopFrontOrChin)
     s.loc << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // y up (OpenSim-like)
     s.body_velocity = Eigen::Vector3d::Zero();
     s.head_labels = {"RTMP", "LTMP", "MID"};
-    s.head_points = {{5, -70, -20}, {5, 70, -20}, mid};
+    // The temples placed so that the three markers' centroid (the head centre the code uses) is
+    // the scene's centre of rotation, as in the other sets' tests.
+    const Eigen::Vector3d half = -0.5 * mid;
+    s.head_points = {half + Eigen::Vector3d(0, -70, 0), half + Eigen::Vector3d(0, 70, 0), mid};
     s.mount = rotationFromEulerZyx({-0.05, 0.15, 0.1});
     const MarkerData d = makeMarkers(s, 100.0, 400);
     HeadPoseOptions o;
     o.head_markers = {"RTMP", "LTMP", "MID"};
     o.progression = Progression::kNone;
+    o.up = UpAxis::kY;  // named markers default to z up, like the four-marker set
     HeadPoseReport rep;
     const Trajectory tr = computeHeadTrajectory(d, o, &rep);
-    EXPECT_EQ(rep.up, UpAxis::kY);  // found from where the head is
+    EXPECT_EQ(rep.up, UpAxis::kY);
     expectKnownMotion(tr);
   }
 }
