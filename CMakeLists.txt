@@ -10,6 +10,7 @@ option(PETMOCO_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TO
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PetmocoOptions)
+include(PetmocoData)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)

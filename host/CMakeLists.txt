@@ -2,7 +2,7 @@
 # petmoco::host: the library a control application links. One folder per namespace; each
 # host/src/<area>/CMakeLists.txt adds its sources to this target.
 configure_file(include/petmoco/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/petmoco/version.hpp @ONLY)
-add_library(petmoco_host STATIC src/version.cpp)
+add_library(petmoco_host STATIC src/version.cpp src/data_files.cpp)
 add_library(petmoco::host ALIAS petmoco_host)
 set_target_properties(petmoco_host PROPERTIES EXPORT_NAME host POSITION_INDEPENDENT_CODE ON)
 target_include_directories(petmoco_host PUBLIC

@@ -1,13 +1,13 @@
 # SPDX-License-Identifier: MIT
 # GoogleTest suites. The folders mirror the sources: tests/rtl/<area> (Verilated firmware against
 # the reference model), tests/sim/<area> (the simulators), tests/host/<area> (the library),
-# tests/tools/<tool>, and tests/example (the README's example). One executable per folder, added
-# with petmoco_add_test (cmake/PetmocoTest.cmake); shared helpers are in tests/support.
+# tests/tools/<tool>, tests/example (the README's example) and tests/install (the install and a
+# find_package(petmoco) consumer). One executable per folder, added with petmoco_add_test (cmake/PetmocoTest.cmake); shared helpers are in tests/support.
 set(PETMOCO_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(PETMOCO_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data CACHE PATH
     "The shared motion-capture data (tests that need it skip when it is absent)")
 
-foreach(area IN ITEMS proto net board kin filter motion ur control rt imaging app)
+foreach(area IN ITEMS data_files proto net board kin filter motion ur control rt imaging app)
   add_subdirectory(host/${area})
 endforeach()
 add_subdirectory(sim/model)
@@ -15,6 +15,7 @@ add_subdirectory(sim/ursim)
 add_subdirectory(sim/cosim)
 add_subdirectory(sim/pet)
 add_subdirectory(example)
+add_subdirectory(install)
 if(PETMOCO_BUILD_TOOLS)
   add_subdirectory(tools/capture)
   add_subdirectory(tools/calibrate)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "calibration_report.hpp"
+#include "petmoco/data_files.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/kin/calibration.hpp"
 #include "petmoco/kin/calibration_log.hpp"
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
       "the encoder counts read there, recorded in simulation or on hardware (format: "
       "docs/imaging.md, \"Calibration log\"). Writes the geometry file and a report (Markdown "
       "and JSON): residuals before and after, parameter uncertainty, poses used."};
-  std::string log_path, geometry_path = petmoco::kin::StringPlatform::proposedGeometryPath();
+  // The shipped geometry by default (empty when it is nowhere: then the error comes inside the
+  // try).
+  std::string log_path, geometry_path = petmoco::findDataFile("geometry/proposed_6_6.cfg");
   std::string out_path, report_path, json_path;
   double prior_sigma_mm = 0.0;
   int max_iterations = 50;
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
   if (report_path.empty()) report_path = out_path + ".md";
   if (json_path.empty()) json_path = out_path + ".json";
   try {
+    if (geometry_path.empty()) geometry_path = petmoco::kin::StringPlatform::proposedGeometryPath();
     const petmoco::kin::StringPlatform initial = petmoco::kin::StringPlatform::load(geometry_path);
     const petmoco::kin::CalibrationLog log = petmoco::kin::CalibrationLog::load(log_path);
     petmoco::kin::CalibrationOptions options;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "petmoco/data_files.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/motion/head_pose.hpp"
 #include "petmoco/motion/markers.hpp"
@@ -42,26 +43,8 @@ int runProgram(const std::vector<std::string>& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-bool readable(const std::string& path) { return access(path.c_str(), R_OK) == 0; }
-
-// The plotting script: the source tree's, else the installed one next to the binary.
-std::string defaultPlotScript() {
-  const std::string source = PETMOCO_HEADMOTION_PLOT_SCRIPT;
-  if (readable(source)) {
-    return source;
-  }
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) {
-    std::string dir(exe, static_cast<std::size_t>(n));
-    dir = dir.substr(0, dir.find_last_of('/'));
-    const std::string installed = dir + "/../share/petmoco/plot_headmotion.py";
-    if (readable(installed)) {
-      return installed;
-    }
-  }
-  return source;
-}
+// The plotting script the project ships (share/petmoco/plot_headmotion.py, build tree or install).
+std::string defaultPlotScript() { return petmoco::findDataFile("plot_headmotion.py"); }
 
 }  // namespace
 
@@ -108,7 +91,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--keep-offset", keep_offset,
                "Do not subtract the first frame's head centre (eq. 1 as written)");
-  app.add_option("--plot-script", plot_script, "Plotting script (default: the installed one)");
+  app.add_option("--plot-script", plot_script,
+                 "Plotting script (default: the shipped plot_headmotion.py)");
   app.add_option("--python", python, "Python interpreter for --plot");
   app.set_version_flag("--version", std::string(petmoco::versionString()));
   try {
@@ -169,6 +153,7 @@ int main(int argc, char** argv) {
               << motion::formatStatsTable(motion::trajectoryStats(trajectory, skip_s)) << "wrote "
               << output << "\n";
     if (!plot.empty()) {
+      if (plot_script.empty()) plot_script = petmoco::requireDataFile("plot_headmotion.py");
       const int rc = runProgram({python, plot_script, output, plot});
       if (rc != 0) {
         std::cerr << "petmoco-headmotion: plotting failed (" << python << " " << plot_script

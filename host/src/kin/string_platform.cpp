@@ -11,14 +11,8 @@
 #include <sstream>
 #include <vector>
 
+#include "petmoco/data_files.hpp"
 #include "petmoco/error.hpp"
-
-#ifndef PETMOCO_KIN_SOURCE_GEOMETRY_DIR
-#define PETMOCO_KIN_SOURCE_GEOMETRY_DIR ""
-#endif
-#ifndef PETMOCO_KIN_INSTALLED_GEOMETRY_DIR
-#define PETMOCO_KIN_INSTALLED_GEOMETRY_DIR ""
-#endif
 
 namespace petmoco::kin {
 namespace {
@@ -232,7 +226,8 @@ StringPlatform StringPlatform::proposedGeometry() {
   constexpr double kRingZMm = 85.0;
   constexpr double kEllipseXMm = 105.0;
   constexpr double kEllipseYMm = 85.0;
-  // Table of kinematics.md 1.2: base azimuths and helmet ellipse parameter angles (deg).
+  // Table of docs/kinematics.md (proposed geometry): base azimuths and helmet ellipse parameter
+  // angles (deg).
   constexpr std::array<double, kNumStrings> kBaseAzimuthDeg = {350, 10, 110, 130, 230, 250};
   constexpr std::array<double, kNumStrings> kHelmetAngleDeg = {325, 35, 85, 155, 205, 275};
   constexpr double kCountsPerMm = 60.0;
@@ -251,10 +246,7 @@ StringPlatform StringPlatform::proposedGeometry() {
 }
 
 std::string StringPlatform::proposedGeometryPath() {
-  const std::string source_path =
-      std::string(PETMOCO_KIN_SOURCE_GEOMETRY_DIR) + "/proposed_6_6.cfg";
-  if (std::ifstream(source_path).good()) return source_path;
-  return std::string(PETMOCO_KIN_INSTALLED_GEOMETRY_DIR) + "/proposed_6_6.cfg";
+  return requireDataFile("geometry/proposed_6_6.cfg");
 }
 
 StringSpec StringPlatform::spec(int i) const noexcept {

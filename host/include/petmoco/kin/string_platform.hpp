@@ -54,13 +54,13 @@ class StringPlatform {
   /// Writes toConfigText() to `path`. @throws petmoco::ConfigError if the file cannot be written.
   void save(const std::string& path) const;
 
-  /// The proposed 6-6 geometry of docs/kinematics.md (reference kinematics.md 1.2) built from its
+  /// The proposed 6-6 geometry of docs/kinematics.md built from its
   /// design parameters: ring radius 160 mm at azimuth 120k +- 10 deg, z = 85 mm; helmet ellipse
   /// 105 x 85 mm at parameter angle 60 + 120k +- 25 deg, z = 0; offsets = nominal lengths (counts
   /// read 0 at the nominal pose), 60 counts/mm.
   static StringPlatform proposedGeometry();
-  /// Path of the shipped file holding the same geometry (data/geometry/proposed_6_6.cfg in the
-  /// source tree, or the installed copy if the source tree is absent).
+  /// Path of the shipped file holding the same geometry (geometry/proposed_6_6.cfg, found by
+  /// petmoco::requireDataFile). @throws petmoco::ConfigError if it is nowhere to be found.
   static std::string proposedGeometryPath();
 
   const std::string& name() const noexcept { return name_; }
