@@ -30,7 +30,15 @@ endfunction()
 # One Verilated model per top, built once and shared by every test, tool and benchmark.
 function(petmoco_verilate)
   cmake_parse_arguments(PV "" "TARGET;TOP;FILELIST" "ARGS" ${ARGN})
-  petmoco_read_filelist(sources "${PV_FILELIST}")
+  petmoco_read_filelist(absolute_sources "${PV_FILELIST}")
+  # Relative to the folder verilate() runs Verilator in (CMAKE_CURRENT_SOURCE_DIR): Verilator
+  # writes the source names into the model (VL_FATAL_MT messages), and no path of the build
+  # machine may be compiled into a program.
+  set(sources "")
+  foreach(source IN LISTS absolute_sources)
+    file(RELATIVE_PATH source "${CMAKE_CURRENT_SOURCE_DIR}" "${source}")
+    list(APPEND sources "${source}")
+  endforeach()
   add_library(${PV_TARGET} STATIC)
   set(trace_args "")
   if(PETMOCO_RTL_TRACE)

@@ -5,5 +5,4 @@ add_executable(petmoco_bench_cosim bench_cosim.cpp)
 target_link_libraries(petmoco_bench_cosim PRIVATE petmoco::sim_cosim petmoco::host
                       benchmark::benchmark petmoco::options)
 target_compile_definitions(petmoco_bench_cosim PRIVATE
-  PETMOCO_BENCH_TRAJECTORY="${PROJECT_SOURCE_DIR}/data/trajectories/opensim_walk1_treadmill_head.csv"
   PETMOCO_BENCH_OUT="${CMAKE_CURRENT_BINARY_DIR}")

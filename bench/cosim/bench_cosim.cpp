@@ -10,6 +10,7 @@
 
 #include "petmoco/cosim/lab.hpp"
 #include "petmoco/cosim/lab_logger.hpp"
+#include "petmoco/data_files.hpp"
 #include "petmoco/motion/trajectory.hpp"
 
 namespace {
@@ -22,7 +23,8 @@ void BM_CoarseLab(benchmark::State& state, Firmware firmware, bool logs) {
     return;
   }
   petmoco::cosim::LabConfig c;
-  c.head = petmoco::motion::readTrajectoryCsv(PETMOCO_BENCH_TRAJECTORY);
+  c.head = petmoco::motion::readTrajectoryCsv(
+      petmoco::requireDataFile("trajectories/opensim_walk1_treadmill_head.csv"));
   c.firmware = firmware;
   const double seconds = static_cast<double>(state.range(0)) * 1e-3;
   const std::string dir = std::string(PETMOCO_BENCH_OUT) + "/logs";

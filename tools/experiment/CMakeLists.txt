@@ -10,13 +10,8 @@ add_library(petmoco_experiments OBJECT
 target_include_directories(petmoco_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(petmoco_experiments PUBLIC petmoco::sim_cosim petmoco::host
                       PRIVATE petmoco::options)
-target_compile_definitions(petmoco_experiments PRIVATE
-  PETMOCO_EXPERIMENT_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_experiment.py"
-  PETMOCO_TOOLS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  PETMOCO_TOOLS_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/petmoco")
 add_executable(petmoco-experiment main.cpp)
 target_link_libraries(petmoco-experiment PRIVATE petmoco_experiments CLI11::CLI11 petmoco::options)
 install(TARGETS petmoco-experiment RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES plot_experiment.py DESTINATION ${CMAKE_INSTALL_DATADIR}/petmoco)
-install(FILES ${PROJECT_SOURCE_DIR}/data/trajectories/opensim_walk1_treadmill_head.csv
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/petmoco/trajectories)
+# Found at run time beside the program (build/share/petmoco, <prefix>/share/petmoco) or --data-dir.
+petmoco_ship_data(tools/experiment/plot_experiment.py)

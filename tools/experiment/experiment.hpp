@@ -47,6 +47,9 @@ struct Options {
   bool plots = true;     ///< draw the PNG figures (needs /usr/bin/python3 with matplotlib)
   bool progress = true;  ///< progress lines on stderr
   std::string python = "/usr/bin/python3";
+  /// The shipped files' folder (the trajectory, plot_experiment.py); empty: found beside the
+  /// program (petmoco/data_files.hpp).
+  std::string data_dir;
 };
 
 /// What an experiment runs with: the options, its own output folder and the report.

@@ -105,8 +105,6 @@ class Recorder final : public cosim::LabLogger {
 
 }  // namespace
 
-std::string defaultTrajectoryPath() { return tools::defaultTrajectoryPath(); }
-
 cosim::LabConfig labConfig(const Options& o, const motion::Trajectory& head) {
   cosim::LabConfig c;
   c.head = head;
@@ -163,9 +161,19 @@ motion::Trajectory synthetic(double rate_hz, double duration_s,
 
 motion::Trajectory headTrajectory(Context& ctx, double* duration_s) {
   const Options& o = ctx.options();
-  const std::string path = o.trajectory_path.empty() ? defaultTrajectoryPath() : o.trajectory_path;
+  const std::string path =
+      o.trajectory_path.empty() ? tools::defaultTrajectoryPath(o.data_dir) : o.trajectory_path;
   motion::Trajectory tr = motion::readTrajectoryCsv(path);
   if (tr.samples.size() < 2) throw ConfigError(path + ": needs at least two samples");
+  {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, " (%zu samples at %.6g Hz, %.3f s).", tr.samples.size(),
+                  tr.rate_hz, tr.samples.back().t - tr.samples.front().t);
+    ctx.note("Head trajectory: " +
+             (o.trajectory_path.empty() ? std::string("the shipped ") + tools::kShippedTrajectory
+                                        : path) +
+             buf);
+  }
   if (std::fabs(tr.rate_hz - o.replay_rate_hz) > 1e-6 * o.replay_rate_hz) {
     char buf[200];
     std::snprintf(buf, sizeof buf,

@@ -63,8 +63,4 @@ motion::Trajectory synthetic(
     double rate_hz, double duration_s,
     const std::function<void(double t, double pos[6], double vel[6], double acc[6])>& f);
 
-/// The path of the shipped head trajectory (data/trajectories), found next to the source tree or
-/// the installation.
-std::string defaultTrajectoryPath();
-
 }  // namespace petmoco::experiment

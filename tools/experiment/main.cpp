@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "../common/controller_options.hpp"
+#include "../common/data_paths.hpp"
 #include "../common/robot_sim_options.hpp"
 #include "experiment.hpp"
 #include "petmoco/error.hpp"
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "Do not draw the PNG figures");
   app.add_option("--python", o.python, "Python with matplotlib for the figures")
       ->capture_default_str();
+  app.add_option("--data-dir", o.data_dir, petmoco::tools::kDataDirHelp)
+      ->check(CLI::ExistingDirectory);
   app.add_flag("-q,--quiet", quiet, "No progress lines");
   try {
     app.parse(argc, argv);

@@ -7,24 +7,11 @@
 
 #include <vector>
 
+#include "../common/data_paths.hpp"
+#include "petmoco/error.hpp"
+
 namespace petmoco::experiment {
 namespace {
-
-bool readable(const std::string& path) { return access(path.c_str(), R_OK) == 0; }
-
-std::string scriptPath() {
-  const std::string source = PETMOCO_EXPERIMENT_PLOT_SCRIPT;
-  if (readable(source)) return source;
-  char exe[4096];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) {
-    std::string dir(exe, static_cast<std::size_t>(n));
-    dir = dir.substr(0, dir.find_last_of('/'));
-    const std::string installed = dir + "/../share/petmoco/plot_experiment.py";
-    if (readable(installed)) return installed;
-  }
-  return source;
-}
 
 int runProgram(const std::vector<std::string>& args) {
   std::vector<char*> argv;
@@ -45,7 +32,13 @@ int runProgram(const std::vector<std::string>& args) {
 
 std::string plot(Context& ctx, const std::string& kind, const std::string& png) {
   if (!ctx.options().plots) return "";
-  const std::string script = scriptPath();
+  std::string script;
+  try {
+    script = tools::shippedFile("plot_experiment.py", ctx.options().data_dir);
+  } catch (const ConfigError& e) {
+    ctx.note("The figure " + png + " was not drawn: " + e.what() + ".");
+    return "";
+  }
   const int rc = runProgram({ctx.options().python, script, kind, ctx.dir(), ctx.path(png)});
   if (rc != 0) {
     ctx.note("The figure " + png + " was not drawn: " + ctx.options().python + " " + script +

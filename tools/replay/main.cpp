@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       "speedl every replay step), against a UR3 or petmoco-ursim. The trajectory is relative to "
       "the robot's TCP pose at the start."};
   app.set_version_flag("--version", std::string("petmoco-replay ") + petmoco::versionString());
-  std::string robot, trajectory = petmoco::tools::defaultTrajectoryPath(), log_dir;
+  std::string robot, trajectory, log_dir, data_dir;
   std::uint16_t port = 30003;
   double rate_hz = 60.0, duration_s = 0.0;
   bool yes = false, quiet = false;
@@ -61,8 +61,10 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--robot-port", port, "UR3 real-time interface port")->capture_default_str();
   app.add_option("--trajectory", trajectory,
-                 "Head trajectory CSV (petmoco-headmotion); any rate, resampled to --replay-rate")
-      ->capture_default_str();
+                 "Head trajectory CSV (petmoco-headmotion; default: the shipped treadmill trial); "
+                 "any rate, resampled to --replay-rate");
+  app.add_option("--data-dir", data_dir, petmoco::tools::kDataDirHelp)
+      ->check(CLI::ExistingDirectory);
   app.add_option("--replay-rate", rate_hz, "Replay step, Hz (the paper: the 60 Hz capture rate)")
       ->check(CLI::Range(10.0, 500.0))
       ->capture_default_str();
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {
+    if (trajectory.empty()) trajectory = petmoco::tools::defaultTrajectoryPath(data_dir);
     petmoco::motion::Trajectory tr = petmoco::motion::readTrajectoryCsv(trajectory);
     if (tr.samples.size() < 2) throw petmoco::ConfigError(trajectory + ": needs two samples");
     if (std::fabs(tr.rate_hz - rate_hz) > 1e-6 * rate_hz) {

@@ -5,9 +5,6 @@ include(GNUInstallDirs)
 add_executable(petmoco-track main.cpp simulation.cpp hardware.cpp)
 target_link_libraries(petmoco-track PRIVATE petmoco::sim_cosim petmoco::host CLI11::CLI11
                       petmoco::options)
-target_compile_definitions(petmoco-track PRIVATE
-  PETMOCO_TOOLS_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  PETMOCO_TOOLS_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/petmoco")
 install(TARGETS petmoco-track RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(PETMOCO_BUILD_TESTS)
   # The whole system in lock step for 3 s: exits 0 only if no safety stop occurred.

@@ -97,9 +97,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   petmoco::tools::addCompensationOptions(app, sim.lab.ur5, sim.lab.encoder, ctl);
   // --simulate only.
-  sim.trajectory_path = petmoco::tools::defaultTrajectoryPath();
-  app.add_option("--trajectory", sim.trajectory_path, "--simulate: head trajectory CSV")
-      ->capture_default_str();
+  app.add_option("--trajectory", sim.trajectory_path,
+                 "--simulate: head trajectory CSV (default: the shipped treadmill trial)");
+  std::string data_dir;
+  app.add_option("--data-dir", data_dir, petmoco::tools::kDataDirHelp)
+      ->check(CLI::ExistingDirectory);
   app.add_option("--firmware", firmware, "--simulate: firmware, model or rtl")
       ->check(CLI::IsMember({"model", "rtl"}))
       ->capture_default_str();
@@ -128,6 +130,9 @@ int main(int argc, char** argv) {
         return 2;
       }
       if (!geometry.empty()) sim.lab.platform = petmoco::kin::StringPlatform::load(geometry);
+      if (sim.trajectory_path.empty()) {
+        sim.trajectory_path = petmoco::tools::defaultTrajectoryPath(data_dir);
+      }
       sim.duration_s = duration_s;
       sim.log_dir = log_dir;
       sim.progress = !quiet;

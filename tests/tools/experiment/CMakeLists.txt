@@ -15,4 +15,11 @@ if(TARGET petmoco-experiment)
            COMMAND petmoco-experiment nosuch --out ${CMAKE_CURRENT_BINARY_DIR}/x)
   set_tests_properties(petmoco_experiment.unknown_name_is_a_usage_error PROPERTIES
                        LABELS "tools;tools/experiment" WILL_FAIL TRUE)
+  # Installed into a folder of the build tree, moved, run from elsewhere: the shipped files are
+  # found beside the program and no build path is compiled in.
+  add_test(NAME petmoco_experiment.installed_and_moved_finds_its_files
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/installed)
+  set_tests_properties(petmoco_experiment.installed_and_moved_finds_its_files PROPERTIES
+                       LABELS "tools;tools/experiment" TIMEOUT 120)
 endif()
