@@ -6,6 +6,7 @@
 
 #include "analysis.hpp"
 #include "lab_run.hpp"
+#include "paper_table1.hpp"
 #include "petmoco/app/run_log.hpp"
 #include "plot.hpp"
 #include "poses.hpp"
@@ -175,15 +176,78 @@ void runCoarse(Context& ctx) {
             plot(ctx, "clearance", "clearance.png"),
             "This run: the safety monitor's helmet-ring clearance at every UR5 cycle"});
   for (const std::string& stop : s.stops) ctx.note("Safety stop: " + stop);
+  // Fidelity against the paper's coarse figures (issue: within +-30 %, or the documented plant
+  // difference that explains the gap). The inputs differ in speed, so the mean errors are also
+  // compared per unit of input speed: mean error / (typical lag x RMS desired speed), the RMS
+  // from the trajectory's own velocity columns (t >= 1 s) and, for the paper, from Table 1's D
+  // rows (mean^2 + SD^2). A follower that is a pure delay by the lag gives mean|v| / RMS(v) there.
+  double sum_xy = 0.0, sum_xyz = 0.0, sum_rot = 0.0;
+  std::size_t n_d = 0;
+  for (const auto& x : head.samples) {
+    if (x.t < kSkipS || x.t > duration) continue;
+    const double vxy = x.velocity[0] * x.velocity[0] + x.velocity[1] * x.velocity[1];
+    sum_xy += vxy;
+    sum_xyz += vxy + x.velocity[2] * x.velocity[2];
+    sum_rot += x.velocity[3] * x.velocity[3] + x.velocity[4] * x.velocity[4] +
+               x.velocity[5] * x.velocity[5];
+    ++n_d;
+  }
+  const double nd = static_cast<double>(std::max<std::size_t>(n_d, 1));
+  const double rms_xy = std::sqrt(sum_xy / nd), rms_xyz = std::sqrt(sum_xyz / nd);
+  const double rms_rot = std::sqrt(sum_rot / nd);
+  constexpr double kPaperLagS = 0.055;
+  const double norm_xy = meanSd(exy).mean / (tau * rms_xy);
+  const double norm_xyz = meanSd(exyz).mean / (tau * rms_xyz);
+  const double norm_rot = meanSd(erot).mean / (tau * rms_rot);
+  const double paper_xy = 5.8 / (kPaperLagS * paperRmsVelocity(0, 1));
+  const double paper_xyz = 6.6 / (kPaperLagS * paperRmsVelocity(0, 2));
+  const double paper_rot = 1.1 / (kPaperLagS * paperRmsVelocity(3, 5));
+  const std::string m_norm =
+      "mean error / (typical lag x RMS desired speed); the paper's from its 55 ms and Table 1";
+  r.metric({"x-y mean error per lag x input speed", "", norm_xy, NAN, paper_xy, NAN, m_norm});
+  r.metric({"xyz mean error per lag x input speed", "", norm_xyz, NAN, paper_xyz, NAN, m_norm});
+  r.metric({"rotation mean error per lag x input rate", "", norm_rot, NAN, paper_rot, NAN,
+            m_norm + " (Euler-angle rates)"});
+  r.metric({"pure delay by the lag: mean x-y error per lag x input speed", "",
+            meanSd(delay_xy).mean / (tau * rms_xy), NAN, NAN, NAN,
+            "mean|v| / RMS(v) of this input's x-y velocity, in effect"});
   {
-    char fid[600];
-    std::snprintf(fid, sizeof fid,
-                  "Fidelity: a pure delay by this run's typical lag (%.0f ms) leaves a mean x-y "
-                  "error of %.1f mm on this input (the run: %.1f mm). The paper reports 5.8 mm at "
-                  "55 ms, so its trajectory moved less over the lag than this one: the mean errors "
-                  "follow the input (the replay section compares the trajectories' statistics with "
-                  "Table 1), not the loop, whose lag is compared directly.",
-                  1e3 * tau, meanSd(delay_xy).mean, meanSd(exy).mean);
+    struct Check {
+      const char* name;
+      double run, paper;
+    };
+    const Check checks[] = {
+        {"x-y max", maxOf(exy), 14.5},      {"x-y mean", meanSd(exy).mean, 5.8},
+        {"xyz max", maxOf(exyz), 15.7},     {"xyz mean", meanSd(exyz).mean, 6.6},
+        {"rotation max", maxOf(erot), 3.8}, {"rotation mean", meanSd(erot).mean, 1.1},
+        {"typical lag", 1e3 * tau, 55.0},
+    };
+    std::string within, outside;
+    for (const Check& c : checks) {
+      char item[80];
+      std::snprintf(item, sizeof item, "%s %+.0f %%", c.name, 100.0 * (c.run / c.paper - 1.0));
+      std::string& list = std::fabs(c.run / c.paper - 1.0) <= 0.30 ? within : outside;
+      list += (list.empty() ? "" : ", ") + std::string(item);
+    }
+    const double dev[3] = {norm_xy / paper_xy - 1.0, norm_xyz / paper_xyz - 1.0,
+                           norm_rot / paper_rot - 1.0};
+    const bool explained =
+        std::fabs(dev[0]) <= 0.30 && std::fabs(dev[1]) <= 0.30 && std::fabs(dev[2]) <= 0.30;
+    char fid[900];
+    std::snprintf(
+        fid, sizeof fid,
+        "Fidelity (the paper's coarse figures, +-30 %%): within: %s; outside: %s. Per "
+        "unit of input speed (mean error / (lag x RMS desired speed): this input's RMS "
+        "x-y speed is %.0f mm/s, the paper's %.0f mm/s) the mean errors deviate by "
+        "%+.0f %% (x-y), %+.0f %% (xyz), %+.0f %% (rotation) from the paper's. %s",
+        within.empty() ? "none" : within.c_str(), outside.empty() ? "none" : outside.c_str(),
+        rms_xy, paperRmsVelocity(0, 1), 100.0 * dev[0], 100.0 * dev[1], 100.0 * dev[2],
+        explained ? "So the input's speed explains the gap of the means."
+                  : "So the input's speed does not explain the whole gap: on this plant the "
+                    "loop leaves about what a pure delay by its lag leaves (see the pure-delay "
+                    "rows), and the normalization cannot tell inputs apart whose speed "
+                    "distributions differ in shape (mean |v| / RMS, which Table 1 does not "
+                    "give). No documented plant difference is shown to explain the rest.");
     ctx.note(fid);
   }
   char buf[300];

@@ -6,6 +6,7 @@
 
 #include "analysis.hpp"
 #include "lab_run.hpp"
+#include "paper_table1.hpp"
 #include "petmoco/app/run_log.hpp"
 #include "plot.hpp"
 #include "poses.hpp"
@@ -14,21 +15,6 @@ namespace petmoco::experiment {
 namespace {
 
 constexpr double kSkipS = 1.0;  // the paper's table leaves out the first second
-
-/// The paper's Table 1: mean and SD of displacement, velocity, acceleration; D then M per axis.
-struct PaperRow {
-  const char* axis;
-  double d[6];
-  double m[6];
-};
-constexpr PaperRow kTable1[6] = {
-    {"X", {-15.0, 20.2, -6.72, 141, 45.5, 815}, {-15.6, 20.2, -8.90, 130, -0.99, 705}},
-    {"Y", {-6.14, 32.4, -2.39, 69.5, 12.7, 439}, {-4.36, 43.1, -1.41, 67.5, 10.9, 493}},
-    {"Z", {16.6, 8.33, 3.08, 78.3, -18.3, 767}, {15.8, 9.27, 3.58, 76.8, -7.73, 844}},
-    {"Roll", {1.78, 2.76, 0.51, 13.1, -2.59, 116}, {1.63, 2.84, 0.39, 12.8, 1.94, 150}},
-    {"Pitch", {-1.31, 1.71, -0.27, 10.57, 3.70, 138}, {-1.28, 1.85, -0.72, 9.72, 0.40, 202}},
-    {"Yaw", {0.53, 1.62, 0.25, 8.52, -1.82, 103}, {0.54, 1.67, 0.44, 8.97, 1.30, 171}},
-};
 
 std::string num(double v) {
   char buf[32];
@@ -117,9 +103,9 @@ void runReplay(Context& ctx) {
   char buf[400];
   std::snprintf(
       buf, sizeof buf,
-      "This run's input moves faster than the paper's: the desired velocity SD is "
-      "%.1f / %.1f / %.1f times the paper's in x / y / z and %.1f / %.1f / %.1f in roll / "
-      "pitch / yaw (Table 1, D rows). The coarse-correction errors scale with it.",
+      "This run's input against the paper's: the desired velocity SD is %.1f / %.1f / %.1f "
+      "times the paper's in x / y / z and %.1f / %.1f / %.1f in roll / pitch / yaw (Table 1, "
+      "D rows; coarse compares the tracking errors per unit of input speed).",
       vel_sd_ratio[0], vel_sd_ratio[1], vel_sd_ratio[2], vel_sd_ratio[3], vel_sd_ratio[4],
       vel_sd_ratio[5]);
   ctx.note(buf);
