@@ -9,7 +9,7 @@ add_subdirectory(capture)
 add_subdirectory(regs)
 add_subdirectory(ur)
 add_subdirectory(ursim)
+add_subdirectory(replay)  # before track: track's five-process test needs petmoco-replay
 add_subdirectory(track)
 add_subdirectory(calibrate)
 add_subdirectory(experiment)
-add_subdirectory(replay)
