@@ -12,11 +12,12 @@
 #include "petmoco/model/enc_bank.hpp"
 #include "petmoco/model/enc_channel.hpp"
 #include "petmoco/plant/string_encoder.hpp"
+#include "petmoco/proto/registers.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
 
 namespace {
 
-constexpr double kSysclkHz = 49.152e6;
+using petmoco::proto::kSysclkHz;
 constexpr int kChannels = 8;
 constexpr std::size_t kStimulusCycles = 1 << 20;
 

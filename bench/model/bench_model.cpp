@@ -8,10 +8,11 @@
 #include "petmoco/model/enc_bank.hpp"
 #include "petmoco/model/enc_channel.hpp"
 #include "petmoco/plant/string_encoder.hpp"
+#include "petmoco/proto/registers.hpp"
 
 namespace {
 
-constexpr double kSysclkHz = 49.152e6;
+using petmoco::proto::kSysclkHz;
 constexpr std::size_t kPatternLen = 1u << 16;  // cycles in the precomputed stimulus
 
 // Quadrature stimulus for 8 channels over kPatternLen cycles, with an index every 3000 counts.

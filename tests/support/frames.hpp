@@ -9,7 +9,7 @@
 
 #include "petmoco/proto/packet.hpp"
 
-namespace petmoco::coremodel_test {
+namespace petmoco::test {
 
 using Bytes = std::vector<std::uint8_t>;
 using Mac = std::array<std::uint8_t, 6>;
@@ -21,12 +21,12 @@ inline constexpr Ip kHostIp{169, 254, 10, 1};
 inline constexpr Ip kBoardIp{169, 254, 0, 100};
 inline constexpr std::uint16_t kHostPort = 50123;
 
-/// FA:61:0E:13:94:0N, from dvrk-firmware.md 3.1 (MARL/MARM/MARH).
+/// FA:61:0E:13:94:0N, as the Rev 7 firmware sets MARL/MARM/MARH.
 inline Mac boardMacOf(int id) {
   return Mac{0xFA, 0x61, 0x0E, 0x13, 0x94, static_cast<std::uint8_t>(id)};
 }
 
-/// IPADDR register value of an address: first octet in [7:0] (dvrk-firmware.md 2.2).
+/// IPADDR register value of an address: first octet in [7:0] (Rev 7 firmware, EthernetIO.v).
 inline std::uint32_t ipReg(const Ip& ip) {
   std::uint32_t v = 0;
   for (int k = 3; k >= 0; --k) v = (v << 8) | ip[static_cast<std::size_t>(k)];
@@ -34,7 +34,8 @@ inline std::uint32_t ipReg(const Ip& ip) {
 }
 
 /// RFC 1071 Internet checksum of bytes [off, off+n) plus `extra` (already-summed 16-bit words):
-/// the complement of the one's-complement sum. Written here without the model's helper.
+/// the complement of the one's-complement sum. Deliberately not proto::internetChecksum: these
+/// builders are an independent oracle for the model and the RTL, which use that one.
 inline std::uint16_t inetChecksum(const Bytes& b, std::size_t off, std::size_t n,
                                   std::uint64_t extra = 0) {
   std::uint64_t sum = extra;
@@ -202,4 +203,4 @@ inline Bytes blockWrite(const proto::RequestHeader& h, const std::vector<std::ui
   return b;
 }
 
-}  // namespace petmoco::coremodel_test
+}  // namespace petmoco::test

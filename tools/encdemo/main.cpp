@@ -24,7 +24,7 @@
 namespace {
 
 constexpr int kChannels = 8;
-constexpr double kSysclkHz = 49.152e6;
+using petmoco::proto::kSysclkHz;
 
 /// Running mean, standard deviation and largest magnitude of an error.
 struct ErrorStats {

@@ -49,11 +49,11 @@ int dump(Board& board, double cpm) {
     }
   }
   std::printf("counters (0x4100 + k):\n");
-  std::array<std::uint32_t, petmoco::regs::kNumCounters> c{};
-  board.readBlock(0x4100, c.data(), c.size());
-  for (int k = 0; k < petmoco::regs::kNumCounters; ++k) {
-    std::printf("  0x%04X  %-18s %u\n", 0x4100 + k, petmoco::regs::counterName(k),
-                c[static_cast<std::size_t>(k)]);
+  std::array<std::uint32_t, petmoco::proto::kNumCounters> c{};
+  board.readBlock(petmoco::proto::kCounterBase, c.data(), c.size());
+  for (int k = 0; k < petmoco::proto::kNumCounters; ++k) {
+    std::printf("  0x%04X  %-18s %u\n", petmoco::proto::kCounterBase + k,
+                petmoco::regs::counterName(k), c[static_cast<std::size_t>(k)]);
   }
   return 0;
 }

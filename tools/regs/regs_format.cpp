@@ -28,7 +28,7 @@ constexpr Named kChannelRegs[] = {
     {"ENC_LOAD", 4}, {"ENC_DATA", 5}, {"PERIOD", 6},       {"QTR1", 7},
     {"QTR5", 9},     {"RUN", 10},     {"INDEX_LATCH", 11}, {"INDEX_STATUS", 12},
 };
-constexpr const char* kCounterNames[kNumCounters] = {
+constexpr const char* kCounterNames[proto::kNumCounters] = {
     "frames_received", "frames_sent",    "kDropMacError",  "kDropShort",       "kDropLong",
     "kDropNotOurMac",  "kDropEtherType", "kDropArp",       "kDropIpHeader",    "kDropIpChecksum",
     "kDropIpProtocol", "kDropIcmp",      "kDropUdpHeader", "kDropUdpChecksum", "kDropUdpPort",
@@ -70,9 +70,8 @@ std::string timingFields(std::uint32_t v, bool period) {
 }  // namespace
 
 std::string registerName(std::uint16_t address) {
-  if ((address & 0xF000) == proto::kSpaceEthDebug && address >= 0x4100 &&
-      address < 0x4100 + kNumCounters) {
-    return counterName(address - 0x4100);
+  if (address >= proto::kCounterBase && address < proto::kCounterBase + proto::kNumCounters) {
+    return counterName(address - proto::kCounterBase);
   }
   if ((address & 0xFF00) != 0) return "";
   const int channel = (address >> 4) & 0xF;
@@ -123,13 +122,15 @@ std::optional<std::uint16_t> parseAddress(const std::string& text) {
       if (u.substr(4) == r.name) return proto::channelAddress(channel, r.offset);
     }
   }
-  for (int k = 0; k < kNumCounters; ++k) {
+  for (int k = 0; k < proto::kNumCounters; ++k) {
     if (u == upper(kCounterNames[k])) return static_cast<std::uint16_t>(0x4100 + k);
   }
   return std::nullopt;
 }
 
-const char* counterName(int k) { return k >= 0 && k < kNumCounters ? kCounterNames[k] : "?"; }
+const char* counterName(int k) {
+  return k >= 0 && k < proto::kNumCounters ? kCounterNames[k] : "?";
+}
 
 std::string decodeFields(std::uint16_t address, std::uint32_t v, double counts_per_mm) {
   if ((address & 0xFF00) != 0) return "";

@@ -20,6 +20,5 @@ std::optional<std::uint32_t> parseValue(const std::string& text);
 std::string decodeFields(std::uint16_t address, std::uint32_t value, double counts_per_mm);
 /// Name of drop counter k (0x4100 + k), as in docs/board.md §7.
 const char* counterName(int k);
-inline constexpr int kNumCounters = 22;
 
 }  // namespace petmoco::regs

@@ -13,10 +13,11 @@
 #include "petmoco/plant/lines.hpp"
 #include "petmoco/plant/string_encoder.hpp"
 #include "petmoco/plant/string_lines.hpp"
+#include "petmoco/proto/registers.hpp"
 
 namespace petmoco::vboard {
 
-inline constexpr double kSysclkHz = 49.152e6;
+using proto::kSysclkHz;
 inline constexpr int kChannels = 8;
 
 using Lengths = std::array<double, kChannels>;

@@ -173,23 +173,42 @@ EncodeResult encodeBlockWriteQuadlets(std::uint8_t* out, std::size_t capacity,
   return {CodecError::kOk, size};
 }
 
-CodecError decodeRequest(const std::uint8_t* in, std::size_t size, Request& out) noexcept {
-  out = Request{};
-  if (in == nullptr || size < kQuadReadSize) return CodecError::kTooShort;
-  out.header.fw_flags = in[0];
-  out.header.bus_generation = in[1];
+bool readRequestFields(const std::uint8_t* in, std::size_t size, RequestFields& out) noexcept {
+  out = RequestFields{};
+  if (in == nullptr || size < kRequestFieldsSize) return false;
+  out.fw_flags = in[0];
+  out.bus_generation = in[1];
   const std::uint8_t* p = in + kFwCtrlSize;
   const std::uint32_t q0 = loadBe32(p);
   const std::uint32_t q1 = loadBe32(p + 4);
   const std::uint32_t q2 = loadBe32(p + 8);
   out.dest_bus = static_cast<std::uint16_t>(q0 >> 22);
-  out.header.node = static_cast<std::uint8_t>((q0 >> 16) & 0x3F);
-  out.header.tl = static_cast<std::uint8_t>((q0 >> 10) & 0x3F);
+  out.node = static_cast<std::uint8_t>((q0 >> 16) & 0x3F);
+  out.tl = static_cast<std::uint8_t>((q0 >> 10) & 0x3F);
   out.rt = static_cast<std::uint8_t>((q0 >> 8) & 0x3);
+  out.tcode = static_cast<std::uint8_t>((q0 >> 4) & 0xF);
   out.pri = static_cast<std::uint8_t>(q0 & 0xF);
   out.source_id = static_cast<std::uint16_t>(q1 >> 16);
-  out.header.address = (static_cast<std::uint64_t>(q1 & 0xFFFF) << 32) | q2;
-  const unsigned tcode = (q0 >> 4) & 0xF;
+  out.address = (static_cast<std::uint64_t>(q1 & 0xFFFF) << 32) | q2;
+  out.q3 = loadBe32(p + 12);
+  return true;
+}
+
+CodecError decodeRequest(const std::uint8_t* in, std::size_t size, Request& out) noexcept {
+  out = Request{};
+  RequestFields f;
+  if (!readRequestFields(in, size, f)) return CodecError::kTooShort;
+  out.header.fw_flags = f.fw_flags;
+  out.header.bus_generation = f.bus_generation;
+  const std::uint8_t* p = in + kFwCtrlSize;
+  out.dest_bus = f.dest_bus;
+  out.header.node = f.node;
+  out.header.tl = f.tl;
+  out.rt = f.rt;
+  out.pri = f.pri;
+  out.source_id = f.source_id;
+  out.header.address = f.address;
+  const unsigned tcode = f.tcode;
   switch (tcode) {
     case 0:
       out.tcode = Tcode::kQuadWrite;
@@ -215,7 +234,7 @@ CodecError decodeRequest(const std::uint8_t* in, std::size_t size, Request& out)
     case Tcode::kQuadWrite:
       if (size != kQuadWriteSize)
         return size < kQuadWriteSize ? CodecError::kTooShort : CodecError::kBadLength;
-      out.quadlet = loadBe32(p + 12);
+      out.quadlet = f.q3;
       out.header_crc = loadBe32(p + 16);
       out.header_crc_ok = out.header_crc == crc1394(p, 16);
       break;
@@ -223,9 +242,8 @@ CodecError decodeRequest(const std::uint8_t* in, std::size_t size, Request& out)
     case Tcode::kBlockWrite: {
       const std::size_t header_size = kBlockReadSize;
       if (size < header_size) return CodecError::kTooShort;
-      const std::uint32_t q3 = loadBe32(p + 12);
-      out.length = static_cast<std::uint16_t>(q3 >> 16);
-      out.ext_tcode = static_cast<std::uint16_t>(q3 & 0xFFFF);
+      out.length = f.length();
+      out.ext_tcode = static_cast<std::uint16_t>(f.q3 & 0xFFFF);
       out.header_crc = loadBe32(p + 16);
       out.header_crc_ok = out.header_crc == crc1394(p, 16);
       if (!validBlockLength(out.length)) return CodecError::kBadBlockLength;

@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "petmoco/proto/internet_checksum.hpp"
+
 namespace petmoco::ksz8851 {
 namespace {
+
+using proto::internetChecksum;
 
 std::uint32_t crc32(const std::vector<std::uint8_t>& data) {
   std::uint32_t crc = 0xFFFFFFFFu;
@@ -30,17 +34,6 @@ std::string hex16(std::uint16_t v) {
 Ksz8851Bfm::Ksz8851Bfm(const Timing& timing, std::uint16_t chip_id)
     : timing_(timing), chip_id_(chip_id) {
   chipReset();
-}
-
-std::uint16_t Ksz8851Bfm::internetChecksum(const std::uint8_t* p, std::size_t n,
-                                           std::uint32_t initial) {
-  std::uint32_t sum = initial;
-  for (std::size_t i = 0; i + 1 < n; i += 2) {
-    sum += static_cast<std::uint32_t>(p[i] << 8 | p[i + 1]);
-  }
-  if (n % 2 != 0) sum += static_cast<std::uint32_t>(p[n - 1] << 8);
-  while (sum >> 16) sum = (sum & 0xFFFFu) + (sum >> 16);
-  return static_cast<std::uint16_t>(~sum & 0xFFFFu);
 }
 
 void Ksz8851Bfm::violation(const std::string& what) {

@@ -7,16 +7,22 @@
 
 #include "petmoco/error.hpp"
 #include "petmoco/proto/bytes.hpp"
+#include "petmoco/proto/internet_checksum.hpp"
+#include "petmoco/proto/packet.hpp"
+#include "petmoco/proto/registers.hpp"
+#include "petmoco/proto/rt_block.hpp"
 
 namespace petmoco::model {
 namespace {
 
 using proto::loadBe16;
 using proto::loadBe32;
+using proto::onesComplementSum;
+namespace board_reg = proto::board_reg;
+namespace enc_reg = proto::enc_reg;
 
 constexpr std::uint16_t kEtherArp = 0x0806;
 constexpr std::uint16_t kEtherIpv4 = 0x0800;
-constexpr std::uint16_t kUdpPort1394 = 1394;
 constexpr std::size_t kEthHeader = 14;
 constexpr std::size_t kIpHeader = 20;
 constexpr std::size_t kUdpHeader = 8;
@@ -29,21 +35,9 @@ int checkedBoardId(int id) {
   return id;
 }
 
-// One's-complement sum of 16-bit big-endian words (an odd last byte is padded with 0), folded.
-std::uint32_t onesSum(const std::uint8_t* p, std::size_t n, std::uint32_t acc = 0) {
-  for (std::size_t i = 0; i + 1 < n; i += 2) acc += loadBe16(p + i);
-  if (n & 1u) acc += static_cast<std::uint32_t>(p[n - 1]) << 8;
-  while (acc >> 16) acc = (acc & 0xFFFFu) + (acc >> 16);
-  return acc;
-}
-
 void put16(std::vector<std::uint8_t>& v, std::uint16_t x) {
   v.push_back(static_cast<std::uint8_t>(x >> 8));
   v.push_back(static_cast<std::uint8_t>(x));
-}
-void put32(std::vector<std::uint8_t>& v, std::uint32_t x) {
-  put16(v, static_cast<std::uint16_t>(x >> 16));
-  put16(v, static_cast<std::uint16_t>(x));
 }
 // IPADDR holds the first octet in [7:0]: its wire bytes are [7:0], [15:8], ...
 void putIp(std::vector<std::uint8_t>& v, std::uint32_t ip) {
@@ -54,14 +48,14 @@ std::uint32_t loadIp(const std::uint8_t* p) {
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
 }
 
-void putExtra(std::vector<std::uint8_t>& v, std::uint8_t flags, std::uint8_t dropped,
-              std::uint16_t rx_time) {
-  v.push_back(flags);
-  v.push_back(0);  // our bus generation
-  v.push_back(0);
-  v.push_back(dropped);
-  put16(v, rx_time);
-  put16(v, 0);  // total time: left to the test
+// The extra data of a reply: bus generation 0, the dropped-frame count mod 256 as the packet
+// error count, the receive time; the total time is left to the test (0).
+proto::ExtraData extraData(std::uint8_t flags, std::uint8_t dropped, std::uint16_t rx_time) {
+  proto::ExtraData e;
+  e.flags = flags;
+  e.num_packet_error = dropped;
+  e.receive_ticks = rx_time;
+  return e;
 }
 
 bool isDropMacLength(Drop d) {
@@ -124,10 +118,6 @@ const char* dropName(Drop d) noexcept {
   return "?";
 }
 
-std::array<std::uint8_t, 6> boardMac(int board_id) noexcept {
-  return {0xFA, 0x61, 0x0E, 0x13, 0x94, static_cast<std::uint8_t>(board_id & 0xF)};
-}
-
 void applyEncWrite(EncBank& bank, const EncWrite& w, std::uint32_t a, std::uint32_t b,
                    std::uint32_t index) {
   EncBankInputs in;
@@ -147,7 +137,8 @@ struct BoardCore::Rx {
   bool udp = false;  ///< the 1394 request came by UDP (else raw)
 };
 
-BoardCore::BoardCore(int board_id) : board_id_(checkedBoardId(board_id)), mac_(boardMac(board_id)) {
+BoardCore::BoardCore(int board_id)
+    : board_id_(checkedBoardId(board_id)), mac_(proto::boardMac(board_id)) {
   reset(0);
 }
 
@@ -167,7 +158,8 @@ void BoardCore::reset(std::uint64_t cycle) {
 }
 
 std::uint16_t BoardCore::counter(int k) const {
-  return (k >= 0 && k < kNumCounters) ? counters_[static_cast<std::size_t>(k)] : std::uint16_t{0};
+  return (k >= 0 && k < proto::kNumCounters) ? counters_[static_cast<std::size_t>(k)]
+                                             : std::uint16_t{0};
 }
 
 bool BoardCore::watchdogTimeout(std::uint64_t cycle) const {
@@ -192,7 +184,7 @@ std::uint32_t BoardCore::status(std::uint64_t cycle) const {
 
 std::uint32_t BoardCore::ethres(const CoreContext& ctx) const {
   std::uint32_t sum = 0;
-  for (int k = 2; k < kNumCounters; ++k) sum += counters_[static_cast<std::size_t>(k)];
+  for (int k = 2; k < proto::kNumCounters; ++k) sum += counters_[static_cast<std::size_t>(k)];
   sum = std::min<std::uint32_t>(sum, 0xFFFFu);
   return (1u << 31) | (static_cast<std::uint32_t>(ctx.eth_init_ok) << 29) |
          (static_cast<std::uint32_t>(eth_errors_ & 0xFu) << 25) |
@@ -201,34 +193,34 @@ std::uint32_t BoardCore::ethres(const CoreContext& ctx) const {
 }
 
 std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx) const {
-  if ((addr & 0xF000u) == 0) {  // main space; [11:8] not decoded (as Rev 7)
+  if ((addr & proto::kSpaceMask) == proto::kSpaceMain) {  // [11:8] not decoded (as Rev 7)
     const auto low = static_cast<std::uint8_t>(addr);
     if ((low >> 4) != 0) return ctx.enc != nullptr ? ctx.enc->readMux(low) : 0u;
     switch (addr & 0xF) {
-      case 0:
+      case board_reg::kStatus:
         return status(ctx.decision_cycle);
-      case 1:
+      case board_reg::kPhyCtrl:
         return phyctrl_;
-      case 2:
+      case board_reg::kPhyData:
         return kPhyDataValue;
-      case 3:
+      case board_reg::kTimeout:
         return timeout_;
-      case 4:
-        return 0x44514C41u;  // "DQLA"
-      case 7:
-        return 7u;
-      case 10:
+      case board_reg::kVersion:
+        return proto::kHardwareVersionDqla;
+      case board_reg::kFVersion:
+        return proto::kFirmwareVersion;
+      case board_reg::kDigIn:
         return ctx.digin;
-      case 11:
+      case board_reg::kIpAddr:
         return ip_;
-      case 12:
+      case board_reg::kEthRes:
         return ethres(ctx);
       default:
         return 0u;  // 5 TEMPSNS, 6, 8, 9, 13, 14, 15 DEBUG
     }
   }
-  if (addr >= kCounterBase && addr < kCounterBase + kNumCounters) {
-    return counters_[static_cast<std::size_t>(addr - kCounterBase)];
+  if (addr >= proto::kCounterBase && addr < proto::kCounterBase + proto::kNumCounters) {
+    return counters_[static_cast<std::size_t>(addr - proto::kCounterBase)];
   }
   return 0u;
 }
@@ -261,28 +253,31 @@ void BoardCore::writeStatus(std::uint32_t v, std::uint64_t cycle) {
 
 void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint64_t cycle,
                               CoreResult& res) {
-  if ((addr & 0xF000u) != 0) return;  // writes go only to the main space; [11:8] not decoded
+  // Writes go only to the main space; [11:8] not decoded.
+  if ((addr & proto::kSpaceMask) != proto::kSpaceMain) return;
   const auto low = static_cast<std::uint8_t>(addr);
   const int ch = low >> 4;
   if (ch != 0) {
     const int off = low & 0xF;
-    if (ch <= 8 && (off == 4 || off == 12)) res.enc_writes.push_back(EncWrite{low, data});
+    if (ch <= proto::kNumEncoders && (off == enc_reg::kLoad || off == enc_reg::kIndexStatus)) {
+      res.enc_writes.push_back(EncWrite{low, data});
+    }
     return;
   }
   switch (addr & 0xF) {
-    case 0:
+    case board_reg::kStatus:
       writeStatus(data, cycle);
       break;
-    case 1:
+    case board_reg::kPhyCtrl:
       phyctrl_ = data;
       break;
-    case 3:
+    case board_reg::kTimeout:
       timeout_ = static_cast<std::uint16_t>(data);
       break;
-    case 11:
+    case board_reg::kIpAddr:
       ip_ = data;
       break;
-    case 12:
+    case board_reg::kEthRes:
       eth_errors_ = 0;
       break;
     default:
@@ -292,22 +287,22 @@ void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint6
 
 void BoardCore::realTimeWrite(const std::uint8_t* data, std::size_t nbytes, bool broadcast,
                               std::uint64_t cycle) {
-  constexpr std::size_t kGroupBytes = 9 * 4;
-  const std::uint8_t* group = nullptr;
-  if (!broadcast) {
-    if (nbytes >= kGroupBytes) group = data;
-  } else {
-    for (std::size_t off = 0; off + kGroupBytes <= nbytes; off += kGroupBytes) {
-      if (((loadBe32(data + off) >> 24) & 0xFu) == static_cast<std::uint32_t>(board_id_)) {
-        group = data + off;
-        break;
-      }
+  // One Rev 7 write block (8 DAC quadlets and the control quadlet) per board; a broadcast carries
+  // one per board, each found by the board id in its first DAC quadlet.
+  constexpr std::size_t kGroupBytes = 4 * proto::rev7WriteBlockQuadlets(proto::kNumEncoders);
+  proto::WriteBlockRaw group;
+  bool found = false;
+  for (std::size_t off = 0; off + kGroupBytes <= nbytes && !found; off += kGroupBytes) {
+    if (proto::decodeRev7WriteBlock(data + off, kGroupBytes, proto::kNumEncoders, group) !=
+        proto::CodecError::kOk) {
+      break;
     }
+    found = !broadcast || ((group.dac[0] >> 24) & 0xFu) == static_cast<std::uint32_t>(board_id_);
   }
-  if (group == nullptr) return;
+  if (!found) return;
   bool any_valid = false;
-  for (std::size_t k = 0; k < 8; ++k) any_valid = any_valid || (loadBe32(group + 4 * k) >> 31);
-  const std::uint32_t ctrl = loadBe32(group + 32) & 0xFFFFFu;
+  for (std::uint32_t dac : group.dac) any_valid = any_valid || (dac >> 31) != 0;
+  const std::uint32_t ctrl = group.control & 0xFFFFFu;
   if (ctrl != 0 || !any_valid) writeStatus(ctrl, cycle);
 }
 
@@ -411,7 +406,7 @@ void putIpHeader(std::vector<std::uint8_t>& r, std::size_t total_len, std::uint8
   put16(r, 0);  // checksum, below
   putIp(r, src_ip);
   r.insert(r.end(), dst_ip_wire, dst_ip_wire + 4);
-  const auto ck = static_cast<std::uint16_t>(~onesSum(r.data() + start, kIpHeader));
+  const std::uint16_t ck = proto::internetChecksum(r.data() + start, kIpHeader);
   r[start + 10] = static_cast<std::uint8_t>(ck >> 8);
   r[start + 11] = static_cast<std::uint8_t>(ck);
 }
@@ -430,7 +425,7 @@ Drop BoardCore::receiveIpv4(const Rx& rx, const CoreContext& ctx, CoreResult& re
     const std::uint16_t frag = loadBe16(f + 20);
     if (total < kIpHeader || total > ip_avail || (frag & 0x2000u) != 0 || (frag & 0x1FFFu) != 0) {
       d = Drop::kIpHeader;
-    } else if (onesSum(f + 14, kIpHeader) != 0xFFFFu) {
+    } else if (onesComplementSum(f + 14, kIpHeader) != 0xFFFFu) {
       d = Drop::kIpChecksum;
     }
   }
@@ -443,7 +438,7 @@ Drop BoardCore::receiveIpv4(const Rx& rx, const CoreContext& ctx, CoreResult& re
   const std::uint8_t* l4 = f + kEthHeader + kIpHeader;
   const std::size_t l4_len = total - kIpHeader;
   if (protocol == 1) {
-    if (l4_len < 8 || onesSum(l4, l4_len) != 0xFFFFu || l4[0] != 8 || l4[1] != 0) {
+    if (l4_len < 8 || onesComplementSum(l4, l4_len) != 0xFFFFu || l4[0] != 8 || l4[1] != 0) {
       countDrop(Drop::kIcmp);
       return Drop::kIcmp;
     }
@@ -471,11 +466,10 @@ Drop BoardCore::receiveIpv4(const Rx& rx, const CoreContext& ctx, CoreResult& re
       d = Drop::kUdpHeader;
     } else if (loadBe16(l4 + 6) != 0) {
       // Pseudo-header: source IP, destination IP, 0, 17, UDP length.
-      std::uint32_t acc = onesSum(f + 26, 8);
-      acc += 17u + static_cast<std::uint32_t>(l4_len);
-      if (onesSum(l4, l4_len, acc) != 0xFFFFu) d = Drop::kUdpChecksum;
+      const std::uint32_t pseudo = proto::udpPseudoHeaderSum(f + 26, l4_len);
+      if (onesComplementSum(l4, l4_len, pseudo) != 0xFFFFu) d = Drop::kUdpChecksum;
     }
-    if (d == Drop::kNone && loadBe16(l4 + 2) != kUdpPort1394) d = Drop::kUdpPort;
+    if (d == Drop::kNone && loadBe16(l4 + 2) != proto::kUdpPort) d = Drop::kUdpPort;
     if (d != Drop::kNone) {
       countDrop(d);
       return d;
@@ -492,40 +486,32 @@ Drop BoardCore::receive1394(const Rx& rx, const std::uint8_t* payload, std::size
                             const CoreContext& ctx, CoreResult& res) {
   last_udp_ = rx.udp;
   const std::uint64_t cycle = ctx.decision_cycle;
+  // The fields of FwCtrl and q0..q3 come from proto; what the board makes of them is decided here.
+  proto::RequestFields q;
+  const bool whole_header = proto::readRequestFields(payload, payload_len, q);
   const std::size_t pkt_len = payload_len >= 2 ? payload_len - 2 : 0;
   const std::uint8_t* p = payload + 2;
+  const unsigned tcode = q.tcode;
+  const std::size_t n = q.length();
   Drop d = Drop::kNone;
-  std::uint32_t q0 = 0, q1 = 0, q2 = 0, q3 = 0;
-  unsigned tcode = 0;
-  std::size_t n = 0;
-  if (pkt_len < 16) {
+  if (!whole_header) {
     d = Drop::kFwShort;
-  } else {
-    q0 = loadBe32(p);
-    q1 = loadBe32(p + 4);
-    q2 = loadBe32(p + 8);
-    q3 = loadBe32(p + 12);
-    tcode = (q0 >> 4) & 0xFu;
-    n = q3 >> 16;
-    if (tcode != 0 && tcode != 1 && tcode != 4 && tcode != 5) {
-      d = Drop::kFwTcode;
-    } else if ((tcode == 0 && pkt_len < 20) || (tcode == 5 && pkt_len < 20) ||
-               (tcode == 1 && pkt_len < 20 + n) ||
-               ((tcode == 1 || tcode == 5) && (n == 0 || (n % 4) != 0))) {
-      d = Drop::kFwLength;
-    }
+  } else if (tcode != 0 && tcode != 1 && tcode != 4 && tcode != 5) {
+    d = Drop::kFwTcode;
+  } else if ((tcode == 0 && pkt_len < 20) || (tcode == 5 && pkt_len < 20) ||
+             (tcode == 1 && pkt_len < 20 + n) ||
+             ((tcode == 1 || tcode == 5) && (n == 0 || (n % 4) != 0))) {
+    d = Drop::kFwLength;
   }
-  const std::uint32_t dest = q0 >> 16;
-  const std::uint32_t node = dest & 0x3Fu;
-  const bool broadcast = node == 0x3Fu;
+  const bool broadcast = q.node == proto::kBroadcastNode;
   const bool read = tcode == 4 || tcode == 5;
   bool extra_only = false;
   if (d == Drop::kNone) {
-    if ((dest >> 6) != 0x3FFu) {
+    if (q.dest_bus != proto::kLocalBus) {
       d = Drop::kFwDestBus;
-    } else if (node != static_cast<std::uint32_t>(board_id_) && !broadcast) {
+    } else if (q.node != static_cast<std::uint32_t>(board_id_) && !broadcast) {
       d = Drop::kFwNotOurNode;
-    } else if (payload[1] != 0 && !broadcast) {
+    } else if (q.bus_generation != 0 && !broadcast) {
       d = Drop::kFwBusGen;
       extra_only = read;
     } else if (tcode == 5 && n > kMaxBlockReadBytes) {
@@ -533,22 +519,24 @@ Drop BoardCore::receive1394(const Rx& rx, const std::uint8_t* payload, std::size
       extra_only = true;
     }
   }
+  std::array<std::uint8_t, proto::kMaxDatagramSize> reply{};
   if (d != Drop::kNone) {
     countDrop(d);
     if (extra_only) {
-      std::vector<std::uint8_t> pl;
-      putExtra(pl, 0x02, droppedMod256(), ctx.rx_time);
-      finishReply(rx, pl, 6, res);
+      const proto::EncodeResult r = proto::encodeExtraOnlyResponse(
+          reply.data(), reply.size(),
+          extraData(proto::kExtraPacketDropped, droppedMod256(), ctx.rx_time));
+      finishReply(rx, reply.data(), r.size, res);
     }
     return d;
   }
 
-  const auto addr = static_cast<std::uint16_t>(q2);
+  const auto addr = static_cast<std::uint16_t>(q.address);
   if (!read) {
     res.applied = true;
     refreshWatchdog(cycle);
     if (tcode == 0) {
-      writeRegister(addr, q3, cycle, res);
+      writeRegister(addr, q.q3, cycle, res);
     } else if (addr == 0) {
       realTimeWrite(p + 20, n, broadcast, cycle);
     } else {
@@ -559,77 +547,79 @@ Drop BoardCore::receive1394(const Rx& rx, const std::uint8_t* payload, std::size
     return Drop::kNone;
   }
 
-  // Reply payload: 1394 header (CRCs 0), data, extra data.
-  std::vector<std::uint8_t> pl;
-  const std::uint32_t src = q1 >> 16;
-  const std::uint32_t tl = (q0 >> 10) & 0x3Fu;
-  put32(pl, (src << 16) | (tl << 10) | ((tcode == 4 ? 6u : 7u) << 4));
-  put32(pl, (0x3FFu << 22) | (static_cast<std::uint32_t>(board_id_) << 16));
-  put32(pl, 0);
+  // Reply: the 1394 header from the request (CRCs 0, as Rev 7), data, extra data.
+  proto::ReplyHeader h;
+  h.dest_id = q.source_id;
+  h.tl = q.tl;
+  h.source_node = static_cast<std::uint8_t>(board_id_);
+  h.source_bus = proto::kLocalBus;
+  const proto::ExtraData extra = extraData(0, droppedMod256(), ctx.rx_time);
+  proto::EncodeResult r;
   if (tcode == 4) {
-    put32(pl, readRegister(addr, ctx));
-    put32(pl, 0);
-  } else {
-    put32(pl, static_cast<std::uint32_t>(n) << 16);
-    put32(pl, 0);
-    const std::size_t nq = n / 4;
-    if (addr == 0) {
-      std::array<std::uint32_t, kRtBlockQuadlets> q{};
-      const std::uint64_t dt = cycle > rt_prev_ ? cycle - rt_prev_ - 1 : 0;
-      q[0] = static_cast<std::uint32_t>(std::min<std::uint64_t>(dt, 0xFFFFFFFFu));
-      rt_prev_ = cycle;
-      res.rt_snapshot = true;
-      q[1] = status(cycle);
-      q[2] = ctx.digin;
-      if (ctx.enc != nullptr) {
-        const int ne = std::min(ctx.enc->numEnc(), 8);
-        for (int k = 0; k < ne; ++k) {
-          const EncChannel& c = ctx.enc->channel(k + 1);
-          const auto i = static_cast<std::size_t>(k);
-          q[12 + i] = c.encData();
-          q[20 + i] = c.period();
-          q[28 + i] = c.qtr1();
-          q[36 + i] = c.qtr5();
-          q[44 + i] = c.run();
-          q[52 + i] = c.indexLatch();
-        }
-      }
-      for (std::size_t k = 0; k < nq; ++k) put32(pl, k < q.size() ? q[k] : 0u);
-    } else {
-      for (std::size_t k = 0; k < nq; ++k) {
-        put32(pl, readRegister(static_cast<std::uint16_t>(addr + k), ctx));
+    r = proto::encodeQuadResponse(reply.data(), reply.size(), h, readRegister(addr, ctx), extra,
+                                  proto::CrcFill::kZero);
+  } else if (addr == 0) {
+    // The real-time block, snapshot of this cycle; a shorter read gets its first n bytes, a
+    // longer one zeros after it.
+    proto::FeedbackRaw block;
+    const std::uint64_t dt = cycle > rt_prev_ ? cycle - rt_prev_ - 1 : 0;
+    block.timestamp = static_cast<std::uint32_t>(std::min<std::uint64_t>(dt, 0xFFFFFFFFu));
+    rt_prev_ = cycle;
+    res.rt_snapshot = true;
+    block.status = status(cycle);
+    block.digital_in = ctx.digin;
+    if (ctx.enc != nullptr) {
+      const int ne = std::min(ctx.enc->numEnc(), proto::kNumEncoders);
+      for (int k = 0; k < ne; ++k) {
+        const EncChannel& c = ctx.enc->channel(k + 1);
+        proto::ChannelRaw& raw = block.channel[static_cast<std::size_t>(k)];
+        raw.position = c.encData();
+        raw.period = c.period();
+        raw.qtr1 = c.qtr1();
+        raw.qtr5 = c.qtr5();
+        raw.run = c.run();
+        raw.index_latch = c.indexLatch();
       }
     }
-    put32(pl, 0);  // data CRC
+    std::array<std::uint8_t, kMaxBlockReadBytes> data{};
+    proto::encodePetmocoBlock(data.data(), data.size(), block);
+    r = proto::encodeBlockResponse(reply.data(), reply.size(), h, data.data(), n, extra,
+                                   proto::CrcFill::kZero);
+  } else {
+    std::array<std::uint32_t, kMaxBlockReadBytes / 4> quadlets{};
+    for (std::size_t k = 0; k < n / 4; ++k) {
+      quadlets[k] = readRegister(static_cast<std::uint16_t>(addr + k), ctx);
+    }
+    r = proto::encodeBlockResponseQuadlets(reply.data(), reply.size(), h, quadlets.data(), n / 4,
+                                           extra, proto::CrcFill::kZero);
   }
-  const int extra_at = static_cast<int>(pl.size());
-  putExtra(pl, 0, droppedMod256(), ctx.rx_time);
-  finishReply(rx, pl, extra_at + 6, res);
+  finishReply(rx, reply.data(), r.size, res);
   return Drop::kNone;
 }
 
-void BoardCore::finishReply(const Rx& rx, const std::vector<std::uint8_t>& payload,
-                            int total_time_at, CoreResult& res) {
+void BoardCore::finishReply(const Rx& rx, const std::uint8_t* payload, std::size_t size,
+                            CoreResult& res) {
   const std::uint8_t* f = rx.f;
   std::vector<std::uint8_t>& r = res.reply;
   r.clear();
-  r.reserve(kEthHeader + kIpHeader + kUdpHeader + payload.size());
+  r.reserve(kEthHeader + kIpHeader + kUdpHeader + size);
   r.insert(r.end(), f + 6, f + 12);
   r.insert(r.end(), mac_.begin(), mac_.end());
   if (rx.udp) {
     put16(r, kEtherIpv4);
-    const std::size_t udp_len = kUdpHeader + payload.size();
+    const std::size_t udp_len = kUdpHeader + size;
     putIpHeader(r, kIpHeader + udp_len, 17, ip_, f + 26);
-    put16(r, kUdpPort1394);
+    put16(r, proto::kUdpPort);
     r.push_back(f[34]);  // the request's source port
     r.push_back(f[35]);
     put16(r, static_cast<std::uint16_t>(udp_len));
     put16(r, 0);
   } else {
-    put16(r, static_cast<std::uint16_t>(payload.size()));
+    put16(r, static_cast<std::uint16_t>(size));
   }
-  res.reply_total_time_offset = static_cast<int>(r.size()) + total_time_at;
-  r.insert(r.end(), payload.begin(), payload.end());
+  // Every reply ends with the 8 bytes of extra data; bytes 6-7 of them are the total time.
+  res.reply_total_time_offset = static_cast<int>(r.size() + size) - 2;
+  r.insert(r.end(), payload, payload + size);
   res.replied = true;
 }
 

@@ -19,6 +19,7 @@
 #include "Vfpga1394_board___024root.h"
 #pragma GCC diagnostic pop
 #include "petmoco/ksz8851/ksz8851_bfm.hpp"
+#include "petmoco/proto/internet_checksum.hpp"
 
 namespace petmoco::test {
 
@@ -154,14 +155,9 @@ inline std::uint32_t get32(const Bytes& b, std::size_t i) {
   return static_cast<std::uint32_t>(get16(b, i)) << 16 | get16(b, i + 2);
 }
 
-/// The 16-bit one's-complement sum of `n` bytes from `i` (RFC 1071), folded, not inverted.
+/// The 16-bit one's-complement sum of `n` bytes of `b` from `i`, folded, not inverted.
 inline std::uint16_t onesSum(const Bytes& b, std::size_t i, std::size_t n, std::uint32_t add = 0) {
-  std::uint32_t s = add;
-  for (std::size_t k = 0; k < n; k += 2) {
-    s += static_cast<std::uint32_t>(b.at(i + k) << 8) | (k + 1 < n ? b.at(i + k + 1) : 0u);
-  }
-  while (s > 0xFFFF) s = (s & 0xFFFF) + (s >> 16);
-  return static_cast<std::uint16_t>(s);
+  return proto::onesComplementSum(&b.at(i), n, add);
 }
 
 inline Bytes ethHeader(const Mac& dst, const Mac& src, std::uint16_t type) {

@@ -93,9 +93,9 @@ TEST_F(CoreTest, AnswersPingWithValidChecksums) {
   ASSERT_EQ(r.size(), 1u);
   const auto& f = r[0];
   ASSERT_EQ(f.size(), 14u + 20 + 8 + 56);
-  EXPECT_EQ(simnet::onesSum(&f[14], 20), 0xFFFFu);      // IPv4 header checksum verifies
-  EXPECT_EQ(simnet::onesSum(&f[34], 8 + 56), 0xFFFFu);  // ICMP checksum verifies
-  EXPECT_EQ(f[34], 0u);                                 // echo reply
+  EXPECT_EQ(simnet::onesComplementSum(&f[14], 20), 0xFFFFu);      // IPv4 header checksum verifies
+  EXPECT_EQ(simnet::onesComplementSum(&f[34], 8 + 56), 0xFFFFu);  // ICMP checksum verifies
+  EXPECT_EQ(f[34], 0u);                                           // echo reply
   EXPECT_EQ(get16(&f[38]), 0x1234u);
   EXPECT_EQ(get16(&f[40]), 9u);
   for (std::size_t i = 0; i < data.size(); ++i) EXPECT_EQ(f[42 + i], data[i]);
@@ -119,7 +119,7 @@ TEST_F(CoreTest, QuadletReplyHasTheRev7HeaderAndExtraData) {
   const auto& f = r[0];
   EXPECT_EQ(get16(&f[34]), 1394u);   // from port 1394
   EXPECT_EQ(get16(&f[36]), 40000u);  // to the requester's port
-  EXPECT_EQ(simnet::onesSum(&f[14], 20), 0xFFFFu);
+  EXPECT_EQ(simnet::onesComplementSum(&f[14], 20), 0xFFFFu);
   auto p = simnet::udpPayload(f);
   ASSERT_EQ(p.size(), 28u);
   EXPECT_EQ(get32(&p[0]), (0xFFD0u << 16) | (0x2Au << 10) | (6u << 4));

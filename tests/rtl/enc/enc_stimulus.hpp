@@ -9,6 +9,7 @@
 #include <random>
 
 #include "petmoco/plant/string_encoder.hpp"
+#include "petmoco/proto/registers.hpp"
 
 namespace petmoco::test {
 
@@ -34,7 +35,7 @@ struct StimulusRates {
 
 class ChannelStimulus {
  public:
-  static constexpr double kSysclkHz = 49.152e6;
+  static constexpr double kSysclkHz = proto::kSysclkHz;
   static constexpr double kCountsPerMm = 60.0;
 
   ChannelStimulus(std::uint64_t seed, int debounce_len, const StimulusRates& rates = {})

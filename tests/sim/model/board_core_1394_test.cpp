@@ -14,7 +14,7 @@
 #include "petmoco/proto/rt_block.hpp"
 #include "support/frames.hpp"
 
-namespace petmoco::coremodel_test {
+namespace petmoco::test {
 namespace {
 
 using model::Drop;
@@ -87,7 +87,7 @@ TEST_F(FwTest, QuadletReadsOfTheBoardRegisters) {
   EXPECT_EQ(qread(7), 7u);           // FVERSION
   EXPECT_EQ(qread(0), 0x83000000u);  // STATUS: 8 channels, board 3, all off
   EXPECT_EQ(qread(11), ipReg(kBoardIp));
-  EXPECT_EQ(qread(11), 0x6400FEA9u);  // 169.254.0.100 as dvrk-firmware.md 2.2 stores it
+  EXPECT_EQ(qread(11), 0x6400FEA9u);  // 169.254.0.100 as the Rev 7 firmware stores it
   EXPECT_EQ(qread(2), 5u);            // PHYDATA
   EXPECT_EQ(qread(3), 0x1680u);       // TIMEOUT reset value
   EXPECT_EQ(qread(1), 0u);            // PHYCTRL reset
@@ -624,7 +624,8 @@ TEST_F(FwTest, WatchdogResetPeriodZeroPeriodAndSaturation) {
   EXPECT_TRUE(core_.watchdogTimeout(60000 + (std::uint64_t{1} << 30)));  // saturated, not wrapped
 }
 
-// dvrk-host.md section 3 rows 1-7: what the stock host sends and what it needs back.
+// The stock host's first seven discovery datagrams (BasePort::ScanNodes): what the stock host sends
+// and what it needs back.
 TEST_F(FwTest, StockDiscoverySequenceGetsTheAnswersTheHostNeeds) {
   const Ip bcast_ip{169, 254, 255, 255};  // dvrkBroadcastAddress(169.254.0.100)
   auto bcastFrame = [&](const Bytes& req) { return udpFrame(req, kBroadcastMac, bcast_ip); };
@@ -708,4 +709,4 @@ TEST_F(FwTest, StockDiscoverySequenceGetsTheAnswersTheHostNeeds) {
 }
 
 }  // namespace
-}  // namespace petmoco::coremodel_test
+}  // namespace petmoco::test

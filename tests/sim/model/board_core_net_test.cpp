@@ -9,7 +9,7 @@
 #include "petmoco/model/board_core.hpp"
 #include "support/frames.hpp"
 
-namespace petmoco::coremodel_test {
+namespace petmoco::test {
 namespace {
 
 using model::Drop;
@@ -369,4 +369,4 @@ TEST(BoardCoreConfig, BoardIdMustFitTheSwitch) {
 }
 
 }  // namespace
-}  // namespace petmoco::coremodel_test
+}  // namespace petmoco::test

@@ -11,7 +11,7 @@
 #include "petmoco/proto/packet.hpp"
 #include "support/frames.hpp"
 
-namespace petmoco::coremodel_test {
+namespace petmoco::test {
 
 class CoreTest : public ::testing::Test {
  protected:
@@ -73,4 +73,4 @@ class CoreTest : public ::testing::Test {
   model::CoreResult last_;
 };
 
-}  // namespace petmoco::coremodel_test
+}  // namespace petmoco::test

@@ -5,11 +5,13 @@
 
 #include <cstdint>
 
+#include "petmoco/proto/registers.hpp"
+
 namespace petmoco::board {
 
-/// The firmware's timing clock (sysclk) and its period T.
-inline constexpr double kSysclkHz = 49.152e6;
-inline constexpr double kSysclkPeriodS = 1.0 / kSysclkHz;
+/// The firmware's timing clock (sysclk) and its period T (the board's clock, proto/registers.hpp).
+using proto::kSysclkHz;
+using proto::kSysclkPeriodS;
 
 /// Bit fields of PERIOD, QTR1/QTR5 and RUN (docs/registers.md).
 inline constexpr std::uint32_t kVelCountMask = 0x03FFFFFF;  ///< [25:0] 26-bit cycle count

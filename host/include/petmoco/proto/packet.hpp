@@ -8,6 +8,7 @@
 // (requests in, replies out) use the same functions. Wire tables: docs/protocol.md.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -16,6 +17,11 @@
 namespace petmoco::proto {
 
 inline constexpr std::uint16_t kUdpPort = 1394;  ///< the board's UDP port (fixed)
+
+/// The board's Ethernet MAC address FA:61:0E:13:94:0N, N the board id (0..15) of its switch.
+constexpr std::array<std::uint8_t, 6> boardMac(int board_id) noexcept {
+  return {0xFA, 0x61, 0x0E, 0x13, 0x94, static_cast<std::uint8_t>(board_id & 0xF)};
+}
 
 /// IEEE-1394 transaction codes used by the protocol.
 enum class Tcode : std::uint8_t {
@@ -105,6 +111,28 @@ EncodeResult encodeBlockWrite(std::uint8_t* out, std::size_t capacity, const Req
 EncodeResult encodeBlockWriteQuadlets(std::uint8_t* out, std::size_t capacity,
                                       const RequestHeader& h, const std::uint32_t* quadlets,
                                       std::size_t nquads) noexcept;
+
+/// The fields of a request's FwCtrl prefix and first four quadlets as they stand on the wire: no
+/// check of the tcode, the size, the bus or the CRCs. For a receiver that applies its own rules to
+/// them (the board's reference model); decodeRequest reads the same fields through it.
+struct RequestFields {
+  std::uint8_t fw_flags = 0;        ///< FwCtrl byte 0
+  std::uint8_t bus_generation = 0;  ///< FwCtrl byte 1
+  std::uint16_t dest_bus = 0;       ///< q0[31:22]
+  std::uint8_t node = 0;            ///< q0[21:16]
+  std::uint8_t tl = 0;              ///< q0[15:10]
+  std::uint8_t rt = 0;              ///< q0[9:8]
+  std::uint8_t tcode = 0;           ///< q0[7:4], any value
+  std::uint8_t pri = 0;             ///< q0[3:0]
+  std::uint16_t source_id = 0;      ///< q1[31:16]
+  std::uint64_t address = 0;        ///< {q1[15:0], q2}
+  std::uint32_t q3 = 0;  ///< QWRITE data; {length, extended tcode} of a block request; QREAD CRC
+  std::uint16_t length() const noexcept { return static_cast<std::uint16_t>(q3 >> 16); }
+};
+inline constexpr std::size_t kRequestFieldsSize = kFwCtrlSize + 16;  ///< 18 B: FwCtrl + q0..q3
+/// Reads the fields of a datagram of at least kRequestFieldsSize bytes; false (and `out` reset)
+/// when it is shorter.
+bool readRequestFields(const std::uint8_t* in, std::size_t size, RequestFields& out) noexcept;
 
 /// A decoded request (board side). `data` points into the decoded datagram.
 struct Request {

@@ -16,6 +16,11 @@ inline constexpr std::uint16_t kSpaceEthDebug = 0x4000;
 
 inline constexpr int kNumEncoders = 8;
 
+/// The board's system clock (from the 1394 PHY): every tick field of the protocol (the block
+/// timestamp, the extra data's receive and total time, the edge-timing fields) counts it.
+inline constexpr double kSysclkHz = 49.152e6;
+inline constexpr double kSysclkPeriodS = 1.0 / kSysclkHz;
+
 /// Board registers (channel 0).
 namespace board_reg {
 inline constexpr std::uint16_t kStatus = 0;
@@ -61,6 +66,12 @@ inline constexpr std::uint16_t kSpaceFwDebug = 0x5000;
 inline constexpr std::uint16_t kSpaceDallas = 0x6000;
 inline constexpr std::uint16_t kSpaceDataBuffer = 0x7000;
 inline constexpr std::uint16_t kSpaceWaveform = 0x8000;
+
+/// petmoco's drop and frame counters, 16 bits each, read-only, in the Ethernet debug space:
+/// 0x4100 frames received, 0x4101 frames sent, 0x4100 + k the frames dropped for reason k
+/// (docs/registers.md).
+inline constexpr std::uint16_t kCounterBase = kSpaceEthDebug | 0x100;
+inline constexpr int kNumCounters = 22;  ///< 0x4100 .. 0x4115
 
 /// Broadcast read (Rev 7 hub): quadlet write {seq[15:0], board_mask[15:0]} to node 0x3F here.
 inline constexpr std::uint16_t kBroadcastQueryAddress = 0x1800;

@@ -12,10 +12,11 @@
 #include <vector>
 
 #include "petmoco/plant/lines.hpp"
+#include "petmoco/proto/registers.hpp"
 
 namespace petmoco::cosim {
 
-inline constexpr double kSysclkHz = 49.152e6;  ///< The board's sysclk (1394 PHY clock).
+using proto::kSysclkHz;  ///< The board's sysclk (1394 PHY clock).
 inline constexpr int kChannels = plant::kNumChannels;
 
 /// A frame the core sent, and the cycle (from the end of reset) of its first byte.

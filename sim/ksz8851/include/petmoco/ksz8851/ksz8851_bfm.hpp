@@ -138,10 +138,6 @@ class Ksz8851Bfm {
   std::uint64_t dataReads() const { return data_reads_; }
   std::uint64_t dataWrites() const { return data_writes_; }
 
-  /// One's-complement checksum helper (the Internet checksum) over `n` bytes at `p`.
-  static std::uint16_t internetChecksum(const std::uint8_t* p, std::size_t n,
-                                        std::uint32_t initial = 0);
-
  private:
   struct RxEntry {
     std::vector<std::uint8_t> bytes;  // frame + FCS

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "petmoco/model/enc_bank.hpp"
+#include "petmoco/proto/registers.hpp"
 
 namespace petmoco::model {
 
@@ -61,19 +62,14 @@ enum class Drop : int {
 /// "kDropShort" style name ("kNone" for kNone, "?" for a value outside the enum).
 const char* dropName(Drop d) noexcept;
 
-inline constexpr int kNumCounters = 22;  ///< 0x4100 .. 0x4115
+// The counters are registers proto::kCounterBase + k, k < proto::kNumCounters.
 inline constexpr int kCounterFramesReceived = 0;
 inline constexpr int kCounterFramesSent = 1;
 inline constexpr std::size_t kMaxFrameBytes = 1518;      ///< longer frames are kLong
 inline constexpr std::size_t kMaxBlockReadBytes = 1440;  ///< longer BREADs are kFwTooLong
-inline constexpr std::size_t kRtBlockQuadlets = 60;      ///< the real-time block
 inline constexpr std::uint32_t kIpUnassigned = 0xFFFFFFFFu;
 inline constexpr std::uint16_t kTimeoutReset = 0x1680;  ///< TIMEOUT reset value (30 ms)
 inline constexpr std::uint32_t kPhyDataValue = 5;       ///< PHYDATA: a gap count
-inline constexpr std::uint16_t kCounterBase = 0x4100;
-
-/// The board's MAC address FA:61:0E:13:94:0N (N = board id).
-std::array<std::uint8_t, 6> boardMac(int board_id) noexcept;
 
 /// What the harness knows about the cycle in which a frame is decided.
 struct CoreContext {
@@ -155,8 +151,8 @@ class BoardCore {
   std::uint32_t status(std::uint64_t cycle) const;
   std::uint32_t ethres(const CoreContext& ctx) const;
   std::uint8_t droppedMod256() const { return static_cast<std::uint8_t>(dropped_total_); }
-  void finishReply(const Rx& rx, const std::vector<std::uint8_t>& payload, int extra_offset,
-                   CoreResult& res);
+  /// Wraps the 1394 reply `payload` (ending in its extra data) in the frame back to the sender.
+  void finishReply(const Rx& rx, const std::uint8_t* payload, std::size_t size, CoreResult& res);
 
   int board_id_;
   std::array<std::uint8_t, 6> mac_;
@@ -169,7 +165,7 @@ class BoardCore {
   bool wdog_latched_ = false;     ///< STATUS [23] as of the last update
   std::uint64_t wdog_start_ = 0;  ///< r: the cycle the watchdog counter last restarted
   std::uint64_t rt_prev_ = 0;     ///< decision cycle of the previous real-time read (or reset)
-  std::array<std::uint16_t, kNumCounters> counters_{};
+  std::array<std::uint16_t, proto::kNumCounters> counters_{};
   std::uint64_t dropped_total_ = 0;  ///< every dropped frame (extra byte 3 = this mod 256)
   std::uint8_t eth_errors_ = 0;      ///< ETHRES [28:25] as bits [3:0]
   bool last_udp_ = false;            ///< ETHRES [20]

@@ -8,6 +8,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "petmoco/proto/internet_checksum.hpp"
+#include "petmoco/proto/packet.hpp"
+
 namespace petmoco::simnet {
 
 using Mac = std::array<std::uint8_t, 6>;
@@ -20,20 +23,11 @@ constexpr Ip4 ip4(int a, int b, int c, int d) {
          (static_cast<Ip4>(c & 0xFF) << 8) | static_cast<Ip4>(d & 0xFF);
 }
 
-/// The board's MAC address FA:61:0E:13:94:0N.
-inline Mac boardMac(int board_id) {
-  return {0xFA, 0x61, 0x0E, 0x13, 0x94, static_cast<std::uint8_t>(board_id & 0xF)};
-}
+using proto::boardMac;  ///< FA:61:0E:13:94:0N
 inline constexpr Mac kBroadcastMac{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
 
-/// One's-complement sum of 16-bit big-endian words (an odd last byte is the high half), folded.
-inline std::uint16_t onesSum(const std::uint8_t* p, std::size_t n, std::uint32_t acc = 0) {
-  for (std::size_t i = 0; i + 1 < n; i += 2)
-    acc += static_cast<std::uint32_t>(p[i] << 8 | p[i + 1]);
-  if (n & 1) acc += static_cast<std::uint32_t>(p[n - 1] << 8);
-  while (acc >> 16) acc = (acc & 0xFFFF) + (acc >> 16);
-  return static_cast<std::uint16_t>(acc);
-}
+using proto::internetChecksum;
+using proto::onesComplementSum;
 
 inline void put16(std::vector<std::uint8_t>& f, std::size_t at, std::uint32_t v) {
   f[at] = static_cast<std::uint8_t>(v >> 8);
@@ -72,7 +66,7 @@ inline std::vector<std::uint8_t> ipv4Frame(const Mac& dst, const Mac& src, Ip4 i
   f[23] = proto;
   put32(f, 26, ip_src);
   put32(f, 30, ip_dst);
-  put16(f, 24, static_cast<std::uint16_t>(~onesSum(f.data() + 14, 20)));
+  put16(f, 24, internetChecksum(f.data() + 14, 20));
   f.insert(f.end(), payload.begin(), payload.end());
   return f;
 }
@@ -90,7 +84,7 @@ inline std::vector<std::uint8_t> udpFrame(const Mac& dst, const Mac& src, Ip4 ip
   if (checksum) {
     std::uint32_t pseudo = (ip_src >> 16) + (ip_src & 0xFFFF) + (ip_dst >> 16) + (ip_dst & 0xFFFF) +
                            17 + static_cast<std::uint32_t>(udp.size());
-    std::uint16_t c = static_cast<std::uint16_t>(~onesSum(udp.data(), udp.size(), pseudo));
+    std::uint16_t c = internetChecksum(udp.data(), udp.size(), pseudo);
     put16(udp, 6, c == 0 ? 0xFFFF : c);
   }
   return ipv4Frame(dst, src, ip_src, ip_dst, 17, udp);
@@ -105,7 +99,7 @@ inline std::vector<std::uint8_t> pingFrame(const Mac& dst, const Mac& src, Ip4 i
   put16(icmp, 4, id);
   put16(icmp, 6, seq);
   std::copy(data.begin(), data.end(), icmp.begin() + 8);
-  put16(icmp, 2, static_cast<std::uint16_t>(~onesSum(icmp.data(), icmp.size())));
+  put16(icmp, 2, internetChecksum(icmp.data(), icmp.size()));
   return ipv4Frame(dst, src, ip_src, ip_dst, 1, icmp);
 }
 
