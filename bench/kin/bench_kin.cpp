@@ -29,7 +29,7 @@ const StringPlatform& platform() {
   return p;
 }
 
-/// The head-like motion of reference kinematics.md 2.3 (20 mm p2p at 0.85 Hz, 15 mm at 1.7 Hz,
+/// The head-like motion of docs/kinematics.md (20 mm p2p at 0.85 Hz, 15 mm at 1.7 Hz,
 /// 3-5 deg), sampled at 1 kHz over 20 s (a whole number of periods, so it wraps smoothly).
 Pose headPose(double t) {
   const double w1 = 2 * kPi * 0.85 * t;

@@ -121,7 +121,8 @@ IndexStatus decodeIndexStatus(std::uint32_t v) noexcept {
 
 BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const BoardOptions& options) {
   const std::string where = "board discovery (" + net::formatIpv4(board_ip) + ")";
-  // The stock host sets NOFORWARD on the discovery broadcasts (bridge mode, dvrk-host.md §2.2).
+  // The stock host sets NOFORWARD on the discovery broadcasts (bridge mode, EthUdpPort of
+  // jhu-cisst/mechatronics-software).
   net::ClientConfig bc_config;
   bc_config.timeout = options.timeout;
   bc_config.fw_flags = proto::kFwCtrlNoForward;

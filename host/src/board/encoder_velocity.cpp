@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Rev 7 edge-timing decode: velocity, acceleration and predicted velocity (dvrk-host.md §5).
+// Rev 7 edge-timing decode: velocity, acceleration and predicted velocity (AmpIO of
+// jhu-cisst/mechatronics-software).
 #include "petmoco/board/encoder_velocity.hpp"
 
 #include <cmath>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// UR real-time packet field tables (from reference/ur-interface.md 1.3-1.5) and the codec.
+// UR real-time packet field tables (from UR's Client_Interface.xlsx, as docs/ur.md lists them) and
+// the codec.
 #include "petmoco/ur/rt_packet.hpp"
 
 #include <cmath>

@@ -23,7 +23,7 @@ class EncoderInterfaceTest : public ::testing::Test {
 };
 
 TEST_F(EncoderInterfaceTest, ConstantPoseComesBackAsEx) {
-  // One count is 1/60 mm; reference kinematics.md 1.2: it moves the pose by <= 0.010 mm and
+  // One count is 1/60 mm; docs/kinematics.md: it moves the pose by <= 0.010 mm and
   // <= 0.007 deg, so 0.02 mm and 0.02 deg bound the rounding.
   EncoderInterface ei(platform_);
   const kin::Pose pose = kin::Pose::fromXyzRpyDeg(3.0, -2.0, 1.0, 0.0, 0.0, 2.0);

@@ -76,8 +76,8 @@ TEST(BoardOverModel, DiscoversTheBoardAsTheStockHostAndAssignsItsIp) {
   // 127.0.0.1 with its first octet in [7:0] (the stock host writes sin_addr.s_addr).
   EXPECT_EQ(info.ip_register, 0x0100007Fu);
   EXPECT_EQ(rig.core.core().ipAddress(), 0x0100007Fu);
-  // Rows 1-7 of dvrk-host.md §3 for one node: 2 broadcast writes, 4 broadcast reads, 6 unicast
-  // reads; the PHY request is kept in PHYCTRL.
+  // The stock host's first seven discovery datagrams (BasePort::ScanNodes) for one node: 2
+  // broadcast writes, 4 broadcast reads, 6 unicast reads; the PHY request is kept in PHYCTRL.
   EXPECT_EQ(rig.handler.counters().requests, 12u);
   EXPECT_EQ(rig.handler.counters().replies, 10u);
   EXPECT_EQ(rig.board->readQuadlet(BoardReg::kPhyCtrl), 0u);

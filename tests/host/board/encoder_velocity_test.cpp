@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Host decode of PERIOD/QTR1/QTR5/RUN against hand-computed values (dvrk-host.md §5).
+// Host decode of PERIOD/QTR1/QTR5/RUN against hand-computed values (AmpIO,
+// jhu-cisst/mechatronics-software).
 #include "petmoco/board/encoder_velocity.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // decodeFeedback on hand-built 60-quadlet blocks: offsets and bit fields from docs/registers.md,
-// expected values derived by hand from the dVRK rules (dvrk-host.md §5).
+// expected values derived by hand from the dVRK rules (AmpIO, jhu-cisst/mechatronics-software).
 #include <gtest/gtest.h>
 
 #include <array>

@@ -50,7 +50,7 @@ void expectNear(const std::vector<double>& got, const std::vector<double>& want,
   }
 }
 
-// kinematics.md §4.2: the (17,4) smoothing weights are [195,-195,...]/4199.
+// Savitzky & Golay (1964): the (17,4) smoothing weights are [195,-195,...]/4199.
 TEST(SavitzkyGolay, CoefficientsMatchIntegerFormOf17By4) {
   const std::vector<double> integer = {195, -195, -260, -117, 135,  415,  660,  825, 883,
                                        825, 660,  415,  135,  -117, -260, -195, 195};
@@ -61,7 +61,8 @@ TEST(SavitzkyGolay, CoefficientsMatchIntegerFormOf17By4) {
   }
 }
 
-// kinematics.md §4.2 gives the deriv 1 and 2 weights in 'conv' order (reversed 'dot' order).
+// scipy savgol_coeffs(17, 4, deriv) gives the deriv 1 and 2 weights in 'conv' order (reversed 'dot'
+// order).
 TEST(SavitzkyGolay, DerivativeCoefficientsMatchScipyConvOrder) {
   const std::vector<double> d1_conv = {-0.0321637427, 0.0042139663, 0.0276487788,
                                        0.0399896801,  0.0430856553, 0.0387856897,
@@ -269,12 +270,12 @@ std::vector<std::vector<double>> trcHeadCentroid(const std::string& path) {
   return xyz;
 }
 
-// shared/data/mocap: scipy 1.10.1 savgol_filter(17, 4, delta=1/60) on the real head centroid,
-// interp d0/d1/d2 and mirror d1, every row, edges included. The CSV holds 9 decimals, so the bound
-// is the looser of 1e-9 relative and the 9-decimal rounding (5e-10 absolute, plus 1e-12 relative
-// for the decimal conversion) of the CSV. For deriv 2 (x 3600 from delta = 1/60, values of ~1700 mm
-// in, ~10 mm/s^2 out) scipy's own rounding error is larger than that: exact rational arithmetic
-// gives -8.514612407711 at sg2_interp_x row 18, scipy wrote -8.514612397, petmoco gives
+// PETMOCO_SHARED_DATA_DIR/mocap: scipy 1.10.1 savgol_filter(17, 4, delta=1/60) on the real head
+// centroid, interp d0/d1/d2 and mirror d1, every row, edges included. The CSV holds 9 decimals, so
+// the bound is the looser of 1e-9 relative and the 9-decimal rounding (5e-10 absolute, plus 1e-12
+// relative for the decimal conversion) of the CSV. For deriv 2 (x 3600 from delta = 1/60, values of
+// ~1700 mm in, ~10 mm/s^2 out) scipy's own rounding error is larger than that: exact rational
+// arithmetic gives -8.514612407711 at sg2_interp_x row 18, scipy wrote -8.514612397, petmoco gives
 // -8.514612407729. So deriv 2 is held to 2e-11 of the column's full scale instead (measured worst
 // difference: 7.6e-12 of full scale, 2.5e-8 mm/s^2 on the y axis).
 TEST(SavitzkyGolay, MatchesScipyReferenceOnRealHeadData) {

@@ -18,7 +18,7 @@
 namespace petmoco::kin {
 namespace {
 
-// Table of reference kinematics.md 1.2 (b_i, p_i to 3 decimals, nominal lengths to 6).
+// Table of docs/kinematics.md (proposed geometry) (b_i, p_i to 3 decimals, nominal lengths to 6).
 constexpr double kTableB[6][3] = {{157.569, -27.784, 85},   {157.569, 27.784, 85},
                                   {-54.723, 150.351, 85},   {-102.846, 122.567, 85},
                                   {-102.846, -122.567, 85}, {-54.723, -150.351, 85}};

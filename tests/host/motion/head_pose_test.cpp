@@ -405,11 +405,12 @@ double peakAbsRate(const Trajectory& tr) {
   return m;
 }
 
-// The three recordings against the facts in shared/data/mocap/README.md (computed there with an
-// independent reader and SG): each marker set's frame sits within 35 deg of the locomotion frame at
-// the start (signs right); vertical and lateral peak-to-peak and the peak angular rate (README:
-// 90/142 mm and ~50 deg/s treadmill, 50/115 mm and ~66 deg/s Vicon, 52/71 mm and ~25 deg/s MAC)
-// agree within the stated ranges (the README detrends linearly, we remove the start).
+// The three recordings against the facts in the README of PETMOCO_SHARED_DATA_DIR/mocap (computed
+// there with an independent reader and SG): each marker set's frame sits within 35 deg of the
+// locomotion frame at the start (signs right); vertical and lateral peak-to-peak and the peak
+// angular rate (README: 90/142 mm and ~50 deg/s treadmill, 50/115 mm and ~66 deg/s Vicon, 52/71 mm
+// and ~25 deg/s MAC) agree within the stated ranges (the README detrends linearly, we remove the
+// start).
 TEST(HeadPose, RealRecordingsAgreeWithTheDataReadme) {
   struct Case {
     std::string file;

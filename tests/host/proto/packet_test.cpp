@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Codec tests: golden datagrams, round trips and every malformed-input class of petmoco::proto.
 //
-// The golden byte vectors were written from the wire tables in dvrk-host.md §2.2-2.4 (field by
-// field), with the CRCs computed independently by the dVRK host's own algorithm (zlib CRC-32 over
-// bit-reversed bytes, result bit-reversed; Python binascii), not by the codec under test.
+// The golden byte vectors were written from the wire tables of docs/protocol.md (the stock host's
+// EthUdpPort) (field by field), with the CRCs computed independently by the dVRK host's own
+// algorithm (zlib CRC-32 over bit-reversed bytes, result bit-reversed; Python binascii), not by the
+// codec under test.
 #include "petmoco/proto/packet.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Real-time block layout tests: offsets from the reference tables (dvrk-firmware.md §2.4,
-// dvrk-host.md §5, DESIGN.md §3), written out by hand here rather than taken from the codec.
+// Real-time block layout tests: offsets from the tables of docs/registers.md
+// (the Rev 7 firmware and AmpIO of the dVRK), written out by hand here rather than taken from the
+// codec.
 #include "petmoco/proto/rt_block.hpp"
 
 #include <gtest/gtest.h>
@@ -157,7 +158,7 @@ TEST(WriteBlock, DacQuadletAndRoundTrip) {
 }
 
 TEST(Registers, IpAddressRegisterHoldsTheFirstOctetInTheLowByte) {
-  // dvrk-firmware.md 2.2: 169.254.0.100 is stored as 0x6400FEA9.
+  // Rev 7 firmware (EthernetIO.v): 169.254.0.100 is stored as 0x6400FEA9.
   EXPECT_EQ(ipAddressRegisterValue(0xA9FE0064u), 0x6400FEA9u);
   EXPECT_EQ(ipAddressRegisterValue(0x7F000001u), 0x0100007Fu);
   EXPECT_EQ(channelAddress(1, enc_reg::kData), 0x0015);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Test-side builder of real-time packets straight from reference/ur-interface.md 1.3-1.5.
+// Test-side builder of real-time packets straight from UR's Client_Interface.xlsx tables.
 // Deliberately shares no code with petmoco::ur: its own byte order code and its own field table.
 #pragma once
 

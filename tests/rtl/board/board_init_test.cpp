@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Board top through the KSZ8851 pins: chip reset, id check, set-up registers (the reference
-// firmware's values, dvrk-firmware.md section 3.1), retry on a wrong chip id, link changes.
+// firmware's values, the Rev 7 firmware's KSZ8851 driver), retry on a wrong chip id, link changes.
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // petmoco-vboard end to end over real UDP on loopback: the stock dVRK discovery sequence byte for
-// byte (datagrams built here from /work/shared/reference/dvrk-host.md sections 2 and 3, not with
+// byte (datagrams built here from the stock host's EthUdpPort and BasePort::ScanNodes, not with
 // petmoco::proto), the real-time block through petmoco::net against the plant's prediction, pcap
 // output read back with libpcap, counters on exit and the command-line contract.
 #include <gtest/gtest.h>
@@ -41,7 +41,7 @@ std::uint32_t getBe(const std::vector<std::uint8_t>& v, std::size_t at) {
          static_cast<std::uint32_t>(v[at + 2]) << 8 | v[at + 3];
 }
 
-/// A stock-host request (dvrk-host.md 2.2): FwCtrl, then q0 = (0xFFC0 | node) << 16 | tl << 10 |
+/// A stock-host request (EthUdpPort): FwCtrl, then q0 = (0xFFC0 | node) << 16 | tl << 10 |
 /// tcode << 4, q1 = 0xFFD0 << 16 (source node 16, address bits 47:32 zero), q2 = address,
 /// [q3 = data], header CRC over the quadlets before it.
 std::vector<std::uint8_t> request(std::uint8_t flags, std::uint8_t node, std::uint8_t tl,
@@ -97,7 +97,7 @@ TEST(VboardCrc, MatchesTheCheckValue) {
   EXPECT_EQ(std::vector<std::uint8_t>(buf, buf + encw.size), qwrite(1, kBc, 1, 11, 0x0100007Fu));
 }
 
-/// A reply to a quadlet read as a Rev 7 board sends it (dvrk-host.md 2.3/2.4, docs/board.md 4):
+/// A reply to a quadlet read as a Rev 7 board sends it (docs/protocol.md, docs/board.md 4):
 /// 28 bytes, q0 = {0xFFD0, tl, 6 << 4}, q1 = {0x3FF, node}, q2 = 0, q3 = data, q4 = 0 (CRC),
 /// extra data with flags 0 and bus generation 0. Returns q3.
 std::uint32_t expectQuadReply(const std::vector<std::uint8_t>& r, std::uint8_t tl,

@@ -42,7 +42,7 @@ enum class ChannelReg : std::uint16_t {
   kIndexStatus = proto::enc_reg::kIndexStatus,
 };
 
-/// What discovery found (dvrk-host.md §3).
+/// What discovery found (BasePort::ScanNodes of jhu-cisst/mechatronics-software).
 struct BoardInfo {
   std::uint8_t board_id = 0;      ///< STATUS [27:24] = FireWire node
   std::uint32_t hardware = 0;     ///< VERSION, e.g. 0x44514C41
@@ -86,7 +86,8 @@ struct BoardOptions {
   std::chrono::milliseconds tl_quarantine{100};
 };
 
-/// Discovery over `transport` as the stock host does it (dvrk-host.md §3, rows 1-7 for one node):
+/// Discovery over `transport` as the stock host does it (BasePort::ScanNodes of
+/// jhu-cisst/mechatronics-software; its first seven datagrams for one node):
 /// broadcast write of `board_ip` to IPADDR (node 0x3F), broadcast reads of VERSION, STATUS,
 /// FVERSION and ETHRES with NOFORWARD, then unicast reads of VERSION, FVERSION, ETHRES, STATUS,
 /// DEBUG and IPADDR of the board. Checks the hardware string (QLA1, dRA1, DQLA, BCFG, TEST), that

@@ -70,7 +70,7 @@ class EventLog {
 /// The helmet's widest cross-section (an ellipse in the helmet frame's x-y plane at z = plane_z)
 /// against the ring bore (a cylinder of radius bore_radius about the ring z axis).
 struct ClearanceConfig {
-  double bore_radius_mm = 150.0;    ///< 300 mm bore (reference kinematics.md 1).
+  double bore_radius_mm = 150.0;    ///< 300 mm bore (docs/kinematics.md).
   double helmet_semi_x_mm = 131.5;  ///< 263 x 215 mm helmet.
   double helmet_semi_y_mm = 107.5;
   double helmet_plane_z_mm = 0.0;  ///< Height of the widest section in the helmet frame.

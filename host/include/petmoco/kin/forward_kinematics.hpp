@@ -9,7 +9,7 @@
 namespace petmoco::kin {
 
 /// Characteristic length (mm) that scales the rotation columns of J for conditioning: a rotation
-/// of 1 rad counts like a translation of 100 mm (reference kinematics.md 1.2 and 2.3).
+/// of 1 rad counts like a translation of 100 mm (docs/kinematics.md).
 inline constexpr double kCharacteristicLengthMm = 100.0;
 
 /// Outcome of a forward-kinematics solve. Only kConverged is a pose to use without comment.
@@ -24,7 +24,7 @@ enum class FkStatus {
 /// Human-readable name of a status ("converged", ...).
 const char* toString(FkStatus status) noexcept;
 
-/// Solver settings. Defaults follow reference kinematics.md 2.3.
+/// Solver settings. Defaults: docs/kinematics.md.
 struct FkOptions {
   int max_iterations = 10;  ///< Newton iteration cap.
   /// Converged when max_i |l_i(x) - l_meas_i| < this. 1e-10 mm keeps the pose error
@@ -34,7 +34,7 @@ struct FkOptions {
   /// Near-singular limit. The result is kNearSingular when cond(J scaled) at the solution
   /// exceeds it; a step is damped least squares when the LU pivots of J scaled differ by more
   /// than this factor (a cheap per-iteration proxy). The envelope of the proposed geometry
-  /// stays below 6.7 (reference kinematics.md 2.3).
+  /// stays below 6.7 (docs/kinematics.md).
   double max_condition = 30.0;
   /// Damped least-squares step (Js^T Js + lambda^2 I) delta = -Js^T f with
   /// lambda^2 = damping_per_mm * |f|_2 (Yamashita-Fukushima): damping fades as the residual

@@ -11,7 +11,8 @@
 namespace petmoco::ur {
 
 /// Controller software generations, told apart on the wire only by the packet length
-/// (reference ur-interface.md section 1.3). 3.x and 5.x share 1108/1116/1140 bytes.
+/// (UR's Real-Time Client Interface guide, Client_Interface.xlsx). 3.x and 5.x share 1108/1116/1140
+/// bytes.
 enum class RtVersion : std::uint8_t {
   kUnknown = 0,
   kV1_6,   ///< CB2 <= 1.6: 756 bytes, no robot_mode.

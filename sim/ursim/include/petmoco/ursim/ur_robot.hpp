@@ -32,9 +32,9 @@ struct RobotSpec {
 };
 
 /// UR5 CB3: d1 0.089159, a2 -0.425, a3 -0.39225, d4 0.10915, d5 0.09465, d6 0.0823 m, 180 deg/s
-/// every joint, +-360 deg (reference ur-interface.md section 4). UR3: d1 0.1519, a2 -0.24365,
-/// a3 -0.21325, d4 0.11235, d5 0.08535, d6 0.0819 m (UR's DH article), 180 deg/s base/shoulder/
-/// elbow and 360 deg/s wrists (UR3 data sheet), +-360 deg.
+/// every joint, +-360 deg (UR5 user manual, ros-industrial universal_robot ur_description). UR3: d1
+/// 0.1519, a2 -0.24365, a3 -0.21325, d4 0.11235, d5 0.08535, d6 0.0819 m (UR's DH article), 180
+/// deg/s base/shoulder/ elbow and 360 deg/s wrists (UR3 data sheet), +-360 deg.
 const RobotSpec& robotSpec(RobotModel model) noexcept;
 
 /// Kinematics of one arm with a tool: the TCP is `tool` in the flange frame (UR's TCP
