@@ -3,7 +3,7 @@
 add_subdirectory(model)
 add_subdirectory(plant)
 add_subdirectory(pet)
-add_subdirectory(net)
+add_subdirectory(simnet)
 add_subdirectory(ksz8851)
 add_subdirectory(ursim)
 add_subdirectory(cosim)

@@ -34,3 +34,15 @@ endif()
 find_program(PETMOCO_CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME clang_format_clean COMMAND ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 set_tests_properties(clang_format_clean PROPERTIES LABELS style)
+
+# The dependency rule of docs/architecture.md on every #include of host, sim, tools and bench;
+# and the check itself fails on a tree that breaks it (proto including board).
+add_test(NAME include_rule COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh)
+set(_bad_tree ${CMAKE_CURRENT_BINARY_DIR}/include_rule_bad_tree)
+file(MAKE_DIRECTORY ${_bad_tree}/host/include/petmoco/proto)
+file(WRITE ${_bad_tree}/host/include/petmoco/proto/bad.hpp "#include \"petmoco/board/board.hpp\"\n")
+add_test(NAME include_rule_catches_a_violation
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layers.sh --root ${_bad_tree})
+set_tests_properties(include_rule_catches_a_violation PROPERTIES
+  PASS_REGULAR_EXPRESSION "area 'proto' may not include 'board'")
+set_tests_properties(include_rule include_rule_catches_a_violation PROPERTIES LABELS style)
