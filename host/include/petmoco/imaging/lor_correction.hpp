@@ -34,8 +34,9 @@ struct LorCorrectorOptions {
 /// the inverse pose as a float 3x4 and its change to the next sample; per event the 3x4 is
 /// blended linearly over the 1 ms interval (the blend leaves orthonormality by (omega dt)^2 / 8,
 /// under 1e-6 at 90 deg/s, i.e. < 0.2 um on the 175 mm ring) and applied to both crystal
-/// centres from a table. Events must come in non-decreasing time; the interval is found by a
-/// cursor, so the cost per event is constant.
+/// points, computed from small per-ring tables (azimuth, height) that stay in the L1 cache. Events
+/// must come in non-decreasing time; the interval is found by a cursor, so the cost per event is
+/// constant.
 class LorCorrector {
  public:
   /// @throws petmoco::ConfigError when the scanner is invalid or the track is empty.
@@ -51,15 +52,19 @@ class LorCorrector {
   const ScannerGeometry& scanner() const noexcept { return scanner_; }
 
  private:
-  /// End point of an event's crystal in the ring frame (face-sampled when enabled).
-  void endPoint(const LorEvent& ev, std::uint32_t crystal, std::uint64_t salt,
-                float out[3]) const noexcept;
+  /// Ring-frame point of a crystal's face at (u, v) in [-0.5, 0.5) pitches (tangential, axial).
+  void endPoint(std::uint32_t crystal, float u, float v, float out[3]) const noexcept;
 
   ScannerGeometry scanner_;
   LorCorrectorOptions options_;
-  float pitch_t_ = 0.0F;         // transaxial pitch (mm)
-  float pitch_z_ = 0.0F;         // axial pitch (mm)
-  std::vector<float> crystals_;  // 5 floats per crystal: centre x, y, z, tangent x, y
+  float pitch_t_ = 0.0F;  // transaxial pitch (mm)
+  float pitch_z_ = 0.0F;  // axial pitch (mm)
+  float radius_ = 0.0F;
+  std::uint32_t per_ring_ = 0;
+  std::uint32_t count_ = 0;
+  double inv_per_ring_ = 0.0;
+  std::vector<float> cos_, sin_;  // azimuth of crystal k of a ring
+  std::vector<float> z_;          // height of each ring
   std::vector<std::int64_t> t_ns_;
   std::vector<float> inverse_;  // 12 floats per sample: rows of [R^T | -R^T t]
   std::vector<float> delta_;    // 12 floats per sample: next minus this (0 for the last)
