@@ -47,6 +47,7 @@ class Recorder final : public cosim::LabLogger {
     out_.ex.push_back(m.e_x);
     out_.exd.push_back(m.e_xdot);
     out_.fk_ok.push_back(r.read_ok && m.fk_status == kin::FkStatus::kConverged);
+    out_.counts.push_back(r.sample != nullptr ? r.sample->counts : kin::Counts{});
     out_.truth.push_back(r.truth);
     out_.truth_twist.push_back(r.truth_twist);
   }

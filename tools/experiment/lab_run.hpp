@@ -32,6 +32,7 @@ struct LabSeries {
   std::vector<kin::Vector6> ex;     ///< filtered [mm; rad]
   std::vector<kin::Vector6> exd;    ///< filtered [mm/s; rad/s]
   std::vector<bool> fk_ok;
+  std::vector<kin::Counts> counts;  ///< the six counts read (relative to the string offsets)
   std::vector<kin::Pose> truth;
   std::vector<kin::Vector6> truth_twist;
   // ur5.csv (125 Hz): the ring (UR5 TCP) in the UR5 base frame as the UR5 reports it.

@@ -213,12 +213,12 @@ Lab::Lab(LabConfig config)
 
   // The plant: six strings on channels 1-6 (drum angle drawn per string), 7 and 8 unused.
   std::array<plant::StringEncoderConfig, plant::kNumChannels> enc{};
-  const kin::Vector6 nominal = config_.platform.lengths(kin::Pose::identity());
+  const kin::Vector6 nominal = config_.plantPlatform().lengths(kin::Pose::identity());
   for (int i = 0; i < plant::kNumChannels; ++i) {
     auto& e = enc[static_cast<std::size_t>(i)];
     e = config_.encoder_hw;
     if (i < kin::kNumStrings) {
-      e.counts_per_mm = config_.platform.countsPerMm()[i];
+      e.counts_per_mm = config_.plantPlatform().countsPerMm()[i];
       e.zero_length_mm = nominal[i] - phases.drum[static_cast<std::size_t>(i)] / e.counts_per_mm;
     }
   }
@@ -300,7 +300,7 @@ void Lab::extendPlant(std::uint64_t /*cycle*/) {
     kin::Vector6 twist, lengths, rates;
     kin::Matrix6 J;
     relativeAt(static_cast<double>(c), T, twist);
-    config_.platform.lengthsAndJacobian(T, lengths, J);
+    config_.plantPlatform().lengthsAndJacobian(T, lengths, J);
     rates = J * twist;
     plant::ChannelValues l = idle_lengths_, v{};
     for (int i = 0; i < kin::kNumStrings; ++i) {
@@ -359,7 +359,7 @@ void Lab::encoderEvent(std::uint64_t cycle, LabObserver* observer) {
     r.feedback = &board_source_->lastFeedback();
     r.sample = &sample_;
     relativeAt(static_cast<double>(cycle), r.truth, r.truth_twist);
-    r.truth_lengths = config_.platform.lengths(r.truth);
+    r.truth_lengths = config_.plantPlatform().lengths(r.truth);
     observer->onEncoder(r);
   }
 }

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "petmoco/app/adapters.hpp"
@@ -76,7 +77,15 @@ struct LabConfig {
   /// pitch, yaw in deg relative to the start, in the helmet's start frame). Its rate is the
   /// replay controller's step (the paper: 60 Hz). Must not be empty.
   motion::Trajectory head;
+  /// The string geometry the host computes with (the encoder interface's forward kinematics).
   kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  /// The plant's true string geometry when it differs from `platform` (a geometry error,
+  /// docs/imaging.md); unset: the plant has `platform`.
+  std::optional<kin::StringPlatform> plant_platform;
+  /// The geometry the plant's strings follow.
+  const kin::StringPlatform& plantPlatform() const noexcept {
+    return plant_platform ? *plant_platform : platform;
+  }
   Firmware firmware = Firmware::kModel;
   /// Seeds the RTL's power-up state, the phases of the robots' and the replay's clocks against
   /// the encoder reads, and each string's drum angle. Same seed, same run.
