@@ -6,9 +6,11 @@ include(GNUInstallDirs)
 # An object library, so every experiment's registrar is linked (tests link it too).
 add_library(petmoco_experiments OBJECT
   experiment.cpp report.cpp lab_run.cpp analysis.cpp plot.cpp
-  sine.cpp ramp.cpp replay.cpp coarse.cpp)
+  sine.cpp ramp.cpp replay.cpp coarse.cpp
+  imaging_run.cpp fine.cpp calibration.cpp pet.cpp)
 target_include_directories(petmoco_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(petmoco_experiments PUBLIC petmoco::sim_cosim petmoco::host
+target_link_libraries(petmoco_experiments PUBLIC petmoco::sim_cosim petmoco::sim_pet
+                      petmoco_calibrate_report petmoco::host
                       PRIVATE petmoco::options)
 add_executable(petmoco-experiment main.cpp)
 target_link_libraries(petmoco-experiment PRIVATE petmoco_experiments CLI11::CLI11 petmoco::options)

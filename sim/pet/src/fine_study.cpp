@@ -83,10 +83,16 @@ FineResult runFine(const RecordedMotion& motion, const FineConfig& config) {
     t0 = std::max(t0, static_cast<std::int64_t>(std::llround(config.start_s * 1e9)));
     t1 = std::min(t1, static_cast<std::int64_t>(std::llround(config.end_s * 1e9)));
   }
-  // Keep every time stamp inside the measured track (its ends would clamp the pose).
+  // Keep every time stamp inside the measured track at the end (it would clamp the pose); before
+  // the start the clamped first pose is right: everything rests there.
   const auto margin = static_cast<std::int64_t>(std::llround(
       (std::abs(config.mock_pet.sync_offset_s) + 6.0 * config.mock_pet.sync_jitter_s) * 1e9));
-  t0 += margin;
+  if (!std::isfinite(config.rest_before_s) || config.rest_before_s < 0.0 ||
+      config.rest_before_s > 60.0) {
+    throw ConfigError("fine: rest_before_s must be in [0, 60] s");
+  }
+  const std::int64_t motion_start = t0;
+  t0 -= static_cast<std::int64_t>(std::llround(config.rest_before_s * 1e9));
   t1 -= margin;
 
   FineResult result;
@@ -133,6 +139,7 @@ FineResult runFine(const RecordedMotion& motion, const FineConfig& config) {
         if (all) {
           const double t_group = t_sum / imaging::kNumLasers;
           sample.t_s = t_group * 1e-9;
+          sample.at_rest = t_group < static_cast<double>(motion_start);
           const imaging::SourceEstimate ring = imaging::reconstructSource(config.host_optics, xy);
           imaging::SourceEstimate helmet;
           if (r == Reconstruction::kRingThenCorrect) {
@@ -187,7 +194,7 @@ FineResult runFine(const RecordedMotion& motion, const FineConfig& config) {
   for (FineSeries& s : result.series) {
     std::vector<double> res, err, mot;
     for (const FineSample& x : s.samples) {
-      if (!x.ok) continue;
+      if (!x.ok || x.at_rest) continue;
       res.push_back(x.residual_mm);
       err.push_back(x.error_mm);
       mot.push_back(x.motion_mm);
@@ -199,26 +206,30 @@ FineResult runFine(const RecordedMotion& motion, const FineConfig& config) {
   return result;
 }
 
+void makeCameraIdeal(FineConfig& c) {
+  c.mock_pet.camera.geometry.exposure_s = 0.0;
+  c.mock_pet.camera.quantize = false;
+  c.mock_pet.camera.noise = false;
+  c.mock_pet.camera.geometry.pitch_mm *= 0.25;
+  c.mock_pet.camera.geometry.width_px *= 4;
+  c.mock_pet.camera.geometry.height_px *= 4;
+  c.detector_options.whole_pixels = false;
+}
+
+void makeTimingIdeal(FineConfig& c) {
+  c.mock_pet.synchronize();
+  c.mock_pet.sync_offset_s = 0.0;
+  c.mock_pet.sync_jitter_s = 0.0;
+}
+
 std::vector<BudgetTerm> fineErrorBudget(const RecordedMotion& motion, const FineConfig& all_on,
                                         imaging::DetectorKind detector,
                                         Reconstruction reconstruction) {
   FineConfig base = all_on;
   base.detectors = {detector};
   base.reconstructions = {reconstruction};
-  const auto idealCamera = [](FineConfig& c) {
-    c.mock_pet.camera.geometry.exposure_s = 0.0;
-    c.mock_pet.camera.quantize = false;
-    c.mock_pet.camera.noise = false;
-    c.mock_pet.camera.geometry.pitch_mm *= 0.25;
-    c.mock_pet.camera.geometry.width_px *= 4;
-    c.mock_pet.camera.geometry.height_px *= 4;
-    c.detector_options.whole_pixels = false;
-  };
-  const auto idealTiming = [](FineConfig& c) {
-    c.mock_pet.synchronize();
-    c.mock_pet.sync_offset_s = 0.0;
-    c.mock_pet.sync_jitter_s = 0.0;
-  };
+  const auto idealCamera = makeCameraIdeal;
+  const auto idealTiming = makeTimingIdeal;
   std::vector<BudgetTerm> terms;
   const auto run = [&](const std::string& name, const std::string& what, const FineConfig& c) {
     FineResult r = runFine(motion, c);

@@ -23,16 +23,16 @@ PetImage reconstruct(const std::string& name, const std::vector<imaging::Lor>& l
   img.volume = imaging::reconstructMlem(lors, config.grid, config.mlem, &sensitivity, &img.mlem);
   img.reconstruction_s = seconds(Clock::now() - start);
   if (!config.events.points.empty()) {
-    img.point =
-        imaging::pointSourceFwhm(img.volume, config.events.points.front().center_helmet_mm, 20.0);
+    img.point = imaging::pointSourceFwhm(img.volume, config.events.points.front().center_helmet_mm,
+                                         config.search_radius_mm);
   }
   if (!config.events.lines.empty()) {
     const LineSource& l = config.events.lines.front();
     const double z0 = std::min(l.a_helmet_mm.z(), l.b_helmet_mm.z());
     const double z1 = std::max(l.a_helmet_mm.z(), l.b_helmet_mm.z());
     const double inset = 0.25 * (z1 - z0);  // away from the ends
-    img.line =
-        imaging::lineSourceFwhm(img.volume, l.a_helmet_mm.head<2>(), z0 + inset, z1 - inset, 20.0);
+    img.line = imaging::lineSourceFwhm(img.volume, l.a_helmet_mm.head<2>(), z0 + inset, z1 - inset,
+                                       config.search_radius_mm);
   }
   return img;
 }
@@ -67,6 +67,9 @@ PetStudyResult runPet(const RecordedMotion& motion, const PetStudyConfig& config
   }
   if (config.sensitivity_poses < 1 || config.sensitivity_poses > 100000) {
     throw ConfigError("pet: sensitivity_poses must be in 1..100000");
+  }
+  if (!(config.search_radius_mm > 0.0 && config.search_radius_mm <= 1000.0)) {
+    throw ConfigError("pet: search_radius_mm must be in (0, 1000] mm");
   }
   const imaging::PoseTrack& measured = config.measured_is_truth ? motion.truth : motion.measured;
   std::int64_t t0 = std::max(motion.truth.frontTime(), measured.frontTime());

@@ -2,7 +2,7 @@
 # petmoco-experiment: short versions of every experiment on both firmwares against bounds from
 # the models, the report's files, and the command line end to end.
 petmoco_add_test(petmoco_test_tools_experiment
-  SOURCES experiment_test.cpp
+  SOURCES experiment_test.cpp imaging_experiment_test.cpp
   LIBS petmoco_experiments petmoco::sim_cosim petmoco::host
   DEFINITIONS PETMOCO_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 if(TARGET petmoco-experiment)

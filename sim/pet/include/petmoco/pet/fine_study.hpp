@@ -43,6 +43,11 @@ struct FineConfig {
   /// Interval of the motion to photograph (s, in the motion's clock); end <= start means all of it.
   double start_s = 0.0;
   double end_s = 0.0;
+  /// The mock PET starts this long before the motion, while everything rests at the first pose
+  /// (true and measured): the residual's "starting position" is then taken at rest, as before the
+  /// paper's run, and the trail-end detector has a previous detection when the motion starts.
+  /// Groups before the motion count for the reference only, not for the statistics.
+  double rest_before_s = 0.5;
 };
 
 /// Summary statistics of a series (mm).
@@ -54,8 +59,9 @@ struct Stats {
 
 /// One reconstructed group of four frames.
 struct FineSample {
-  double t_s = 0.0;  ///< the group's time (mean of its four dots' times, motion clock)
-  bool ok = false;   ///< all four dots found and the lines not parallel
+  double t_s = 0.0;      ///< the group's time (mean of its four dots' times, motion clock)
+  bool ok = false;       ///< all four dots found and the lines not parallel
+  bool at_rest = false;  ///< before the motion (rest_before_s): a reference, not in the statistics
   /// The paper's figure: |p_H(t) - p_H(first group)|, the corrected source's distance from its
   /// starting position.
   double residual_mm = 0.0;
@@ -89,6 +95,12 @@ struct FineResult {
 /// Runs the mock PET over the motion and every (detector, reconstruction) on the same frames.
 /// @throws petmoco::ConfigError for an invalid config or a motion without measured samples.
 FineResult runFine(const RecordedMotion& motion, const FineConfig& config);
+
+/// Switches the camera's errors off: no exposure (a still dot), real-valued pixels a quarter as
+/// wide (the sensor four times as many, same field), no noise, no whole-pixel rounding.
+void makeCameraIdeal(FineConfig& config);
+/// Switches the timing errors off: synchronised cameras, exact time stamps.
+void makeTimingIdeal(FineConfig& config);
 
 /// One line of the error budget.
 struct BudgetTerm {

@@ -26,6 +26,10 @@ struct PetStudyConfig {
   imaging::MlemOptions mlem{10};
   /// Correct with the true pose instead of the measured one.
   bool measured_is_truth = false;
+  /// The FWHM profiles go through the brightest voxel within this distance of each source (mm).
+  /// Below half the sources' 11.4 mm separation, so that the line's profile cannot land on the
+  /// point source (which is brighter in the slices summed for the line).
+  double search_radius_mm = 5.0;
   /// Poses averaged into the moving sensitivity image.
   int sensitivity_poses = 200;
   double start_s = 0.0;  ///< interval of the motion (s); end <= start: all of it
