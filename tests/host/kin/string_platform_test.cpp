@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -151,15 +152,53 @@ TEST(ProposedGeometry, ConditionAndLengthRangeOverTheGridMatchTheReference) {
   EXPECT_NEAR(longest, 180.0, 1.0);
 }
 
-TEST(StringPlatform, LengthsAreDistancesBetweenMappedPoints) {
-  // Independent evaluation: transform each helmet point by hand and measure.
+// A second formulation of the pose, written here without the library's Pose or Eigen geometry:
+// the extrinsic x-y-z rotation as the quaternion product q = qz(yaw) qy(pitch) qx(roll), applied
+// to a point as v' = v + 2 w (u x v) + 2 u x (u x v) (u, w: vector and scalar parts).
+struct Quat {
+  double w, x, y, z;
+};
+Quat mul(const Quat& a, const Quat& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+void cross(const double a[3], const double b[3], double out[3]) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+/// Length of string i at (x, y, z mm; roll, pitch, yaw deg), from the table's points.
+double tableLength(int i, const double xyz[3], double roll_deg, double pitch_deg, double yaw_deg) {
+  const double d = 3.14159265358979323846 / 360.0;  // half-angle per degree
+  const Quat qx{std::cos(roll_deg * d), std::sin(roll_deg * d), 0, 0};
+  const Quat qy{std::cos(pitch_deg * d), 0, std::sin(pitch_deg * d), 0};
+  const Quat qz{std::cos(yaw_deg * d), 0, 0, std::sin(yaw_deg * d)};
+  const Quat q = mul(qz, mul(qy, qx));
+  const double u[3] = {q.x, q.y, q.z};
+  double uv[3], uuv[3];
+  cross(u, kTableP[i], uv);
+  cross(u, uv, uuv);
+  double sq = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double mapped = kTableP[i][k] + 2 * q.w * uv[k] + 2 * uuv[k] + xyz[k];
+    sq += (mapped - kTableB[i][k]) * (mapped - kTableB[i][k]);
+  }
+  return std::sqrt(sq);
+}
+
+TEST(StringPlatform, LengthsMatchASecondFormulationFromTheTable) {
   const StringPlatform platform = StringPlatform::proposedGeometry();
-  const Pose pose = Pose::fromXyzRpyDeg(5, -7, 3, 4, -6, 8);
-  const Vector6 l = platform.lengths(pose);
-  for (int i = 0; i < kNumStrings; ++i) {
-    const Eigen::Vector3d p(kTableP[i][0], kTableP[i][1], kTableP[i][2]);
-    const Eigen::Vector3d b(kTableB[i][0], kTableB[i][1], kTableB[i][2]);
-    EXPECT_NEAR(l(i), (pose.transformPoint(p) - b).norm(), 2e-3) << i;  // table has 3 decimals
+  const double poses[][6] = {{5, -7, 3, 4, -6, 8},      {0, 0, 0, 0, 0, 0},    {-20, 15, -10, 0, 0, 0},
+                             {0, 0, 0, 15, 0, 0},       {0, 0, 0, 0, -12, 0},  {0, 0, 0, 0, 0, 20},
+                             {12, 9, -14, -9, 11, -17}, {-3, 18, 7, 10, 10, 10}};
+  for (const auto& v : poses) {
+    const Vector6 l = platform.lengths(Pose::fromXyzRpyDeg(v[0], v[1], v[2], v[3], v[4], v[5]));
+    for (int i = 0; i < kNumStrings; ++i) {
+      // The table has 3 decimals: points within 0.5 um per coordinate.
+      EXPECT_NEAR(l(i), tableLength(i, v, v[3], v[4], v[5]), 2e-3)
+          << "string " << i << " at " << v[0] << " " << v[1] << " " << v[2] << " " << v[3] << " "
+          << v[4] << " " << v[5];
+    }
   }
 }
 

@@ -48,6 +48,18 @@ const Bytes kGoldenBlockResponse = {0xFF, 0xD0, 0x1C, 0x70, 0xFF, 0xC1, 0x00, 0x
                                     0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77, 0x88, 0x25, 0x40,
                                     0x4A, 0x32, 0x02, 0x07, 0x00, 0x09, 0x00, 0x10, 0x00, 0x20};
 
+// Every reply field away from its default (CRCs by Python binascii as above): QRESPONSE to 0xFFD3,
+// TL 0x2B, from bus 0x2AA node 5 with rcode 0xA, data 0xCAFEF00D, extra 0F 81 7E C3 BEEF F00D.
+const Bytes kGoldenQuadResponseFields = {0xFF, 0xD3, 0xAC, 0x60, 0xAA, 0x85, 0xA0, 0x00, 0x00, 0x00,
+                                         0x00, 0x00, 0xCA, 0xFE, 0xF0, 0x0D, 0x30, 0x90, 0x3C, 0x31,
+                                         0x0F, 0x81, 0x7E, 0xC3, 0xBE, 0xEF, 0xF0, 0x0D};
+// BRESPONSE to 0xFFD1, TL 0x15, from node 0x3E with rcode 6, 4 bytes 0xDEADBEEF, extra 04 3C 01 00
+// 0001 FFFF.
+const Bytes kGoldenBlockResponseFields = {0xFF, 0xD1, 0x54, 0x70, 0xFF, 0xFE, 0x60, 0x00, 0x00,
+                                          0x00, 0x00, 0x00, 0x00, 0x04, 0x00, 0x00, 0xC3, 0xD6,
+                                          0x39, 0x5F, 0xDE, 0xAD, 0xBE, 0xEF, 0x7E, 0x25, 0xE5,
+                                          0xE7, 0x04, 0x3C, 0x01, 0x00, 0x00, 0x01, 0xFF, 0xFF};
+
 Bytes encoded(const std::uint8_t* buf, const EncodeResult& r) { return Bytes(buf, buf + r.size); }
 
 // The dVRK host's CRC written bit by bit (reflected CRC-32 over bit-reversed bytes, result
@@ -417,6 +429,74 @@ TEST(ReplyDecode, GoldenBlockResponseGivesItsFields) {
   EXPECT_EQ(reply.extra.num_packet_error, 9);
   EXPECT_EQ(reply.extra.receive_ticks, 0x10);
   EXPECT_EQ(reply.extra.total_ticks, 0x20);
+}
+
+TEST(ReplyDecode, GoldenRepliesGiveEveryFieldAwayFromItsDefault) {
+  Reply reply;
+  ASSERT_EQ(decodeReply(kGoldenQuadResponseFields.data(), kGoldenQuadResponseFields.size(), reply),
+            CodecError::kOk);
+  EXPECT_EQ(reply.kind, ReplyKind::kQuadlet);
+  EXPECT_EQ(reply.header.dest_id, 0xFFD3);
+  EXPECT_EQ(reply.header.tl, 0x2B);
+  EXPECT_EQ(reply.header.source_bus, 0x2AA);
+  EXPECT_EQ(reply.header.source_node, 5);
+  EXPECT_EQ(reply.header.rcode, 0xA);
+  EXPECT_EQ(reply.quadlet, 0xCAFEF00Du);
+  EXPECT_EQ(reply.header_crc, 0x30903C31u);
+  EXPECT_TRUE(reply.header_crc_ok);
+  EXPECT_EQ(reply.extra.flags, kExtraBusReset | kExtraPacketDropped | kExtraInternalError |
+                                   kExtraSummaryError);
+  EXPECT_EQ(reply.extra.bus_generation, 0x81);
+  EXPECT_EQ(reply.extra.num_state_invalid, 0x7E);
+  EXPECT_EQ(reply.extra.num_packet_error, 0xC3);
+  EXPECT_EQ(reply.extra.receive_ticks, 0xBEEF);
+  EXPECT_EQ(reply.extra.total_ticks, 0xF00D);
+
+  ASSERT_EQ(decodeReply(kGoldenBlockResponseFields.data(), kGoldenBlockResponseFields.size(), reply),
+            CodecError::kOk);
+  EXPECT_EQ(reply.kind, ReplyKind::kBlock);
+  EXPECT_EQ(reply.tcode, Tcode::kBlockResponse);
+  EXPECT_EQ(reply.header.dest_id, 0xFFD1);
+  EXPECT_EQ(reply.header.tl, 0x15);
+  EXPECT_EQ(reply.header.source_bus, 0x3FF);
+  EXPECT_EQ(reply.header.source_node, 0x3E);
+  EXPECT_EQ(reply.header.rcode, 6);
+  EXPECT_EQ(reply.length, 4);
+  EXPECT_EQ(loadBe32(reply.data), 0xDEADBEEFu);
+  EXPECT_EQ(reply.header_crc, 0xC3D6395Fu);
+  EXPECT_EQ(reply.data_crc, 0x7E25E5E7u);
+  EXPECT_TRUE(reply.header_crc_ok);
+  EXPECT_TRUE(reply.data_crc_ok);
+  EXPECT_EQ(reply.extra.flags, kExtraInternalError);
+  EXPECT_EQ(reply.extra.bus_generation, 0x3C);
+  EXPECT_EQ(reply.extra.num_state_invalid, 0x01);
+  EXPECT_EQ(reply.extra.num_packet_error, 0x00);
+  EXPECT_EQ(reply.extra.receive_ticks, 0x0001);
+  EXPECT_EQ(reply.extra.total_ticks, 0xFFFF);
+}
+
+TEST(ReplyEncode, EveryHeaderFieldAwayFromItsDefaultMatchesGoldenBytes) {
+  std::uint8_t buf[64];
+  ReplyHeader h;
+  h.dest_id = 0xFFD3;
+  h.tl = 0x2B;
+  h.source_bus = 0x2AA;
+  h.source_node = 5;
+  h.rcode = 0xA;
+  const ExtraData extra{0x0F, 0x81, 0x7E, 0xC3, 0xBEEF, 0xF00D};
+  EncodeResult r = encodeQuadResponse(buf, sizeof(buf), h, 0xCAFEF00Du, extra);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(encoded(buf, r), kGoldenQuadResponseFields);
+  ReplyHeader hb;
+  hb.dest_id = 0xFFD1;
+  hb.tl = 0x15;
+  hb.source_node = 0x3E;
+  hb.rcode = 6;
+  const std::uint32_t q[] = {0xDEADBEEF};
+  r = encodeBlockResponseQuadlets(buf, sizeof(buf), hb, q, 1,
+                                  ExtraData{kExtraInternalError, 0x3C, 0x01, 0x00, 0x0001, 0xFFFF});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(encoded(buf, r), kGoldenBlockResponseFields);
 }
 
 TEST(ReplyDecode, EightBytesIsExtraDataOnly) {

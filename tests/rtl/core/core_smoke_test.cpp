@@ -209,5 +209,96 @@ TEST_F(CoreTest, WatchdogTimesOutAfterItsPeriodAndOnlyPowerUpClearsIt) {
   EXPECT_EQ((readQuad(0) >> 23) & 1u, 0u);
 }
 
+// The exact cycle of expiry (docs/board.md section 8): at cycle d the watchdog has counted d - r
+// cycles, r being the end of reset or the decision cycle (last beat + 1) of the last write; the
+// flag is set from the first cycle with ((d - r) >> 8) >= TIMEOUT. Probed at the core's
+// wdog_timeout_o every cycle, so an off-by-one in the counter's start value shows.
+TEST_F(CoreTest, WatchdogExpiresOnItsExactCycleAfterResetAndAfterARefresh) {
+  auto idleUntil = [&](std::uint64_t cycle) {
+    while (core.cycle() < cycle) core.tick();
+  };
+  auto expectExpiryAt = [&](std::uint64_t cycle, const char* what) {
+    idleUntil(cycle - 1);
+    EXPECT_EQ(core.top().wdog_timeout_o, 0u) << what << ": one cycle before";
+    idleUntil(cycle);
+    EXPECT_EQ(core.top().wdog_timeout_o, 1u) << what << ": at the cycle";
+  };
+  // After reset: the harness holds reset for cycles 0..3, so r = 3; TIMEOUT is 0x1680.
+  expectExpiryAt(3 + 0x1680u * 256u, "after reset");
+  // A power-up command clears the flag; then TIMEOUT = 8 (2048 cycles).
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(0, 0x000C0000, 1)))).empty());
+  EXPECT_EQ(core.top().wdog_timeout_o, 0u);
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(3, 8, 2)))).empty());
+  const std::uint64_t set = core.taken().back().last_beat + 1;
+  // A plain write (PHYCTRL) 700 cycles later restarts the count: expiry 2048 cycles after it,
+  // not after the TIMEOUT write.
+  idleUntil(set + 700);
+  EXPECT_TRUE(exchange(simnet::padded(udpTo(quadWrite(1, 0, 3)))).empty());
+  const std::uint64_t refreshed = core.taken().back().last_beat + 1;
+  ASSERT_LT(core.cycle(), refreshed + 2047);
+  expectExpiryAt(refreshed + 8u * 256u, "after a refresh");
+  EXPECT_EQ((readQuad(0) >> 23) & 1u, 1u);  // STATUS shows the latched flag
+}
+
+// The real-time block with every channel moved differently (docs/registers.md, real-time block):
+// channel k (1..8) takes 5 + k forward steps at its own intervals, so QTR1 != QTR5, PERIOD, RUN and
+// the counts differ from channel to channel and from field to field, and a quadlet placed in the
+// wrong slot shows. Expected values from the quadrature table and the field formats of docs/rtl.md.
+TEST_F(CoreTest, RealTimeBlockPlacesEveryFieldOfEveryChannel) {
+  constexpr std::uint32_t kMax26 = 0x3FFFFFF;
+  auto gap = [](int ch, int j) { return static_cast<std::uint32_t>(40 + 9 * ch + 2 * j); };
+  auto maskOf = [](int position) {  // {a_up, b_up, a_dn, b_dn} of the step into `position`
+    switch (position % 4) {
+      case 1: return 0x8u;   // 00 -> 10: A rises
+      case 2: return 0x4u;   // 10 -> 11: B rises
+      case 3: return 0x2u;   // 11 -> 01: A falls
+      default: return 0x1u;  // 01 -> 00: B falls
+    }
+  };
+  for (int i = 0; i < 100; ++i) core.tick();
+  std::uint64_t last_event[8] = {};
+  std::uint8_t a = 0, b = 0;
+  for (int ch = 0; ch < 8; ++ch) {
+    const int steps = 6 + ch;  // channel ch + 1 takes 5 + (ch + 1) steps
+    for (int j = 0; j < steps; ++j) {
+      const int pos = j + 1;
+      const bool la = pos % 4 == 1 || pos % 4 == 2;
+      const bool lb = pos % 4 == 2 || pos % 4 == 3;
+      a = static_cast<std::uint8_t>((a & ~(1u << ch)) | (la ? 1u << ch : 0u));
+      b = static_cast<std::uint8_t>((b & ~(1u << ch)) | (lb ? 1u << ch : 0u));
+      core.top().enc_a_i = a;
+      core.top().enc_b_i = b;
+      last_event[ch] = core.cycle();
+      for (std::uint32_t n = 0; n < gap(ch, j); ++n) core.tick();
+    }
+  }
+  auto r = exchange(udpTo(blockRead(0, 240, 9)));
+  ASSERT_EQ(r.size(), 1u);
+  auto p = simnet::udpPayload(r[0]);
+  ASSERT_EQ(p.size(), 240u + 32);
+  const std::uint8_t* q = &p[20];
+  auto quad = [&](int i) { return get32(q + 4 * i); };
+  EXPECT_EQ(quad(2), (static_cast<std::uint32_t>(a) << 24) | (static_cast<std::uint32_t>(b) << 16))
+      << "DIGIN";
+  for (int ch = 0; ch < 8; ++ch) {
+    const int n = 6 + ch;  // events 0..n-1; event j's interval is gap(ch, j - 1) - 1
+    auto qOf = [&](int j) { return gap(ch, j - 1) - 1; };
+    EXPECT_EQ(quad(12 + ch), 0x800000u + static_cast<std::uint32_t>(n)) << "ENC_DATA ch" << ch + 1;
+    const std::uint32_t sum = qOf(n - 1) + qOf(n - 2) + qOf(n - 3) + qOf(n - 4);
+    EXPECT_EQ(quad(20 + ch), (1u << 30) | sum) << "PERIOD ch" << ch + 1;
+    EXPECT_EQ(quad(28 + ch), (1u << 30) | (maskOf(n) << 26) | qOf(n - 1)) << "QTR1 ch" << ch + 1;
+    EXPECT_EQ(quad(36 + ch), (1u << 30) | (maskOf(n - 4) << 26) | qOf(n - 5))
+        << "QTR5 ch" << ch + 1;
+    EXPECT_EQ(quad(44 + ch) & ~kMax26, 1u << 30) << "RUN ch" << ch + 1 << ": no overflow, up";
+    if (ch > 0) {
+      // RUN counts cycles since the channel's last event: neighbours differ by the time between.
+      EXPECT_EQ((quad(44 + ch - 1) & kMax26) - (quad(44 + ch) & kMax26),
+                static_cast<std::uint32_t>(last_event[ch] - last_event[ch - 1]))
+          << "RUN ch" << ch << " - ch" << ch + 1;
+    }
+    EXPECT_EQ(quad(52 + ch), 0u) << "INDEX_LATCH ch" << ch + 1;
+  }
+}
+
 }  // namespace
 }  // namespace petmoco::test

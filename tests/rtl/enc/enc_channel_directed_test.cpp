@@ -8,6 +8,7 @@
 #include "Venc_channel.h"
 #include "petmoco/plant/string_encoder.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
+#include "rtl_test_env.hpp"
 
 namespace petmoco::test {
 namespace {
@@ -36,11 +37,14 @@ class Channel {
   void hold(int edges) {
     for (int i = 0; i < edges; ++i) sim_.tick();
   }
-  void moveTo(std::int64_t position) {
+  void moveTo(std::int64_t position) { stepTo(position, 50); }
+  /// Sets the lines to quadrature `position`, then holds them for `edges` edges: events are
+  /// `edges` cycles apart, so the queue entry of the next one holds `edges` - 1.
+  void stepTo(std::int64_t position, std::uint32_t edges) {
     const auto levels = plant::levelsAt(position, 0);
     top().enc_a_i = levels.a;
     top().enc_b_i = levels.b;
-    hold(50);
+    for (std::uint32_t i = 0; i < edges; ++i) sim_.tick();
   }
   std::uint32_t count() { return top().enc_data_o & 0xFFFFFFu; }
 
@@ -157,6 +161,35 @@ TEST(EncChannel, IndexLatchesCountAndHomingPreloads) {
   EXPECT_EQ(ch.count(), 0x000100u);
   EXPECT_EQ(ch.top().index_status_o & 0x300u, 0x200u);  // homed, disarmed
   EXPECT_EQ(ch.top().index_latch_o, (2u << 28) | (1u << 25) | 0x000101u);
+}
+
+// PERIOD (docs/rtl.md section 5) is the sum q1..q4 while it fits in 26 bits; a sum above 0x3FFFFFF
+// sets the overflow bit [31] and saturates the value. Exactly 0x3FFFFFF still fits (no overflow);
+// one more cycle overflows. Random motion never hits the boundary: the four intervals are placed
+// by hand (about 2^26 cycles of simulation).
+TEST(EncChannel, PeriodAtExactlyMax26FitsAndOneMoreOverflows) {
+  constexpr std::uint32_t kMax26 = 0x3FFFFFF;
+  constexpr std::uint32_t kQa = 99;  // the oldest of the four, replaced by the fifth
+  constexpr std::uint32_t kQb = 0x1000000;
+  constexpr std::uint32_t kQc = 0x1000000;
+  constexpr std::uint32_t kQd = kMax26 - kQa - kQb - kQc;
+  Channel ch;
+  std::int64_t p = 0;
+  ch.stepTo(++p, kQa + 1);  // event 0 (its interval from reset is q5 later)
+  std::uint32_t sum = 0;  // QTR1 after each event: the intervals as the channel measured them
+  for (std::uint32_t q : {kQb, kQc, kQd}) {
+    ch.stepTo(++p, q + 1);
+    sum += ch.top().qtr1_o & kMax26;
+  }
+  ch.stepTo(++p, 50);  // event 4: q1..q4 = kQd, kQc, kQb, kQa
+  sum += ch.top().qtr1_o & kMax26;
+  ASSERT_EQ(sum, kMax26) << "the intervals did not land as placed";
+  // ovf 0 | dir 1 | no reversal | no error | not partial | 0 | 0x3FFFFFF
+  EXPECT_EQ(ch.top().period_o, (1u << 30) | kMax26) << hex(ch.top().period_o);
+  ch.hold(static_cast<int>(kQa + 2 - 50));  // event 5 comes kQa + 2 edges after event 4
+  ch.stepTo(++p, 50);                       // q1..q4 = kQa + 1, kQd, kQc, kQb: one over
+  ASSERT_EQ(ch.top().qtr1_o & kMax26, kQa + 1);
+  EXPECT_EQ(ch.top().period_o, (1u << 31) | (1u << 30) | kMax26) << hex(ch.top().period_o);
 }
 
 }  // namespace
