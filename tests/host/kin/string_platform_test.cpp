@@ -159,8 +159,9 @@ struct Quat {
   double w, x, y, z;
 };
 Quat mul(const Quat& a, const Quat& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 void cross(const double a[3], const double b[3], double out[3]) {
   out[0] = a[1] * b[2] - a[2] * b[1];
@@ -188,8 +189,9 @@ double tableLength(int i, const double xyz[3], double roll_deg, double pitch_deg
 
 TEST(StringPlatform, LengthsMatchASecondFormulationFromTheTable) {
   const StringPlatform platform = StringPlatform::proposedGeometry();
-  const double poses[][6] = {{5, -7, 3, 4, -6, 8},      {0, 0, 0, 0, 0, 0},    {-20, 15, -10, 0, 0, 0},
-                             {0, 0, 0, 15, 0, 0},       {0, 0, 0, 0, -12, 0},  {0, 0, 0, 0, 0, 20},
+  const double poses[][6] = {{5, -7, 3, 4, -6, 8},      {0, 0, 0, 0, 0, 0},
+                             {-20, 15, -10, 0, 0, 0},   {0, 0, 0, 15, 0, 0},
+                             {0, 0, 0, 0, -12, 0},      {0, 0, 0, 0, 0, 20},
                              {12, 9, -14, -9, 11, -17}, {-3, 18, 7, 10, 10, 10}};
   for (const auto& v : poses) {
     const Vector6 l = platform.lengths(Pose::fromXyzRpyDeg(v[0], v[1], v[2], v[3], v[4], v[5]));

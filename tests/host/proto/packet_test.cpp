@@ -444,16 +444,17 @@ TEST(ReplyDecode, GoldenRepliesGiveEveryFieldAwayFromItsDefault) {
   EXPECT_EQ(reply.quadlet, 0xCAFEF00Du);
   EXPECT_EQ(reply.header_crc, 0x30903C31u);
   EXPECT_TRUE(reply.header_crc_ok);
-  EXPECT_EQ(reply.extra.flags, kExtraBusReset | kExtraPacketDropped | kExtraInternalError |
-                                   kExtraSummaryError);
+  EXPECT_EQ(reply.extra.flags,
+            kExtraBusReset | kExtraPacketDropped | kExtraInternalError | kExtraSummaryError);
   EXPECT_EQ(reply.extra.bus_generation, 0x81);
   EXPECT_EQ(reply.extra.num_state_invalid, 0x7E);
   EXPECT_EQ(reply.extra.num_packet_error, 0xC3);
   EXPECT_EQ(reply.extra.receive_ticks, 0xBEEF);
   EXPECT_EQ(reply.extra.total_ticks, 0xF00D);
 
-  ASSERT_EQ(decodeReply(kGoldenBlockResponseFields.data(), kGoldenBlockResponseFields.size(), reply),
-            CodecError::kOk);
+  ASSERT_EQ(
+      decodeReply(kGoldenBlockResponseFields.data(), kGoldenBlockResponseFields.size(), reply),
+      CodecError::kOk);
   EXPECT_EQ(reply.kind, ReplyKind::kBlock);
   EXPECT_EQ(reply.tcode, Tcode::kBlockResponse);
   EXPECT_EQ(reply.header.dest_id, 0xFFD1);

@@ -249,10 +249,14 @@ TEST_F(CoreTest, RealTimeBlockPlacesEveryFieldOfEveryChannel) {
   auto gap = [](int ch, int j) { return static_cast<std::uint32_t>(40 + 9 * ch + 2 * j); };
   auto maskOf = [](int position) {  // {a_up, b_up, a_dn, b_dn} of the step into `position`
     switch (position % 4) {
-      case 1: return 0x8u;   // 00 -> 10: A rises
-      case 2: return 0x4u;   // 10 -> 11: B rises
-      case 3: return 0x2u;   // 11 -> 01: A falls
-      default: return 0x1u;  // 01 -> 00: B falls
+      case 1:
+        return 0x8u;  // 00 -> 10: A rises
+      case 2:
+        return 0x4u;  // 10 -> 11: B rises
+      case 3:
+        return 0x2u;  // 11 -> 01: A falls
+      default:
+        return 0x1u;  // 01 -> 00: B falls
     }
   };
   for (int i = 0; i < 100; ++i) core.tick();

@@ -176,7 +176,7 @@ TEST(EncChannel, PeriodAtExactlyMax26FitsAndOneMoreOverflows) {
   Channel ch;
   std::int64_t p = 0;
   ch.stepTo(++p, kQa + 1);  // event 0 (its interval from reset is q5 later)
-  std::uint32_t sum = 0;  // QTR1 after each event: the intervals as the channel measured them
+  std::uint32_t sum = 0;    // QTR1 after each event: the intervals as the channel measured them
   for (std::uint32_t q : {kQb, kQc, kQd}) {
     ch.stepTo(++p, q + 1);
     sum += ch.top().qtr1_o & kMax26;

@@ -39,7 +39,7 @@ TEST(UrControllerMultiAxis, DiagonalSpeedLAcceleratesAlongTheLineAtTheNormLimit)
   for (int k = 0; k < 60; ++k) {
     c.step();
     const double t = c.time() - T0;
-    const double s = t <= 0 ? 0.0 : std::min(0.1, 0.5 * t);  // |v|
+    const double s = t <= 0 ? 0.0 : std::min(0.1, 0.5 * t);                              // |v|
     const double d = t <= 0 ? 0.0 : (t <= 0.2 ? 0.25 * t * t : 0.01 + 0.1 * (t - 0.2));  // path
     const auto& st = c.state();
     ASSERT_NEAR(st.tcp_speed[0], 0.6 * s, 1e-9) << "t=" << t;
