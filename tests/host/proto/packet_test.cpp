@@ -191,6 +191,18 @@ TEST(RequestEncode, RejectsBadArgumentsAndSmallBuffers) {
   EXPECT_EQ(encodeBlockWriteQuadlets(buf, sizeof(buf), h, q, huge).error, CodecError::kBadArgument);
 }
 
+TEST(RequestEncode, BlockLengthLimitsAreInclusive) {
+  // 4 bytes and kMaxBlockBytes are the smallest and largest blocks; one quadlet beyond either is
+  // refused.
+  std::uint8_t buf[64];
+  const RequestHeader h;
+  EXPECT_TRUE(encodeBlockRead(buf, sizeof(buf), h, 4));
+  EXPECT_TRUE(encodeBlockRead(buf, sizeof(buf), h, kMaxBlockBytes));
+  EXPECT_EQ(encodeBlockRead(buf, sizeof(buf), h, 0).error, CodecError::kBadArgument);
+  EXPECT_EQ(encodeBlockRead(buf, sizeof(buf), h, kMaxBlockBytes + 4).error,
+            CodecError::kBadArgument);
+}
+
 TEST(RequestDecode, GoldenQuadWriteGivesItsFields) {
   Request req;
   ASSERT_EQ(decodeRequest(kGoldenQuadWrite.data(), kGoldenQuadWrite.size(), req), CodecError::kOk);

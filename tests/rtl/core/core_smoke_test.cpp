@@ -243,7 +243,7 @@ TEST_F(CoreTest, WatchdogExpiresOnItsExactCycleAfterResetAndAfterARefresh) {
 // The real-time block with every channel moved differently (docs/registers.md, real-time block):
 // channel k (1..8) takes 5 + k forward steps at its own intervals, so QTR1 != QTR5, PERIOD, RUN and
 // the counts differ from channel to channel and from field to field, and a quadlet placed in the
-// wrong slot shows. Expected values from the quadrature table and the field formats of docs/rtl.md.
+// wrong slot shows; an index pulse then latches a different count on each channel. Expected values from the quadrature table and the field formats of docs/rtl.md.
 TEST_F(CoreTest, RealTimeBlockPlacesEveryFieldOfEveryChannel) {
   constexpr std::uint32_t kMax26 = 0x3FFFFFF;
   auto gap = [](int ch, int j) { return static_cast<std::uint32_t>(40 + 9 * ch + 2 * j); };
@@ -276,6 +276,11 @@ TEST_F(CoreTest, RealTimeBlockPlacesEveryFieldOfEveryChannel) {
       for (std::uint32_t n = 0; n < gap(ch, j); ++n) core.tick();
     }
   }
+  // An index pulse on every channel at once latches each channel's own count.
+  core.top().enc_i_i = 0xFF;
+  for (int i = 0; i < 40; ++i) core.tick();
+  core.top().enc_i_i = 0;
+  for (int i = 0; i < 40; ++i) core.tick();
   auto r = exchange(udpTo(blockRead(0, 240, 9)));
   ASSERT_EQ(r.size(), 1u);
   auto p = simnet::udpPayload(r[0]);
@@ -300,7 +305,9 @@ TEST_F(CoreTest, RealTimeBlockPlacesEveryFieldOfEveryChannel) {
                 static_cast<std::uint32_t>(last_event[ch] - last_event[ch - 1]))
           << "RUN ch" << ch << " - ch" << ch + 1;
     }
-    EXPECT_EQ(quad(52 + ch), 0u) << "INDEX_LATCH ch" << ch + 1;
+    // INDEX_LATCH: one index seen [31:28], direction up [25], no overflow [24], the count.
+    EXPECT_EQ(quad(52 + ch), (1u << 28) | (1u << 25) | (0x800000u + static_cast<std::uint32_t>(n)))
+        << "INDEX_LATCH ch" << ch + 1;
   }
 }
 

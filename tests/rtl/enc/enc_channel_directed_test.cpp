@@ -192,5 +192,49 @@ TEST(EncChannel, PeriodAtExactlyMax26FitsAndOneMoreOverflows) {
   EXPECT_EQ(ch.top().period_o, (1u << 31) | (1u << 30) | kMax26) << hex(ch.top().period_o);
 }
 
+// The 24-bit count wraps both ways and sets the sticky overflow flag only on the wrap itself
+// (docs/rtl.md section 3): one step short of either end leaves it clear.
+TEST(EncChannel, OverflowSetsOnTheWrapItselfInBothDirections) {
+  Channel ch;
+  ch.top().load_i = 1;
+  ch.top().load_value_i = 0x000001;
+  ch.hold(1);
+  ch.top().load_i = 0;
+  ch.moveTo(-1);  // 1 -> 0: no wrap
+  EXPECT_EQ(ch.top().enc_data_o, 0x00000000u);
+  ch.moveTo(-2);  // 0 -> 0xFFFFFF: wraps
+  EXPECT_EQ(ch.top().enc_data_o, 0x01FFFFFFu);
+  ch.top().load_i = 1;
+  ch.top().load_value_i = 0xFFFFFE;
+  ch.hold(1);
+  ch.top().load_i = 0;
+  ch.moveTo(-1);  // 0xFFFFFE -> 0xFFFFFF: no wrap
+  EXPECT_EQ(ch.top().enc_data_o, 0x00FFFFFFu);
+  ch.moveTo(0);  // wraps to 0
+  EXPECT_EQ(ch.top().enc_data_o, 0x01000000u);
+}
+
+// The error counter (INDEX_STATUS [31:16]) saturates at 0xFFFF (docs/rtl.md section 3).
+TEST(EncChannel, ErrorCounterSaturatesAt0xFFFF) {
+  Channel ch;
+  bool level = false;
+  for (int k = 0; k < 0xFFFF; ++k) {
+    level = !level;
+    ch.top().enc_a_i = level;  // both lines change in one sample: one error each time
+    ch.top().enc_b_i = level;
+    ch.hold(12);
+  }
+  ch.hold(20);
+  ASSERT_EQ(ch.top().index_status_o >> 16, 0xFFFFu);
+  for (int k = 0; k < 3; ++k) {
+    level = !level;
+    ch.top().enc_a_i = level;
+    ch.top().enc_b_i = level;
+    ch.hold(20);
+  }
+  EXPECT_EQ(ch.top().index_status_o >> 16, 0xFFFFu);
+  EXPECT_EQ(ch.count(), 0x800000u);
+}
+
 }  // namespace
 }  // namespace petmoco::test

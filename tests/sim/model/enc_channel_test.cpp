@@ -437,6 +437,32 @@ TEST(EncChannel, RunSaturatesAtMax26AndSetsItsOverflow) {
   EXPECT_EQ(d.ch().period() >> 31, 1u);
 }
 
+TEST(EncChannel, ClosedFormRunIsExactAtTheSaturationBoundary) {
+  // stepSettled(n) (EncBank's fast path) against n single settled edges: reaching Max26 exactly
+  // leaves the overflow clear, the edge after it sets it.
+  EncChannel fast{EncChannelParams{}};
+  EncChannel slow{EncChannelParams{}};
+  const EncChannelInputs idle{};
+  for (int i = 0; i < 40; ++i) {
+    fast.step(idle);
+    slow.step(idle);
+  }
+  ASSERT_TRUE(fast.settled());
+  const std::uint32_t room = kMax26 - (fast.run() & kMax26);
+  fast.stepSettled(std::uint64_t{room} - 1);
+  for (std::uint32_t i = 0; i + 1 < room; ++i) slow.stepSettled();
+  EXPECT_EQ(fast.run(), kMax26 - 1);
+  EXPECT_EQ(slow.run(), fast.run());
+  EncChannel at = fast;
+  at.stepSettled(1);  // exactly to Max26
+  EXPECT_EQ(at.run(), kMax26);
+  fast.stepSettled(2);  // one past it
+  slow.stepSettled();
+  slow.stepSettled();
+  EXPECT_EQ(fast.run(), 0x80000000u | kMax26);
+  EXPECT_EQ(slow.run(), fast.run());
+}
+
 // Forward edges D = 100 cycles apart, the first sampled at step 20 after reset (arming is done by
 // then). Event i is at step 20 + 100 i + (N+3); the first entry holds run since reset: the event
 // edge is step number 20 + 12 + 1 = 33 (steps counted from 1), run_q before it = 32.

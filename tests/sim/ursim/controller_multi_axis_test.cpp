@@ -4,6 +4,7 @@
 // together, the joint speed limit at equality, and a joint limit reached while another joint moves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -92,6 +93,25 @@ TEST(UrControllerMultiAxis, JointSpeedExactlyAtItsLimitRunsTheNextDoubleStops) {
   c.run(0.2);
   EXPECT_EQ(c.state().safety_mode, sm::kProtectiveStop);
   EXPECT_EQ(c.lastStopReason(), StopReason::kJointSpeedLimit);
+}
+
+TEST(UrControllerMultiAxis, SpeedJRampsEveryJointInTheTimeOfTheLeadingOne) {
+  // speedj([0.3, 0, 0, 0, 0, 3.0], a = 10): the leading joint 6 needs 3.0 / 10 = 0.3 s; joint 1
+  // ramps in the same 0.3 s (at 1 rad/s^2), so the joint-space direction is kept.
+  ControllerConfig cfg = ideal();
+  cfg.q_initial = petmoco::ursim::robotSpec(RobotModel::kUr5).q_home;
+  UrController c(cfg);
+  c.run(0.04);
+  c.submitScript("speedj([0.3,0,0,0,0,3.0],10,5)");
+  const double T0 = c.time() + kDt;
+  for (int k = 0; k < 60; ++k) {
+    c.step();
+    const double t = c.time() - T0;
+    const double f = t <= 0 ? 0.0 : std::min(1.0, t / 0.3);
+    ASSERT_NEAR(c.state().qd_actual[0], 0.3 * f, 1e-9) << "t=" << t;
+    ASSERT_NEAR(c.state().qd_actual[5], 3.0 * f, 1e-9) << "t=" << t;
+    ASSERT_NEAR(c.state().qd_actual[2], 0.0, 1e-12) << "t=" << t;
+  }
 }
 
 TEST(UrControllerMultiAxis, JointLimitOnOneJointStopsAllWhileAnotherMoves) {
