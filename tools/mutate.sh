@@ -81,7 +81,7 @@ trap 'echo "mutate.sh: interrupted; restoring" >&2; exit 130' INT TERM HUP
 
 # The test executables behind a label regex (from ctest's JSON listing), for the rebuild.
 targets_for() {
-  ctest --test-dir "$build" -N -L "$1" --show-only=json-v1 2>/dev/null |
+  ctest --test-dir "$build" -N -L "$1" --show-only=json-v1 2>/dev/null | tr -d '\n' |
     grep -o '"command" *: *\[ *"[^"]*"' | sed 's/.*"\([^"]*\)"$/\1/' | xargs -r -n1 basename |
     sort -u
 }

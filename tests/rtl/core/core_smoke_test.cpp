@@ -161,6 +161,15 @@ TEST_F(CoreTest, DropsAndCountsFramesToAnotherPort) {
   EXPECT_EQ(readQuad(12) & 0xFFFFu, 1u);  // ETHRES: one dropped frame
 }
 
+TEST_F(CoreTest, AnswersTheLongestBlockReadOf1440Bytes) {
+  // The limit is inclusive (docs/board.md): 1440 bytes are answered, 1444 are refused (below).
+  auto r = exchange(udpTo(blockRead(0x10, 1440, 3)));
+  ASSERT_EQ(r.size(), 1u);
+  auto p = simnet::udpPayload(r[0]);
+  ASSERT_EQ(p.size(), 1440u + 32);
+  EXPECT_EQ(get32(&p[12]) >> 16, 1440u);
+}
+
 TEST_F(CoreTest, RefusesTooLongBlockReadWithExtraDataOnly) {
   auto r = exchange(udpTo(blockRead(0x10, 1444, 3)));
   ASSERT_EQ(r.size(), 1u);
@@ -243,7 +252,8 @@ TEST_F(CoreTest, WatchdogExpiresOnItsExactCycleAfterResetAndAfterARefresh) {
 // The real-time block with every channel moved differently (docs/registers.md, real-time block):
 // channel k (1..8) takes 5 + k forward steps at its own intervals, so QTR1 != QTR5, PERIOD, RUN and
 // the counts differ from channel to channel and from field to field, and a quadlet placed in the
-// wrong slot shows; an index pulse then latches a different count on each channel. Expected values from the quadrature table and the field formats of docs/rtl.md.
+// wrong slot shows; an index pulse then latches a different count on each channel. Expected values
+// from the quadrature table and the field formats of docs/rtl.md.
 TEST_F(CoreTest, RealTimeBlockPlacesEveryFieldOfEveryChannel) {
   constexpr std::uint32_t kMax26 = 0x3FFFFFF;
   auto gap = [](int ch, int j) { return static_cast<std::uint32_t>(40 + 9 * ch + 2 * j); };
