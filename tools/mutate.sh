@@ -5,7 +5,7 @@
 # tests, and restore the file. A mutant is killed when a test fails, survives when all pass.
 #
 #   tools/mutate.sh [--build-dir DIR] [--list FILE] [--only REGEX] [--jobs N] [--timeout S]
-#                   [--min-score P] [--no-baseline] [--check]
+#                   [--min-score P] [--exclude REGEX] [--no-baseline] [--check]
 #
 # --check only verifies that every entry still applies (nothing is built or changed): the ctest
 # mutation_list_applies runs it in CI, so an edit that moves a mutation's text is noticed at once.
@@ -21,7 +21,7 @@
 #
 # Exit: 0 if the score (killed / (killed + survived)) is at least --min-score (default 95) and no
 # entry failed to apply; 1 otherwise; 2 on a usage error. The file is restored on every exit path,
-# including Ctrl-C (trap), and the build is left rebuilt from the restored sources.
+# including Ctrl-C (trap), and the test executables it built are rebuilt from the restored sources.
 set -uo pipefail
 export LC_ALL=C  # byte offsets in awk and in bash substrings
 
@@ -32,12 +32,15 @@ only=""
 jobs=2
 timeout=600
 min_score=95
+# Wall-clock end-to-end tests (child processes paced to real time) are left out: they are slow,
+# can fail under load, and the same code paths have in-process tests in the same folders.
+exclude='E2e|e2e'
 baseline=1
 check=0
 
 usage() {
-  sed -n '3,25p' "$0" | sed 's/^# \{0,1\}//'
-  echo "defaults: --build-dir $build --list $list --jobs $jobs --timeout $timeout --min-score $min_score"
+  awk 'NR > 2 && /^#/ { sub(/^# ?/, ""); print; next } NR > 2 { exit }' "$0"
+  echo "defaults: --build-dir $build --list $list --jobs $jobs --timeout $timeout --min-score $min_score --exclude '$exclude'"
 }
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -47,6 +50,7 @@ while [[ $# -gt 0 ]]; do
     --jobs) jobs="${2:?}"; shift 2 ;;
     --timeout) timeout="${2:?}"; shift 2 ;;
     --min-score) min_score="${2:?}"; shift 2 ;;
+    --exclude) exclude="${2?}"; shift 2 ;;
     --no-baseline) baseline=0; shift ;;
     --check) check=1; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -86,18 +90,23 @@ targets_for() {
     sort -u
 }
 
-# Rebuild the executables of a label regex; 0 on success.
+# Rebuild the executables of a label regex; 0 on success. Remembers them for the final rebuild.
+declare -A built=()
 rebuild() {
   local -a t
   mapfile -t t < <(targets_for "$1")
   [[ ${#t[@]} -gt 0 ]] || { echo "no test executables for labels $1" >>"$log"; return 1; }
+  local x
+  for x in "${t[@]}"; do built[$x]=1; done
   cmake --build "$build" -j "$jobs" --target "${t[@]}" >>"$log" 2>&1
 }
 
-# Run the tests of a label regex (not soak, not synthesis); 0 if all pass.
+# Run the tests of a label regex (not soak, not synthesis, not --exclude); 0 if all pass.
 run_tests() {
-  ctest --test-dir "$build" -L "$1" -LE 'soak|synth|mutation' --timeout "$timeout" -j "$jobs" \
-    --stop-on-failure >>"$log" 2>&1
+  local -a ex=()
+  [[ -n "$exclude" ]] && ex=(-E "$exclude")
+  ctest --test-dir "$build" -L "$1" -LE 'soak|synth|mutation' "${ex[@]}" --timeout "$timeout" \
+    -j "$jobs" --stop-on-failure >>"$log" 2>&1
 }
 
 # Prints "ok OFFSET COUNT LINE" for the occurrence of ORIG to mutate in FILE (the first after the
@@ -201,10 +210,14 @@ while IFS= read -r line || [[ -n "$line" ]]; do
     if rebuild "$label_re" && run_tests "$label_re"; then
       baseline_ok[$label_re]=1
     else
-      echo "mutate.sh: the tests of $labels fail without a mutation (see the log below)" >&2
-      tail -n 40 "$log" >&2
-      exit 1
+      echo "mutate.sh: the tests of $labels fail without a mutation: its entries are not run" >&2
+      tail -n 30 "$log" >&2
+      baseline_ok[$label_re]=failed
     fi
+  fi
+  if [[ "${baseline_ok[$label_re]:-}" == failed ]]; then
+    printf '%-4s %-9s %-44s %-28s %s\n' "$n" "NO-BASE" "$where" "$labels" "$entry_desc" >>"$table"
+    failed=$((failed + 1)); continue
   fi
 
   IFS= read -r -d '' content <"$root/$file"
@@ -237,8 +250,12 @@ if [[ $check -eq 1 ]]; then
   exit
 fi
 
-# Leave the build as the restored sources say.
-cmake --build "$build" -j "$jobs" >>"$log" 2>&1 || echo "mutate.sh: final rebuild failed" >&2
+# The executables built from mutants are rebuilt from the restored sources (every restored file
+# is newer than what was built from it, so anything else is rebuilt by the next build anyway).
+if [[ ${#built[@]} -gt 0 ]]; then
+  cmake --build "$build" -j "$jobs" --target "${!built[@]}" >>"$log" 2>&1 ||
+    echo "mutate.sh: final rebuild failed" >&2
+fi
 
 cat "$table"
 scored=$((killed + survived))

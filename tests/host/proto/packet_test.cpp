@@ -576,6 +576,7 @@ TEST(ReplyMatch, ChecksWhatTheStockHostChecks) {
   EXPECT_EQ(matchReply(reply, {7, 1, true, 8}), CodecError::kOk);
   EXPECT_EQ(matchReply(reply, {7, kBroadcastNode, true, 8}), CodecError::kOk);
   EXPECT_EQ(matchReply(reply, {8, 1, true, 8}), CodecError::kLabelMismatch);
+  EXPECT_EQ(matchReply(reply, {0, 1, true, 8}), CodecError::kLabelMismatch);  // 0 is a label too
   EXPECT_EQ(matchReply(reply, {7, 2, true, 8}), CodecError::kNodeMismatch);
   EXPECT_EQ(matchReply(reply, {7, 1, false, 0}), CodecError::kTcodeMismatch);
   EXPECT_EQ(matchReply(reply, {7, 1, true, 12}), CodecError::kLengthMismatch);
