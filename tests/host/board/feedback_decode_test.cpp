@@ -73,6 +73,30 @@ TEST(FeedbackDecode, HeaderFieldsFromStatusAndTimestamp) {
   }
 }
 
+TEST(FeedbackDecode, EachStatusFlagComesFromItsOwnBit) {
+  // One STATUS bit at a time (docs/registers.md): power enable [18] (not supply good [19]), relay
+  // on [16] (not relay feedback [17]), watchdog timeout [23] (not [22]); the board normally sets
+  // the pairs together, so only single bits tell them apart.
+  struct Case {
+    std::uint32_t bit;
+    bool watchdog, power, relay;
+  };
+  const Case cases[] = {{1u << 23, true, false, false},  {1u << 22, false, false, false},
+                        {1u << 19, false, false, false}, {1u << 18, false, true, false},
+                        {1u << 17, false, false, false}, {1u << 16, false, false, true}};
+  for (const Case& k : cases) {
+    Block b;
+    for (int ch = 1; ch <= 8; ++ch) idleChannel(b, ch);
+    b.set(1, 0x80000000u | k.bit);
+    Feedback fb;
+    ASSERT_EQ(decodeFeedback(b.bytes.data(), b.bytes.size(), {}, fb), ReadStatus::kOk);
+    EXPECT_EQ(fb.watchdog_timeout, k.watchdog) << std::hex << k.bit;
+    EXPECT_EQ(fb.power_enabled, k.power) << std::hex << k.bit;
+    EXPECT_EQ(fb.relay_on, k.relay) << std::hex << k.bit;
+    EXPECT_EQ(fb.amp_enable, 0) << std::hex << k.bit;
+  }
+}
+
 TEST(FeedbackDecode, SignedCountsAroundMidRangeWithOverflowAndMm) {
   Block b;
   for (int ch = 1; ch <= 8; ++ch) idleChannel(b, ch);
