@@ -11,6 +11,7 @@ namespace petmoco::board {
 namespace {
 
 constexpr std::uint32_t kPos = kVelDirBit;
+constexpr double kT = 1.0 / 49.152e6;  // sysclk period
 constexpr std::uint32_t qtr(std::uint32_t mask, bool positive, std::uint32_t ticks) {
   return (positive ? kVelDirBit : 0u) | (mask << 26) | ticks;
 }
@@ -74,6 +75,19 @@ TEST(EncoderVelocity, PredictionIsCappedAtOneCountPerRunTime) {
   const EncoderVelocity b =
       decodeEncoderVelocity(4000u, qtr(4, false, 1000), qtr(4, false, 1100), 2000u);
   EXPECT_DOUBLE_EQ(b.predicted_cps, -24576.0);
+}
+
+TEST(EncoderVelocity, PredictionCapStartsAtOneCountSinceTheLastEdge) {
+  // RUN = 1000: v_p = 49152 + 5.61e7 * 3000 / 49.152e6 = 52576, 7 % over 1/(1000 T) = 49152:
+  // capped.
+  const EncoderVelocity over =
+      decodeEncoderVelocity(kPos | 4000u, qtr(4, true, 1000), qtr(4, true, 1100), kPos | 1000u);
+  EXPECT_DOUBLE_EQ(over.predicted_cps, 1.0 / (1000 * kT));
+  // RUN = 500: v_p = 49152 + 5.61e7 * 2500 / 49.152e6 = 52005 < 1/(500 T) = 98304: not capped.
+  const EncoderVelocity under =
+      decodeEncoderVelocity(kPos | 4000u, qtr(4, true, 1000), qtr(4, true, 1100), kPos | 500u);
+  EXPECT_NEAR(under.predicted_cps, 49152.0 + under.acceleration_cps2 * 2500 * kT, 1e-6);
+  EXPECT_NEAR(under.predicted_cps, 52005.0, 1.0);
 }
 
 TEST(EncoderVelocity, PredictionNeverChangesSign) {
