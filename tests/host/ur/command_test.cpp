@@ -110,6 +110,28 @@ TEST(UrCommand, ClampsTwistByOneFactorKeepingItsDirection) {
   EXPECT_NEAR(t2[4], 0.5, 1e-15);
 }
 
+TEST(UrCommand, SpeedClampsStartJustAboveTheirLimits) {
+  CommandLimits lim;
+  lim.max_linear_speed = 0.1;
+  lim.max_angular_speed = 0.5;
+  bool clamped = true, stop = true;
+  SpeedL s;
+  s.acceleration = 0.5;
+  s.twist = {0.1, 0.0, 0.0, 0.0, 0.0, 0.5};  // both exactly at their limit: unchanged
+  auto t = std::get<SpeedL>(petmoco::ur::limitCommand(s, lim, &clamped, &stop)).twist;
+  EXPECT_FALSE(clamped);
+  EXPECT_EQ(t[0], 0.1);
+  EXPECT_EQ(t[5], 0.5);
+  s.twist = {0.0, 0.0, 0.0, 0.0, 0.0, 0.75};  // 1.5 x the angular limit: factor 2/3
+  t = std::get<SpeedL>(petmoco::ur::limitCommand(s, lim, &clamped, &stop)).twist;
+  EXPECT_TRUE(clamped);
+  EXPECT_NEAR(t[5], 0.5, 1e-15);
+  s.twist = {0.0, 0.12, 0.0, 0.0, 0.0, 0.0};  // 1.2 x the linear limit
+  t = std::get<SpeedL>(petmoco::ur::limitCommand(s, lim, &clamped, &stop)).twist;
+  EXPECT_TRUE(clamped);
+  EXPECT_NEAR(t[1], 0.1, 1e-15);
+}
+
 TEST(UrCommand, ClampsAccelerationTimeAndDeceleration) {
   CommandLimits lim;
   lim.max_linear_acceleration = 2.0;
