@@ -153,6 +153,51 @@ TEST(ForwardKinematics, MirrorAssemblyModeIsFlaggedImplausible) {
             FkStatus::kConverged);
 }
 
+TEST(ForwardKinematics, HelmetOriginAboveTheEncoderPlaneIsImplausibleEvenWithDescendingStrings) {
+  // The second plausibility rule alone: helmet points 100 mm below the helmet
+  // origin, the origin 5 mm above the encoder plane (z = 85 mm), every string
+  // still descending from its exit.
+  const StringPlatform base = StringPlatform::proposedGeometry();
+  std::array<StringSpec, kNumStrings> specs{};
+  for (int i = 0; i < kNumStrings; ++i) {
+    specs[i] = base.spec(i);
+    specs[i].p_helmet_mm.z() -= 100.0;
+  }
+  const StringPlatform platform(specs, "points below the origin");
+  const Pose above = Pose::fromXyzRpyDeg(0, 0, 90, 0, 0, 0);
+  ASSERT_LT(platform.jacobian(above).col(2).maxCoeff(), 0.0) << "every string descends";
+  const Vector6 l = platform.lengths(above);
+  const Pose guess = Pose::fromXyzRpyDeg(0.5, -0.5, 89, 0.2, 0.1, -0.1);
+  const FkResult r = solveForwardKinematics(platform, l, guess);
+  EXPECT_LT(r.residual_mm, 1e-9);
+  EXPECT_EQ(r.status, FkStatus::kImplausible);
+  // 10 mm below the plane it is plausible.
+  const Pose below = Pose::fromXyzRpyDeg(0, 0, 75, 0, 0, 0);
+  EXPECT_EQ(solveForwardKinematics(platform, platform.lengths(below), guess).status,
+            FkStatus::kConverged);
+}
+
+TEST(ForwardKinematics, ConditionEqualToItsLimitIsNotNearSingular) {
+  // Solved once, then started at the solution (no iteration: the same Jacobian,
+  // the same condition number c): max_condition = c passes, the next double
+  // below c flags it.
+  const StringPlatform platform = StringPlatform::proposedGeometry();
+  const Pose truth = Pose::fromXyzRpyDeg(4, -3, 2, 3, -2, 5);
+  const Vector6 l = platform.lengths(truth);
+  const FkResult first = solveForwardKinematics(platform, l, Pose::identity());
+  ASSERT_EQ(first.status, FkStatus::kConverged);
+  FkOptions at;
+  at.max_condition = first.condition;
+  const FkResult again = solveForwardKinematics(platform, l, first.T_ring_helmet, at);
+  ASSERT_EQ(again.iterations, 0);
+  ASSERT_EQ(again.condition, first.condition);
+  EXPECT_EQ(again.status, FkStatus::kConverged);
+  FkOptions below = at;
+  below.max_condition = std::nextafter(first.condition, 0.0);
+  EXPECT_EQ(solveForwardKinematics(platform, l, first.T_ring_helmet, below).status,
+            FkStatus::kNearSingular);
+}
+
 TEST(ForwardKinematics, JumpBeyondTheStepBoundIsFlaggedImplausible) {
   const StringPlatform platform = StringPlatform::proposedGeometry();
   FkOptions options;
