@@ -83,11 +83,12 @@ TEST(EncoderVelocity, PredictionCapStartsAtOneCountSinceTheLastEdge) {
   const EncoderVelocity over =
       decodeEncoderVelocity(kPos | 4000u, qtr(4, true, 1000), qtr(4, true, 1100), kPos | 1000u);
   EXPECT_DOUBLE_EQ(over.predicted_cps, 1.0 / (1000 * kT));
-  // RUN = 500: v_p = 49152 + 5.61e7 * 2500 / 49.152e6 = 52005 < 1/(500 T) = 98304: not capped.
+  // RUN = 500: a = 800 / (4000 * 4100 * 2100) * 49.152e6^2 = 5.6119e7, v_p = 49152 + a * 2500 T
+  // = 52006.4 < 1/(500 T) = 98304: not capped.
   const EncoderVelocity under =
       decodeEncoderVelocity(kPos | 4000u, qtr(4, true, 1000), qtr(4, true, 1100), kPos | 500u);
   EXPECT_NEAR(under.predicted_cps, 49152.0 + under.acceleration_cps2 * 2500 * kT, 1e-6);
-  EXPECT_NEAR(under.predicted_cps, 52005.0, 1.0);
+  EXPECT_NEAR(under.predicted_cps, 52006.4, 0.1);
 }
 
 TEST(EncoderVelocity, PredictionNeverChangesSign) {
