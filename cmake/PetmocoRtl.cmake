@@ -65,12 +65,12 @@ function(petmoco_add_rtl_test)
   petmoco_add_test(${PT_NAME} SOURCES ${PT_SOURCES} LIBS ${PT_LIBS})
 endfunction()
 
-# petmoco_add_rtl_lint(NAME <test> TOP <module> FILELIST <file.f>): verilator --lint-only -Wall,
-# with the per-case waivers of rtl/lint.vlt.
+# petmoco_add_rtl_lint(NAME <test> TOP <module> FILELIST <file.f> [ARGS ...]): verilator
+# --lint-only -Wall, with the per-case waivers of rtl/lint.vlt (ARGS e.g. -GName=value).
 function(petmoco_add_rtl_lint)
-  cmake_parse_arguments(PL "" "NAME;TOP;FILELIST" "" ${ARGN})
+  cmake_parse_arguments(PL "" "NAME;TOP;FILELIST" "ARGS" ${ARGN})
   add_test(NAME ${PL_NAME}
-    COMMAND ${PETMOCO_VERILATOR_WRAPPER} --lint-only -Wall --top-module ${PL_TOP}
+    COMMAND ${PETMOCO_VERILATOR_WRAPPER} --lint-only -Wall --top-module ${PL_TOP} ${PL_ARGS}
             ${PROJECT_SOURCE_DIR}/rtl/lint.vlt -F ${PL_FILELIST})
   set_tests_properties(${PL_NAME} PROPERTIES LABELS "rtl;lint")
 endfunction()

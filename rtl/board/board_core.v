@@ -3,14 +3,17 @@
 // the register fabric with the real-time block (docs/board.md). Board tops wrap it with pins and
 // the Ethernet chip driver; simulators drive its byte streams directly.
 //
-// Real-time block (quadlets): 0 timestamp | 1 STATUS | 2 DIGIN | 3 temperature (0) |
-//   4-11 ADC (0) | 12-19 ENC_DATA | 20-27 PERIOD | 28-35 QTR1 | 36-43 QTR5 | 44-51 RUN |
-//   52-59 INDEX_LATCH | 60.. 0
+// Real-time block (quadlets, N = NumEnc): 0 timestamp | 1 STATUS | 2 DIGIN | 3 temperature (0) |
+//   4.. ADC (N, 0) | ENC_DATA (N) | PERIOD | QTR1 | QTR5 | RUN | INDEX_LATCH | then 0.
+//   N = 8: ENC_DATA at 12, INDEX_LATCH 52-59 (60 quadlets); N = 4: ENC_DATA at 8, RUN 24-27 (the
+//   Rev 7 QLA block of 28 quadlets), INDEX_LATCH 28-31.
 `default_nettype none
 
 module board_core #(
-  parameter integer DebounceLen      = 9,  // encoder A/B debounce length
-  parameter integer IndexDebounceLen = 9   // encoder index debounce length
+  parameter integer NumEnc           = 8,             // encoder channels: 8 or 4
+  parameter [31:0]  HwVersion        = 32'h44514C41,  // VERSION register ("DQLA")
+  parameter integer DebounceLen      = 9,             // encoder A/B debounce length
+  parameter integer IndexDebounceLen = 9              // encoder index debounce length
 ) (
   input  wire        clk_i,
   input  wire        rst_i,
@@ -28,7 +31,8 @@ module board_core #(
   // encoders
   input  wire [7:0]  enc_a_i,
   input  wire [7:0]  enc_b_i,
-  input  wire [7:0]  enc_i_i,
+  input  wire [7:0]  enc_i_i,       // channels NumEnc..7 unused
+  input  wire [11:0] sw_i,          // QLA {neg, pos, home}[3:0] for DIGIN (NumEnc 4)
   // chip driver status
   input  wire        eth_init_ok_i,
   input  wire        eth_link_i,
@@ -89,13 +93,17 @@ module board_core #(
   wire [31:0] board_rdata, net_rdata, status, digin;
   wire        net_hit;
 
-  board_regs u_board_regs (
+  board_regs #(
+    .NumEnc    (NumEnc),
+    .HwVersion (HwVersion)
+  ) u_board_regs (
     .clk_i          (clk_i),
     .rst_i          (rst_i),
     .board_id_i     (board_id_i),
     .enc_a_i        (enc_a_i),
     .enc_b_i        (enc_b_i),
     .enc_i_i        (enc_i_i),
+    .sw_i           (sw_i),
     .we_i           (bus_we && w_board),
     .waddr_i        (bus_waddr[3:0]),
     .wdata_i        (bus_wdata),
@@ -133,19 +141,26 @@ module board_core #(
   );
 
   // ---- encoders ----
-  wire [31:0] enc_rdata, enc_snap_rdata;
-  wire [5:0]  rt_enc_idx = bus_raddr[5:0] - 6'd12;  // used for quadlets 12..59 only
+  localparam integer SnapBits = $clog2(6 * NumEnc);
+  localparam integer RtEncBaseInt = 4 + NumEnc;      // first ENC_DATA quadlet of the block
+  localparam integer RtEncEndInt  = 4 + 7 * NumEnc;  // one past the last INDEX_LATCH quadlet
+  localparam [15:0]  RtEncBase    = RtEncBaseInt[15:0];
+  localparam [15:0]  RtEncEnd     = RtEncEndInt[15:0];
+
+  wire [31:0]         enc_rdata, enc_snap_rdata;
+  wire [15:0]         rt_enc_off = bus_raddr - RtEncBase;   // used inside the encoder fields only
+  wire [SnapBits-1:0] rt_enc_idx = rt_enc_off[SnapBits-1:0];
 
   enc_bank #(
-    .NumEnc           (8),
+    .NumEnc           (NumEnc),
     .DebounceLen      (DebounceLen),
     .IndexDebounceLen (IndexDebounceLen)
   ) u_enc (
     .clk_i        (clk_i),
     .rst_i        (rst_i),
-    .enc_a_i      (enc_a_i),
-    .enc_b_i      (enc_b_i),
-    .enc_i_i      (enc_i_i),
+    .enc_a_i      (enc_a_i[NumEnc-1:0]),
+    .enc_b_i      (enc_b_i[NumEnc-1:0]),
+    .enc_i_i      (enc_i_i[NumEnc-1:0]),
     .reg_wen_i    (bus_we && w_main && (bus_waddr[7:4] != 4'd0)),
     .reg_waddr_i  (bus_waddr[7:0]),
     .reg_wdata_i  (bus_wdata),
@@ -187,7 +202,7 @@ module board_core #(
       if (bus_raddr == 16'd0)      other_d = ts_snap_q;
       else if (bus_raddr == 16'd1) other_d = status_snap_q;
       else if (bus_raddr == 16'd2) other_d = digin_snap_q;
-      else if (bus_raddr >= 16'd12 && bus_raddr < 16'd60) use_snap_d = 1'b1;
+      else if (bus_raddr >= RtEncBase && bus_raddr < RtEncEnd) use_snap_d = 1'b1;
     end else if (r_chan) begin
       use_enc_d = 1'b1;
     end else if (net_hit) begin
@@ -218,6 +233,10 @@ module board_core #(
   end
 
   assign bus_rdata = use_enc_q ? enc_rdata : use_snap_q ? enc_snap_rdata : other_q;
+
+  // The offset's high bits (outside the encoder fields the index is not used); with 4 channels
+  // the encoder lines 4..7 (board_regs reads all 8 for the 8-channel DIGIN).
+  wire unused = &{1'b0, rt_enc_off, enc_a_i, enc_b_i, enc_i_i};
 
 endmodule
 

@@ -2,19 +2,23 @@
 // Board registers (docs/board.md section 7): STATUS with power, relay and amplifier enables,
 // PHYCTRL, TIMEOUT and the watchdog, constant identification registers, DIGIN.
 //
-//   STATUS read:  [31:28] 8 channels | [27:24] board id | [23] watchdog timeout |
+//   STATUS read:  [31:28] NumEnc channels | [27:24] board id | [23] watchdog timeout |
 //                 [19] supply good (= power) | [18] power | [17] relay feedback | [16] relay |
 //                 [11:8] amp status (= enables) | [3:0] amp enables
 //   STATUS write: [19]/[18] power mask/value, [17]/[16] relay, [11:8] masks of [3:0] amp enables
 `default_nettype none
 
-module board_regs (
+module board_regs #(
+  parameter integer    NumEnc    = 8,             // encoder channels (STATUS [31:28]): 8 or 4
+  parameter [31:0]     HwVersion = 32'h44514C41   // VERSION: "DQLA" (8), "QLA1" 0x514C4131 (4)
+) (
   input  wire        clk_i,
   input  wire        rst_i,
   input  wire [3:0]  board_id_i,
   input  wire [7:0]  enc_a_i,      // raw encoder lines (for DIGIN)
   input  wire [7:0]  enc_b_i,
   input  wire [7:0]  enc_i_i,
+  input  wire [11:0] sw_i,         // QLA switches {neg limit, pos limit, home}[3:0] (NumEnc 4)
   // register writes (board register offset, main space channel 0)
   input  wire        we_i,
   input  wire [3:0]  waddr_i,
@@ -41,7 +45,13 @@ module board_regs (
   reg [15:0] timeout_q, timeout_d;
   reg [23:0] wdog_cnt_q, wdog_cnt_d;
   reg        wdog_flag_q, wdog_flag_d;
-  reg [23:0] dig_s1_q, dig_s2_q;     // synchronizers for DIGIN
+  reg [31:0] dig_s1_q, dig_s2_q;     // synchronizers for DIGIN
+
+  // DIGIN before synchronization: 8 channels {A, B, I}[7:0] in [31:8]; 4 channels as the Rev 7
+  // QLA: [27:24] A, [23:20] B, [19:16] I, [15:12] 0 (no DOUT), [11:8] neg, [7:4] pos, [3:0] home.
+  wire [31:0] dig_raw = (NumEnc == 4)
+      ? {4'd0, enc_a_i[3:0], enc_b_i[3:0], enc_i_i[3:0], 4'd0, sw_i}
+      : {enc_a_i, enc_b_i, enc_i_i, 8'd0};
 
   // The flag as seen now: latched, or the count has just reached the period.
   wire wdog_now = wdog_flag_q | ((timeout_q != 16'd0) && (wdog_cnt_q[23:8] >= timeout_q));
@@ -89,8 +99,8 @@ module board_regs (
       timeout_q   <= TimeoutReset;
       wdog_cnt_q  <= 24'd1;   // as after a refresh: the end of reset counts as a write
       wdog_flag_q <= 1'b0;
-      dig_s1_q    <= 24'd0;
-      dig_s2_q    <= 24'd0;
+      dig_s1_q    <= 32'd0;
+      dig_s2_q    <= 32'd0;
     end else begin
       pwr_q       <= pwr_d;
       relay_q     <= relay_d;
@@ -99,14 +109,16 @@ module board_regs (
       timeout_q   <= timeout_d;
       wdog_cnt_q  <= wdog_cnt_d;
       wdog_flag_q <= wdog_flag_d;
-      dig_s1_q    <= {enc_a_i, enc_b_i, enc_i_i};
+      dig_s1_q    <= dig_raw;
       dig_s2_q    <= dig_s1_q;
     end
   end
 
-  assign status_o = {4'd8, board_id_i, wdog_now, 3'd0, pwr_q, pwr_q, relay_q, relay_q,
+  localparam [3:0] NumEncField = NumEnc[3:0];
+
+  assign status_o = {NumEncField, board_id_i, wdog_now, 3'd0, pwr_q, pwr_q, relay_q, relay_q,
                      4'd0, amp_q, 4'd0, amp_q};
-  assign digin_o  = {dig_s2_q, 8'd0};
+  assign digin_o  = dig_s2_q;
 
   always @* begin
     case (raddr_i)
@@ -114,7 +126,7 @@ module board_regs (
       4'd1:    rdata_o = phyctrl_q;
       4'd2:    rdata_o = 32'd5;           // PHYDATA: a gap count, as a PHY answers
       4'd3:    rdata_o = {16'd0, timeout_q};
-      4'd4:    rdata_o = 32'h44514C41;    // "DQLA"
+      4'd4:    rdata_o = HwVersion;
       4'd7:    rdata_o = 32'd7;           // firmware version
       4'd10:   rdata_o = digin_o;
       default: rdata_o = 32'd0;

@@ -7,6 +7,7 @@
 `default_nettype none
 
 module fpga1394_board #(
+  parameter integer InterfaceBoard = 0,        // 0: 8-channel board, 1: QLA (fpga1394_top)
   parameter integer EthResetCycles = 491520,   // KSZ8851 RSTn low: 10 ms of sysclk
   parameter integer EthWaitCycles  = 2097152,  // wait after the chip reset: 42.7 ms
   parameter integer PorCycles      = 16        // FPGA power-on reset length
@@ -21,6 +22,15 @@ module fpga1394_board #(
   input  wire [7:0]  enc_a_i,
   input  wire [7:0]  enc_b_i,
   input  wire [7:0]  enc_i_i,
+  // ---- QLA home / positive / negative limit switches of axes 1-4 (QLA board only) ----
+  input  wire [3:0]  sw_home_i,
+  input  wire [3:0]  sw_pos_i,
+  input  wire [3:0]  sw_neg_i,
+  // ---- M25P16 configuration PROM ----
+  output wire        prom_sclk_o,
+  output wire        prom_mosi_o,
+  input  wire        prom_miso_i,
+  output wire        prom_cs_n_o,
   // ---- KSZ8851-16MLL ----
   output wire        eth_rst_n_o,
   output wire        eth_cs_n_o,
@@ -92,11 +102,19 @@ module fpga1394_board #(
   );
 
   wire       pwr_enable;
-  wire       relay_on;     // no QLA on this board: relay, amplifiers and watchdog drive no pins
+  wire       relay_on;     // relay, amplifiers, watchdog: registers only; the pins are held off
   wire [3:0] amp_enable;
   wire       wdog_timeout;
 
-  board_core u_core (
+  // The variant decides the channel count and the hardware version the stock host sees:
+  // "DQLA" (8 encoders) for petmoco's board, "QLA1" (4 encoders, Rev 7 QLA block) for a QLA.
+  localparam integer NumEnc    = (InterfaceBoard == 1) ? 4 : 8;
+  localparam [31:0]  HwVersion = (InterfaceBoard == 1) ? 32'h514C4131 : 32'h44514C41;
+
+  board_core #(
+    .NumEnc    (NumEnc),
+    .HwVersion (HwVersion)
+  ) u_core (
     .clk_i          (clk),
     .rst_i          (rst),
     .board_id_i     (board_id),
@@ -112,6 +130,7 @@ module fpga1394_board #(
     .enc_a_i        (enc_a_i),
     .enc_b_i        (enc_b_i),
     .enc_i_i        (enc_i_i),
+    .sw_i           ({sw_neg_i, sw_pos_i, sw_home_i}),
     .eth_init_ok_i  (eth_init_ok),
     .eth_link_i     (eth_link),
     .pwr_enable_o   (pwr_enable),
@@ -123,8 +142,13 @@ module fpga1394_board #(
   assign led_o     = pwr_enable;
   assign eth_8_n_o = 1'b1;  // 16-bit bus mode
 
+  // The PROM interface: deselected and idle (CSn high, SCLK and MOSI low).
+  assign prom_sclk_o = 1'b0;
+  assign prom_mosi_o = 1'b0;
+  assign prom_cs_n_o = 1'b1;
+
   // The PME pin and the outputs that drive nothing on this board (see above).
-  wire unused = &{1'b0, eth_pme_i, relay_on, amp_enable, wdog_timeout};
+  wire unused = &{1'b0, eth_pme_i, relay_on, amp_enable, wdog_timeout, prom_miso_i};
 
 endmodule
 

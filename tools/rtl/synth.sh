@@ -2,10 +2,13 @@
 # SPDX-License-Identifier: MIT
 # Synthesize one firmware top with yosys for the Spartan-6 and print its utilization.
 #   synth.sh --top MODULE --filelist FILE.f [--out DIR] [--family xc6s] [--lut-budget N]
-# Writes DIR/MODULE.edif (for ISE's back end) and DIR/MODULE.stat, and prints LUT/FF/CARRY4
-# counts. Exits 1 if yosys fails or if --lut-budget is given and the design uses more LUTs.
+#            [--param NAME=VALUE ...]
+# Writes DIR/MODULE.edif (for ISE's back end), DIR/MODULE.netlist.v (the mapped netlist, flattened,
+# for checks) and DIR/MODULE.stat, and prints LUT/FF/CARRY4 counts. --param sets a parameter of the
+# top (integer values). Exits 1 if yosys fails or if --lut-budget is given and the design uses
+# more LUTs.
 set -euo pipefail
-top="" filelist="" out="" family="xc6s" lut_budget=""
+top="" filelist="" out="" family="xc6s" lut_budget="" params=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --top) top="$2"; shift 2 ;;
@@ -13,7 +16,8 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --family) family="$2"; shift 2 ;;
     --lut-budget) lut_budget="$2"; shift 2 ;;
-    -h|--help) sed -n '3,7p' "$0"; exit 0 ;;
+    --param) params+=("$2"); shift 2 ;;
+    -h|--help) sed -n '3,10p' "$0"; exit 0 ;;
     *) echo "synth.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -30,9 +34,13 @@ done < "$filelist"
 script="$out/$top.ys"
 {
   for s in "${sources[@]}"; do echo "read_verilog -defer $s"; done
+  for p in "${params[@]}"; do echo "chparam -set ${p%%=*} ${p#*=} $top"; done
   echo "synth_xilinx -family $family -top $top"
   echo "tee -o $out/$top.stat stat"
   echo "write_edif -pvector bra $out/$top.edif"
+  echo "flatten"
+  echo "opt_clean -purge"
+  echo "write_verilog -noattr $out/$top.netlist.v"
 } > "$script"
 yosys -q -l "$out/$top.log" -s "$script" > /dev/null
 stat="$out/$top.stat"

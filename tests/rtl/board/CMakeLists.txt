@@ -11,15 +11,38 @@ petmoco_add_rtl_test(NAME petmoco_test_rtl_board_timing SOURCES board_reference_
   LIBS petmoco_rtl_board_top_reference petmoco::sim_ksz8851)
 target_compile_definitions(petmoco_test_rtl_board_timing PRIVATE PETMOCO_BOARD_REFERENCE_TIMING=1)
 
-petmoco_add_rtl_lint(NAME rtl_lint_board TOP fpga1394_top FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f)
-petmoco_add_rtl_synth(NAME rtl_synth_board TOP fpga1394_top FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f
-                      ARGS --lut-budget 6822)
+# Both interface-board variants of the top (fpga1394_top InterfaceBoard: 0 = 8ch, 1 = qla): lint,
+# synthesis within 25 % of the XC6SLX45's 27 288 LUTs, the UCFs (board pins + that variant's
+# headers) against the top's ports, and the held outputs (1394 PHY reset A6 high, the QLA's power,
+# relay and amplifier lines off...) against the synthesized netlist.
+foreach(variant 8ch qla)
+  if(variant STREQUAL "qla")
+    set(board_param 1)
+  else()
+    set(board_param 0)
+  endif()
+  petmoco_add_rtl_lint(NAME rtl_lint_board_${variant} TOP fpga1394_top
+                       FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f ARGS -GInterfaceBoard=${board_param})
+  petmoco_add_rtl_synth(NAME rtl_synth_board_${variant} TOP fpga1394_top
+                        FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f
+                        ARGS --lut-budget 6822 --param InterfaceBoard=${board_param})
+  set_tests_properties(rtl_synth_board_${variant} PROPERTIES FIXTURES_SETUP synth_board_${variant})
+  add_test(NAME board_ucf_matches_top_${variant}
+    COMMAND ${PROJECT_SOURCE_DIR}/constraints/check_ucf.sh ${PROJECT_SOURCE_DIR}/rtl/board/fpga1394_top.v
+            ${PROJECT_SOURCE_DIR}/constraints/fpga1394_rev21.ucf
+            ${PROJECT_SOURCE_DIR}/constraints/io_${variant}.ucf)
+  add_test(NAME board_held_outputs_${variant}
+    COMMAND ${PROJECT_SOURCE_DIR}/constraints/check_held_outputs.sh
+            ${CMAKE_CURRENT_BINARY_DIR}/rtl_synth_board_${variant}/fpga1394_top.netlist.v
+            ${PROJECT_SOURCE_DIR}/constraints/fpga1394_rev21.ucf
+            ${PROJECT_SOURCE_DIR}/constraints/io_${variant}.ucf)
+  set_tests_properties(board_held_outputs_${variant} PROPERTIES FIXTURES_REQUIRED synth_board_${variant})
+  set_tests_properties(board_ucf_matches_top_${variant} board_held_outputs_${variant}
+                       PROPERTIES LABELS "rtl;rtl/board")
+endforeach()
 
-# The UCF places every pin of the top once (LVCMOS33), and the yosys script reads rtl/board.f.
-add_test(NAME board_ucf_matches_top
-  COMMAND ${PROJECT_SOURCE_DIR}/constraints/check_ucf.sh ${PROJECT_SOURCE_DIR}/rtl/board/fpga1394_top.v
-          ${PROJECT_SOURCE_DIR}/constraints/fpga1394_rev21.ucf)
+# The yosys script for ISE reads rtl/board.f.
 add_test(NAME board_ys_matches_filelist
   COMMAND bash -c "diff <(grep -v '^//' rtl/board.f | sed '/^$/d') <(sed -n 's|^read_verilog -defer rtl/||p' constraints/synth_board.ys)"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(board_ucf_matches_top board_ys_matches_filelist PROPERTIES LABELS "rtl;rtl/board")
+set_tests_properties(board_ys_matches_filelist PROPERTIES LABELS "rtl;rtl/board")

@@ -7,4 +7,6 @@ petmoco_add_rtl_test(NAME petmoco_test_rtl_core
 add_test(NAME core_fuzz_soak COMMAND petmoco_test_rtl_core --gtest_filter=*Fuzzed*)
 set_tests_properties(core_fuzz_soak PROPERTIES LABELS "soak" ENVIRONMENT "PETMOCO_FUZZ_FRAMES=10000000" TIMEOUT 0)
 petmoco_add_rtl_lint(NAME rtl_lint_board_core TOP board_core FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f)
+petmoco_add_rtl_lint(NAME rtl_lint_board_core_4ch TOP board_core FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f
+                     ARGS -GNumEnc=4 -GHwVersion=32'h514C4131)
 petmoco_add_rtl_synth(NAME rtl_synth_board_core TOP board_core FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f)

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Checks a synthesized board netlist against its UCFs: every NET tagged "[out V]" (an output held
+# at the constant level V, e.g. the 1394 PHY reset A6 held high) is driven by an output buffer
+# whose input is the constant V, and every NET with a PULLUP or PULLDOWN is not driven by any
+# buffer (it is an input). The netlist is yosys's `write_verilog -noattr` output after
+# synth_xilinx (tools/rtl/synth.sh writes it as DIR/TOP.netlist.v).
+#   check_held_outputs.sh NETLIST.v FILE.ucf [MORE.ucf ...]
+set -euo pipefail
+netlist="$1"; shift
+[ -f "$netlist" ] || { echo "check_held_outputs.sh: no netlist $netlist" >&2; exit 1; }
+# One line per I/O buffer cell: "TYPE I=<conn> T=<conn> PAD=<net>".
+buffers=$(awk '
+  /^  (OBUF|OBUFT|IOBUF) / { type = $1; cell = 1; i = ""; t = ""; pad = ""; next }
+  cell && /\.I\(/  { s = $0; sub(/.*\.I\(/, "", s); sub(/\).*/, "", s); i = s }
+  cell && /\.T\(/  { s = $0; sub(/.*\.T\(/, "", s); sub(/\).*/, "", s); t = s }
+  cell && /\.(O|IO)\(/ { s = $0; sub(/.*\.(O|IO)\(/, "", s); sub(/\).*/, "", s); pad = s }
+  cell && /\);/ { print type, "I=" i, "T=" t, "PAD=" pad; cell = 0 }
+' "$netlist" | sed 's/\\//g; s/ *\]/]/g; s/PAD= */PAD=/')
+status=0 held=0 inputs=0
+while IFS= read -r line; do
+  net=$(echo "$line" | sed -n 's/^NET "\([^"]*\)".*/\1/p')
+  [ -n "$net" ] || continue
+  if [[ "$line" =~ \[out\ ([01])\] ]]; then
+    v="${BASH_REMATCH[1]}"
+    match=$(echo "$buffers" | awk -v pad="PAD=$net" -v want="I=1'h$v" '
+      $4 == pad && $2 == want && ($1 == "OBUF" || $3 == "T=1'"'"'h0") { print; exit }')
+    if [ -z "$match" ]; then
+      echo "$net: expected an output held at $v, the netlist has: $(echo "$buffers" | awk -v pad="PAD=$net" '$4 == pad' | head -1)"
+      status=1
+    fi
+    held=$((held + 1))
+  elif [[ "$line" =~ PULL(UP|DOWN) ]]; then
+    drv=$(echo "$buffers" | awk -v pad="PAD=$net" '$4 == pad && $3 != "T=1'"'"'h1" { print; exit }')
+    if [ -n "$drv" ]; then
+      echo "$net: has a pull in the UCF but the netlist drives it: $drv"
+      status=1
+    fi
+    inputs=$((inputs + 1))
+  fi
+done < <(cat "$@")
+[ "$held" -gt 0 ] || { echo "check_held_outputs.sh: no [out V] NET in $*"; status=1; }
+[ "$status" -eq 0 ] && echo "$held held outputs driven at their level, $inputs pulled pins not driven"
+exit "$status"
