@@ -14,4 +14,6 @@ target_link_libraries(petmoco_rtl_enc_bank PUBLIC petmoco_rtl_harness)
 petmoco_verilate(TARGET petmoco_rtl_board_core TOP board_core
                  FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f)
 target_link_libraries(petmoco_rtl_board_core PUBLIC petmoco_rtl_harness)
+petmoco_verilate(TARGET petmoco_rtl_prom_if TOP prom_if FILELIST ${PROJECT_SOURCE_DIR}/rtl/prom.f)
+target_link_libraries(petmoco_rtl_prom_if PUBLIC petmoco_rtl_harness)
 add_subdirectory(board)

@@ -4,7 +4,7 @@
 # built), and end to end against a petmoco-vboard child process (both backends) and petmoco-regs.
 # SERIAL: the end-to-end tests run petmoco-vboard children paced to wall time.
 set(sources encoder_velocity_test.cpp feedback_decode_test.cpp board_model_test.cpp
-            board_e2e_test.cpp)
+            board_e2e_test.cpp mcs_test.cpp)
 set(libs petmoco::host petmoco::sim_cosim)
 set(definitions "")
 if(PETMOCO_BUILD_RTL_SIM)
