@@ -10,6 +10,7 @@
 
 #include "petmoco/cosim/lab.hpp"
 #include "petmoco/error.hpp"
+#include "petmoco/ursim/rtde_server.hpp"
 #include "petmoco/ursim/server.hpp"
 #include "petmoco/version.hpp"
 
@@ -24,14 +25,18 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Simulated UR controller: real-time interface packets at 125 Hz in the chosen software "
       "version's layout, the URScript subset speedl/stopl/speedj/stopj/movej (anything else is "
-      "rejected with a logged error), a minimal dashboard, safety stops and transport faults. "
-      "Prints 'petmoco-ursim: rt ADDR:PORT dashboard ADDR:PORT' when listening."};
+      "rejected with a logged error), a minimal dashboard, safety stops and transport faults; "
+      "with --rtde-port also RTDE (protocol 2, recipes, output frequency, input registers, "
+      "petmoco's register-driven control program and its watchdog). Prints 'petmoco-ursim: rt "
+      "ADDR:PORT dashboard ADDR:PORT ...' when listening (and ' rtde ADDR:PORT' at its end)."};
   petmoco::ursim::ServerConfig cfg;
   std::string robot = "ur5";
   std::string sw_version;
   int rt_port = 30003;
   int dash_port = 29999;
   int port_base = -1;
+  int rtde_port = -1;
+  double period_ms = 0.0;
   double latency_ms = cfg.controller.command_latency_s * 1e3;
   double servo_ms = cfg.controller.servo_time_constant_s * 1e3;
   double late_ms = cfg.faults.late_s * 1e3;
@@ -51,8 +56,16 @@ int main(int argc, char** argv) {
   app.add_option("--dashboard-port", dash_port, "Dashboard port (0 = any free port)")
       ->check(CLI::Range(0, 65535));
   app.add_option("--port-base", port_base,
-                 "Shift both ports: real-time = BASE+3, dashboard = BASE-1 (30000 gives UR's)")
-      ->check(CLI::Range(1, 65532));
+                 "Shift the ports: real-time = BASE+3, dashboard = BASE-1, RTDE = BASE+4 "
+                 "(30000 gives UR's)")
+      ->check(CLI::Range(1, 65531));
+  app.add_option("--rtde-port", rtde_port,
+                 "Serve RTDE on this port (0 = any free port; not given: no RTDE unless "
+                 "--port-base)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--period-ms", period_ms,
+                 "Controller period: 8 (CB3, 125 Hz) or 2 (e-Series, 500 Hz); default 8, 2 for 5.10")
+      ->check(CLI::IsMember({8.0, 2.0}));
   app.add_option("--latency-ms", latency_ms, "Extra command-to-motion latency")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--servo-lag-ms", servo_ms, "Servo first-order time constant")
@@ -104,9 +117,15 @@ int main(int argc, char** argv) {
     }
   }
   if (cfg.controller.version == petmoco::ur::RtVersion::kV5_10) cfg.controller.period_s = 0.002;
+  if (period_ms > 0.0) cfg.controller.period_s = period_ms * 1e-3;
   if (port_base >= 0) {
     rt_port = port_base + 3;
     dash_port = port_base - 1;
+    rtde_port = port_base + 4;
+  }
+  if (rtde_port >= 0 && petmoco::ur::isPre3(cfg.controller.version)) {
+    std::cerr << "petmoco-ursim: RTDE needs controller software 3.x or later\n";
+    return 2;
   }
   cfg.rt_port = static_cast<std::uint16_t>(rt_port);
   cfg.dashboard_port = static_cast<std::uint16_t>(dash_port);
@@ -115,12 +134,20 @@ int main(int argc, char** argv) {
   cfg.faults.late_s = late_ms * 1e-3;
 
   petmoco::ursim::UrSimServer server(cfg);
+  petmoco::ursim::RtdeServerConfig rtde_cfg;
+  rtde_cfg.bind_address = cfg.bind_address;
+  rtde_cfg.port = static_cast<std::uint16_t>(rtde_port < 0 ? 0 : rtde_port);
+  petmoco::ursim::RtdeServer rtde(rtde_cfg);
   if (!quiet) {
     server.withController([](petmoco::ursim::UrController& c) {
       c.setLogSink([](std::string_view line) { std::cerr << "petmoco-ursim: " << line << "\n"; });
     });
   }
   try {
+    if (rtde_port >= 0) {
+      rtde.listen();
+      server.addService(&rtde);
+    }
     server.start();
   } catch (const petmoco::Error& e) {
     std::cerr << "petmoco-ursim: " << e.what() << "\n";
@@ -131,7 +158,9 @@ int main(int argc, char** argv) {
   std::cout << "petmoco-ursim: rt " << cfg.bind_address << ":" << server.rtPort() << " dashboard "
             << cfg.bind_address << ":" << server.dashboardPort() << " robot " << robot
             << " version " << petmoco::ur::rtVersionName(cfg.controller.version) << " ("
-            << petmoco::ur::rtPacketSize(cfg.controller.version) << " bytes)" << std::endl;
+            << petmoco::ur::rtPacketSize(cfg.controller.version) << " bytes)";
+  if (rtde_port >= 0) std::cout << " rtde " << cfg.bind_address << ":" << rtde.port();
+  std::cout << std::endl;
   const auto start = std::chrono::steady_clock::now();
   bool estopped = false;
   while (g_stop == 0) {
@@ -157,6 +186,11 @@ int main(int argc, char** argv) {
   });
   std::cout << "petmoco-ursim: packets " << server.packetsSent() << " clients "
             << server.clientsAccepted() << " scripts accepted " << accepted << " rejected "
-            << rejected << std::endl;
+            << rejected;
+  if (rtde_port >= 0) {
+    std::cout << " rtde clients " << rtde.clientsAccepted() << " data packages "
+              << rtde.dataPackagesSent();
+  }
+  std::cout << std::endl;
   return 0;
 }

@@ -4,6 +4,8 @@
 
 #include <chrono>
 
+#include "petmoco/ur/rtde_protocol.hpp"
+
 namespace petmoco::app {
 
 using control::EncoderSample;
@@ -31,7 +33,9 @@ void UrRobotIo::convert(const ur::RobotState& in, RobotState& out) noexcept {
   for (int i = 0; i < 6; ++i) out.tcp_twist[i] = in.tcp_speed[static_cast<std::size_t>(i)];
   const bool running = !in.has_robot_mode || in.robot_mode == ur::robot_mode::kRunning;
   const bool normal = !in.has_safety_mode || in.safety_mode == ur::safety_mode::kNormal;
-  out.ready = running && normal;
+  // RTDE: the control program must be playing (runtime_state 2) for the registers to move it.
+  const bool playing = !in.has_runtime_state || in.runtime_state == ur::rtde::runtime_state::kPlaying;
+  out.ready = running && normal && playing;
 }
 
 bool UrRobotIo::waitForState(RobotState& out, std::int64_t timeout_ns) noexcept {

@@ -108,15 +108,19 @@ void UrController::reject(std::string_view line, std::string_view why) {
 }
 
 void UrController::submitScript(std::string_view line) {
+  if (collectProgramLine(line, time_)) return;
   pending_.push_back(Pending{time_ + config_.command_latency_s, std::string(line)});
 }
 
 void UrController::submitScript(std::string_view line, double arrival_s) {
+  if (collectProgramLine(line, arrival_s)) return;
   pending_.push_back(Pending{arrival_s + config_.command_latency_s, std::string(line)});
 }
 
 void UrController::abortProgram() noexcept {
   // Velocity stays continuous: kNone in joint space decelerates what is left (see runProgram).
+  control_.running = false;
+  watchdog_.armed = false;  // "all watchdogs are removed on program stop"
   program_ = Program::kNone;
   space_ = Space::kJoint;
   t_end_ = std::numeric_limits<double>::infinity();
@@ -206,7 +210,12 @@ void UrController::execute(const ScriptCommand& c, std::string_view line) {
     return;
   }
   ++accepted_;
-  // A new top-level statement replaces the running program.
+  // A new top-level statement replaces the running program (also the RTDE control program).
+  if (control_.running) stopControlProgram("replaced by a new program");
+  startMotion(c);
+}
+
+void UrController::startMotion(const ScriptCommand& c) {
   const bool cartesian = c.kind == ScriptKind::kSpeedL || c.kind == ScriptKind::kStopL;
   if (cartesian && space_ != Space::kCartesian) {
     v_ref_ = kin_.jacobian(q_ref_) * qd_ref_;
@@ -387,6 +396,10 @@ void UrController::step() {
   while (!pending_.empty() && time_ > pending_.front().due + 1e-9) {
     const Pending p = std::move(pending_.front());
     pending_.pop_front();
+    if (p.line.rfind("def ", 0) == 0) {
+      startProgram(p.line);
+      continue;
+    }
     ScriptCommand cmd;
     std::string error;
     if (!parseScriptLine(p.line, cmd, error)) {
@@ -395,6 +408,8 @@ void UrController::step() {
     }
     execute(cmd, p.line);
   }
+
+  applyRegisterWrites();  // RTDE inputs received before this cycle, likewise
 
   // 2. The program (or a stop) sets the commanded joint velocity for the end of this cycle.
   const Vector6 qd_ref_old = qd_ref_;
@@ -409,6 +424,7 @@ void UrController::step() {
       power_ = Power::kOff;
     }
   } else {
+    if (control_.running) runControlProgram(dt);
     runProgram(dt);
     if (space_ == Space::kCartesian) {
       const Matrix6 J = kin_.jacobian(q_ref_);
@@ -528,6 +544,7 @@ void UrController::updateState() {
                                      : ur::safety_mode::kNormal;
   s.safety_status = s.safety_mode;
   s.program_state = program_ == Program::kNone ? 1 : 2;  // unverified numbering (reference 1.6)
+  s.runtime_state = runtimeState();
   const ur::RtLayout& l = ur::rtLayout(config_.version);
   s.has_tcp_target = l.tcp_pose_target >= 0;
   s.has_robot_mode = l.robot_mode >= 0;

@@ -176,7 +176,9 @@ void UrSimServer::loop() {
       if (cl->in.size() > 65536) cl->in.clear();  // no newline in 64 KiB: not URScript
     }
 
+    for (CycleService* s : services_) s->beforeStep(controller_);
     controller_.step();
+    for (CycleService* s : services_) s->afterStep(controller_);
     const std::size_t n = controller_.packet(packet.data(), packet.size());
 
     for (auto& cl : clients) {

@@ -137,6 +137,9 @@ struct RobotState {
   double speed_scaling = 1.0;
   int program_state = kInvalidMode;
   int safety_status = kInvalidMode;
+  /// RTDE runtime_state (program state: 0 stopping, 1 stopped, 2 playing, 3 pausing, 4 paused,
+  /// 5 resuming); RTDE only, the real-time interface does not send it.
+  int runtime_state = kInvalidMode;
 
   bool has_tcp_target = false;
   bool has_robot_mode = false;
@@ -145,6 +148,7 @@ struct RobotState {
   bool has_speed_scaling = false;
   bool has_program_state = false;
   bool has_safety_status = false;
+  bool has_runtime_state = false;
 };
 
 /// Outcome of decodeRtPacket.

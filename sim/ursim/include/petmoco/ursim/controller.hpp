@@ -9,8 +9,10 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "petmoco/ur/rt_packet.hpp"
+#include "petmoco/ursim/rtde_registers.hpp"
 #include "petmoco/ursim/script.hpp"
 #include "petmoco/ursim/ur_robot.hpp"
 
@@ -76,11 +78,16 @@ class UrController {
   explicit UrController(ControllerConfig config = {});
 
   /// Queues one script line received at the current controller time (see command_latency_s).
+  /// A program "def name():" ... "end" arrives as several lines and is queued whole at its "end";
+  /// the only program the simulator runs is petmoco's RTDE control program (rtde_program.hpp).
   void submitScript(std::string_view line);
   /// Queues one line received at controller time `arrival_s`, which may lie inside the cycle that
   /// just ended (a lock-step co-simulation steps the controller ahead of the commands that cannot
   /// affect that cycle): it takes effect in the first cycle starting after arrival + latency.
   void submitScript(std::string_view line, double arrival_s);
+  /// Queues RTDE input-register writes received at controller time `arrival_s` (NaN: now); they
+  /// take effect like a line received then (the first cycle starting after arrival + latency).
+  void submitRegisterWrites(const RegisterWrite* writes, std::size_t n, double arrival_s);
   /// Advances one period: applies due lines, runs the program, integrates.
   void step();
   /// Steps until time() has advanced by `seconds` (rounded to whole periods).
@@ -119,6 +126,15 @@ class UrController {
   /// Also send log lines here (e.g. stderr in the tool).
   void setLogSink(std::function<void(std::string_view)> sink) { sink_ = std::move(sink); }
 
+  /// The registers RTDE and the control program share.
+  const RtdeRegisters& registers() const noexcept { return registers_; }
+  /// The RTDE control program (running while it executes, stopped by a new program, a stop, its
+  /// watchdog or invalid register values).
+  const ControlProgramState& controlProgram() const noexcept { return control_; }
+  const RtdeWatchdog& watchdog() const noexcept { return watchdog_; }
+  /// runtime_state as RTDE reports it (2 playing while a program runs, else 1 stopped).
+  int runtimeState() const noexcept;
+
   const UrKinematics& kinematics() const noexcept { return kin_; }
   const ControllerConfig& config() const noexcept { return config_; }
 
@@ -128,6 +144,13 @@ class UrController {
   enum class Power : std::uint8_t { kOff, kIdle, kRunning };
 
   void execute(const ScriptCommand& cmd, std::string_view line);
+  void startMotion(const ScriptCommand& cmd);
+  // The RTDE control program and registers (resident_program.cpp).
+  bool collectProgramLine(std::string_view line, double arrival_s);
+  void startProgram(const std::string& text);
+  void applyRegisterWrites();
+  void runControlProgram(double dt);
+  void stopControlProgram(const char* why);
   void reject(std::string_view line, std::string_view why);
   void logLine(std::string message);
   void protectiveStop(StopReason reason, const std::string& detail);
@@ -150,6 +173,16 @@ class UrController {
     std::string line;
   };
   std::deque<Pending> pending_;
+  struct PendingWrites {
+    double due;
+    std::vector<RegisterWrite> writes;
+  };
+  std::deque<PendingWrites> pending_writes_;
+  std::string program_text_;  // a def ... end program being received
+  bool collecting_program_ = false;
+  RtdeRegisters registers_;
+  RtdeWatchdog watchdog_;
+  ControlProgramState control_;
 
   Program program_ = Program::kNone;
   Space space_ = Space::kJoint;

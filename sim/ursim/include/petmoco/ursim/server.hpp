@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "petmoco/ursim/controller.hpp"
 
@@ -32,6 +33,16 @@ struct ServerConfig {
   Faults faults{};
 };
 
+/// Work the server does every cycle under its lock, beside the real-time port (e.g. RTDE).
+class CycleService {
+ public:
+  virtual ~CycleService() = default;
+  /// Before the controller steps: accept clients, read their input.
+  virtual void beforeStep(UrController& controller) = 0;
+  /// After the step: send what the cycle produced.
+  virtual void afterStep(UrController& controller) = 0;
+};
+
 /// Owns a UrController and a thread that steps it at its period against the steady clock, sends
 /// one packet per cycle to every client on the real-time port, runs the script lines they send
 /// and answers the dashboard.
@@ -51,6 +62,9 @@ class UrSimServer {
   std::uint64_t packetsSent() const noexcept { return packets_sent_.load(); }
   std::uint64_t clientsAccepted() const noexcept { return clients_accepted_.load(); }
 
+  /// Adds a service run every cycle (before start(); it must outlive the server's thread).
+  void addService(CycleService* service) { services_.push_back(service); }
+
   /// Runs `fn` on the controller under the server's lock (inject stops, read state).
   void withController(const std::function<void(UrController&)>& fn);
 
@@ -69,6 +83,7 @@ class UrSimServer {
   std::atomic<std::uint64_t> packets_sent_{0};
   std::atomic<std::uint64_t> clients_accepted_{0};
   std::thread thread_;
+  std::vector<CycleService*> services_;
 };
 
 }  // namespace petmoco::ursim
