@@ -12,7 +12,10 @@
 #include "petmoco/ur/connection.hpp"
 #include "petmoco/ur/rt_client.hpp"
 #include "petmoco/ur/rt_packet.hpp"
+#include "petmoco/ur/rtde_client.hpp"
+#include "petmoco/ur/rtde_program.hpp"
 #include "petmoco/ursim/controller.hpp"
+#include "petmoco/ursim/rtde_in_process.hpp"
 #include "petmoco/ursim/server.hpp"
 
 namespace {
@@ -42,6 +45,84 @@ void BM_DecodePacket(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * p.size()));
 }
 BENCHMARK(BM_DecodePacket)->DenseRange(0, 8);
+
+// A ByteStream that forwards to the simulator's stream during set-up and afterwards replays one
+// recorded data package forever (reads) and discards writes: the RTDE client alone.
+class ReplayStream final : public petmoco::ur::ByteStream {
+ public:
+  explicit ReplayStream(petmoco::ur::ByteStream& setup) : setup_(&setup) {}
+  void replay(std::vector<std::uint8_t> bytes) {
+    bytes_ = std::move(bytes);
+    setup_ = nullptr;
+  }
+  long read(std::uint8_t* buf, std::size_t cap, std::chrono::microseconds t) noexcept override {
+    if (setup_ != nullptr) return setup_->read(buf, cap, t);
+    const std::size_t n = std::min(cap, bytes_.size() - pos_);
+    std::copy(bytes_.begin() + static_cast<long>(pos_),
+              bytes_.begin() + static_cast<long>(pos_ + n), buf);
+    pos_ = (pos_ + n) % bytes_.size();
+    return static_cast<long>(n);
+  }
+  bool write(const std::uint8_t* p, std::size_t n) noexcept override {
+    return setup_ == nullptr || setup_->write(p, n);
+  }
+  bool isOpen() const noexcept override { return true; }
+
+ private:
+  petmoco::ur::ByteStream* setup_;
+  std::vector<std::uint8_t> bytes_;
+  std::size_t pos_ = 0;
+};
+
+petmoco::ursim::ControllerConfig eSeries() {
+  petmoco::ursim::ControllerConfig cfg;
+  cfg.version = RtVersion::kV5_10;
+  cfg.period_s = 0.002;
+  return cfg;
+}
+
+// One RTDE cycle of the client alone: cut and decode one 18-field data package (as ursim's
+// session sends it) into RobotState, then write one speedl into the registers.
+void BM_RtdeClientCycle(benchmark::State& state) {
+  petmoco::ursim::UrController controller(eSeries());
+  petmoco::ursim::InProcessRtdeStream sim(controller);
+  ReplayStream stream(sim);
+  petmoco::ur::RtdeClient client(stream);
+  client.setup();
+  controller.step();
+  stream.replay(sim.captureCycle());
+  petmoco::ur::SpeedL s;
+  s.twist = {0.01, 0.02, -0.03, 0.1, 0.0, 0.2};
+  s.acceleration = 5.0;
+  s.time_s = 0.008;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(client.waitForState(std::chrono::microseconds(0)));
+    benchmark::DoNotOptimize(client.send(s));
+  }
+  state.SetLabel("decode 1 data package + write 1 command");
+}
+BENCHMARK(BM_RtdeClientCycle);
+
+// One 2 ms cycle in lock-step: the simulator steps (UR5, the control program running speedl from
+// the registers), its session encodes the outputs, the client decodes them and answers.
+void BM_RtdeLockStepCycle(benchmark::State& state) {
+  petmoco::ursim::UrController controller(eSeries());
+  petmoco::ursim::InProcessRtdeStream sim(controller);
+  petmoco::ur::RtdeClient client(sim);
+  client.setup();
+  petmoco::ursim::submitProgram(controller, petmoco::ur::rtde::formatControlScript(25.0, 0.002));
+  petmoco::ur::SpeedL s;
+  s.twist = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  s.acceleration = 5.0;
+  s.time_s = 0.008;
+  for (auto _ : state) {
+    controller.step();
+    benchmark::DoNotOptimize(client.waitForState(std::chrono::microseconds(0)));
+    benchmark::DoNotOptimize(client.send(s));
+  }
+  state.SetLabel("simulator step + session + client");
+}
+BENCHMARK(BM_RtdeLockStepCycle);
 
 // Framing + decode + missed-cycle accounting of a stream fed in 1500-byte reads.
 void BM_StreamFeed(benchmark::State& state) {

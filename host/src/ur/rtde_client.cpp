@@ -284,6 +284,7 @@ bool RtdeClient::waitForState(std::chrono::microseconds timeout) noexcept {
   if (!stream_->isOpen() || !started_) return false;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::uint64_t before = rtde_stats_.data_packages;
+  int drains = 0;  // bounded: a peer that never pauses cannot keep us here
   for (;;) {
     rtde::PackageView p;
     while (framer_.next(p)) handle(p);
@@ -296,6 +297,7 @@ bool RtdeClient::waitForState(std::chrono::microseconds timeout) noexcept {
     }
     if (rtde_stats_.data_packages > before) {
       // Drain what is already here without waiting (the newest state wins).
+      if (++drains > 8) return true;
       const long n = stream_->read(framer_.writePtr(), framer_.writable(),
                                    std::chrono::microseconds(0));
       if (n > 0) {
