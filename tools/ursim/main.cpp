@@ -63,8 +63,9 @@ int main(int argc, char** argv) {
                  "Serve RTDE on this port (0 = any free port; not given: no RTDE unless "
                  "--port-base)")
       ->check(CLI::Range(0, 65535));
-  app.add_option("--period-ms", period_ms,
-                 "Controller period: 8 (CB3, 125 Hz) or 2 (e-Series, 500 Hz); default 8, 2 for 5.10")
+  app.add_option(
+         "--period-ms", period_ms,
+         "Controller period: 8 (CB3, 125 Hz) or 2 (e-Series, 500 Hz); default 8, 2 for 5.10")
       ->check(CLI::IsMember({8.0, 2.0}));
   app.add_option("--latency-ms", latency_ms, "Extra command-to-motion latency")
       ->check(CLI::Range(0.0, 1000.0));

@@ -34,7 +34,8 @@ void UrRobotIo::convert(const ur::RobotState& in, RobotState& out) noexcept {
   const bool running = !in.has_robot_mode || in.robot_mode == ur::robot_mode::kRunning;
   const bool normal = !in.has_safety_mode || in.safety_mode == ur::safety_mode::kNormal;
   // RTDE: the control program must be playing (runtime_state 2) for the registers to move it.
-  const bool playing = !in.has_runtime_state || in.runtime_state == ur::rtde::runtime_state::kPlaying;
+  const bool playing =
+      !in.has_runtime_state || in.runtime_state == ur::rtde::runtime_state::kPlaying;
   out.ready = running && normal && playing;
 }
 

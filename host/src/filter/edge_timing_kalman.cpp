@@ -9,10 +9,10 @@
 namespace petmoco::filter {
 namespace {
 
-constexpr double kGateSigma = 8.0;        // innovations beyond this many sigma are skipped
-constexpr double kBoundVariance = 2.5e-3; // counts^2: the count interval's edges are exact
+constexpr double kGateSigma = 8.0;         // innovations beyond this many sigma are skipped
+constexpr double kBoundVariance = 2.5e-3;  // counts^2: the count interval's edges are exact
 constexpr double kMinVariance = 1e-9;
-constexpr double kMaxGapS = 0.5;          // a longer gap restarts the filter
+constexpr double kMaxGapS = 0.5;  // a longer gap restarts the filter
 
 }  // namespace
 
@@ -89,8 +89,7 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t
         const double rel = 2.0 * edge_var / (s.cycle_s * s.cycle_s);  // two edge times
         const double jerk_term = std::sqrt(config_.jerk_psd * s.cycle_s) * s.cycle_s / 24.0;
         measure(Eigen::Vector3d(0.0, 1.0, -tau_v), v, v * v * rel + jerk_term * jerk_term);
-        if (config_.use_acceleration && s.acceleration_valid && s.qtr1_s > 0.0 &&
-            s.qtr5_s > 0.0) {
+        if (config_.use_acceleration && s.acceleration_valid && s.qtr1_s > 0.0 && s.qtr5_s > 0.0) {
           const double prev = s.cycle_s - s.qtr1_s + s.qtr5_s;  // the previous full cycle
           if (prev > 0.0) {
             const double dt_c = 0.5 * (s.qtr1_s + s.qtr5_s);  // between the two centres
@@ -98,8 +97,7 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t
             const double a = sign * (4.0 / s.cycle_s - 4.0 / prev) / dt_c;
             // Q1 and Q5 each span two edge times.
             const double sd = 4.0 / (s.cycle_s * prev) * std::sqrt(4.0 * edge_var) / dt_c;
-            const double tau_a =
-                s.since_edge_s + 0.5 * (0.5 * s.cycle_s + s.qtr1_s + 0.5 * prev);
+            const double tau_a = s.since_edge_s + 0.5 * (0.5 * s.cycle_s + s.qtr1_s + 0.5 * prev);
             const double jerk_a = std::sqrt(config_.jerk_psd * (tau_a + dt_c));
             measure(Eigen::Vector3d(0.0, 0.0, 1.0), a, sd * sd + jerk_a * jerk_a);
           }

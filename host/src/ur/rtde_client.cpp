@@ -44,9 +44,7 @@ enum Field : std::size_t {
   kNumFields
 };
 
-std::string packageName(PackageType t) {
-  return std::string(1, static_cast<char>(t));
-}
+std::string packageName(PackageType t) { return std::string(1, static_cast<char>(t)); }
 
 // Checks a setup reply's types against the controller's variable table for our names.
 void checkRecipe(std::string_view names, std::string_view types, rtde::Direction direction,
@@ -121,9 +119,9 @@ rtde::PackageView RtdeClient::awaitReply(PackageType type) {
       throw TimeoutError("rtde: no reply to '" + packageName(type) + "' within " +
                          std::to_string(config_.reply_timeout.count()) + " ms");
     }
-    const long n = stream_->read(
-        framer_.writePtr(), framer_.writable(),
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+    const long n =
+        stream_->read(framer_.writePtr(), framer_.writable(),
+                      std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
     if (n < 0) throw NetworkError("rtde: the controller closed the connection");
     framer_.commit(static_cast<std::size_t>(n));
     stats_.bytes_received += static_cast<std::uint64_t>(n);
@@ -133,8 +131,8 @@ rtde::PackageView RtdeClient::awaitReply(PackageType type) {
 void RtdeClient::setup() {
   started_ = false;
   // 'V': protocol 2.
-  writeAll(out_.data(), rtde::encodeRequestProtocolVersion(out_.data(), out_.size(),
-                                                            rtde::kProtocolVersion));
+  writeAll(out_.data(),
+           rtde::encodeRequestProtocolVersion(out_.data(), out_.size(), rtde::kProtocolVersion));
   bool accepted = false;
   if (!rtde::decodeAcceptReply(awaitReply(PackageType::kRequestProtocolVersion), accepted)) {
     throw ProtocolError("rtde: malformed reply to the protocol version request");
@@ -152,8 +150,8 @@ void RtdeClient::setup() {
     throw ConfigError("rtde: the output frequency must be positive");
   }
   std::vector<std::uint8_t> big(rtde::kMaxPackageSize);
-  writeAll(big.data(), rtde::encodeSetupOutputs(big.data(), big.size(), config_.frequency_hz,
-                                                kOutputRecipe));
+  writeAll(big.data(),
+           rtde::encodeSetupOutputs(big.data(), big.size(), config_.frequency_hz, kOutputRecipe));
   std::uint8_t id = 0;
   std::string_view types;
   {
@@ -270,8 +268,8 @@ void RtdeClient::handle(const rtde::PackageView& p) noexcept {
     rtde::MessageLevel level{};
     ++rtde_stats_.text_messages;
     if (rtde::decodeTextMessage(p, message, source, level)) {
-      const std::size_t n = message.size() < last_text_.size() - 1 ? message.size()
-                                                                    : last_text_.size() - 1;
+      const std::size_t n =
+          message.size() < last_text_.size() - 1 ? message.size() : last_text_.size() - 1;
       std::memcpy(last_text_.data(), message.data(), n);
       last_text_[n] = '\0';
     }
@@ -298,8 +296,8 @@ bool RtdeClient::waitForState(std::chrono::microseconds timeout) noexcept {
     if (rtde_stats_.data_packages > before) {
       // Drain what is already here without waiting (the newest state wins).
       if (++drains > 8) return true;
-      const long n = stream_->read(framer_.writePtr(), framer_.writable(),
-                                   std::chrono::microseconds(0));
+      const long n =
+          stream_->read(framer_.writePtr(), framer_.writable(), std::chrono::microseconds(0));
       if (n > 0) {
         framer_.commit(static_cast<std::size_t>(n));
         stats_.bytes_received += static_cast<std::uint64_t>(n);
@@ -308,9 +306,9 @@ bool RtdeClient::waitForState(std::chrono::microseconds timeout) noexcept {
       return true;
     }
     const auto now = std::chrono::steady_clock::now();
-    const auto left = now >= deadline ? std::chrono::microseconds(0)
-                                      : std::chrono::duration_cast<std::chrono::microseconds>(
-                                            deadline - now);
+    const auto left = now >= deadline
+                          ? std::chrono::microseconds(0)
+                          : std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
     const long n = stream_->read(framer_.writePtr(), framer_.writable(), left);
     if (n < 0) {
       ++stats_.disconnects;

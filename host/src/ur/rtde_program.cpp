@@ -79,9 +79,9 @@ std::string fill(std::string_view tmpl, const std::string& watchdog, const std::
 // Reads the number at text[pos...] (digits, '.', 'e', '-', '+').
 bool readNumber(std::string_view text, std::size_t& pos, double& value) {
   std::size_t end = pos;
-  while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) ||
-                               text[end] == '.' || text[end] == 'e' || text[end] == '-' ||
-                               text[end] == '+')) {
+  while (end < text.size() &&
+         (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.' ||
+          text[end] == 'e' || text[end] == '-' || text[end] == '+')) {
     ++end;
   }
   if (end == pos || end - pos > 32) return false;
@@ -131,8 +131,8 @@ ControlRegisters toControlRegisters(const Command& command, const CommandLimits&
     for (std::size_t i = 0; i < 6; ++i) r.twist[i] = s->twist[i];
     r.acceleration = s->acceleration;
     r.time_s = s->time_s;
-    r.angular_acceleration = s->angular_acceleration > 0.0 ? s->angular_acceleration
-                                                           : s->acceleration;
+    r.angular_acceleration =
+        s->angular_acceleration > 0.0 ? s->angular_acceleration : s->acceleration;
   } else if (const auto* sl = std::get_if<StopL>(&c)) {
     r.command = ControlCommand::kStopL;
     r.acceleration = sl->deceleration;

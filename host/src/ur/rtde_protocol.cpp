@@ -116,8 +116,8 @@ RecipeStatus parseTypeList(std::string_view types, Recipe& recipe,
       if (!recipe.add(t)) status = RecipeStatus::kTooMany;
     } else {
       status = name == kNotFoundName ? RecipeStatus::kNotFound
-               : name == kInUseName ? RecipeStatus::kInUse
-                                 : RecipeStatus::kBadType;
+               : name == kInUseName  ? RecipeStatus::kInUse
+                                     : RecipeStatus::kBadType;
     }
     if (status != RecipeStatus::kOk && bad_index != nullptr) *bad_index = i;
   });
@@ -333,7 +333,7 @@ void DataReader::getIntVector(std::size_t f, std::int64_t* out) const noexcept {
   for (std::size_t i = 0; i < 6; ++i) {
     const std::uint32_t raw = proto::loadBe32(p + 4 * i);
     out[i] = t == DataType::kVector6Int32 ? static_cast<std::int32_t>(raw)
-                                           : static_cast<std::int64_t>(raw);
+                                          : static_cast<std::int64_t>(raw);
   }
 }
 

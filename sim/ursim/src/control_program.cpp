@@ -16,7 +16,8 @@ using ur::rtde::RegisterKind;
 constexpr std::size_t kMaxProgramBytes = 65536;
 
 std::string_view trimRight(std::string_view s) noexcept {
-  while (!s.empty() && (s.back() == '\r' || s.back() == '\n' || s.back() == ' ' || s.back() == '\t'))
+  while (!s.empty() &&
+         (s.back() == '\r' || s.back() == '\n' || s.back() == ' ' || s.back() == '\t'))
     s.remove_suffix(1);
   return s;
 }
@@ -153,8 +154,8 @@ void UrController::stopControlProgram(const char* why) {
 void UrController::runControlProgram(double /*dt*/) {
   // The RTDE watchdog: no write of its register within 1/min_frequency stops the program.
   if (watchdog_.armed && watchdog_.min_frequency_hz > 0.0) {
-    const double last = std::max(registers_.lastWrite(watchdog_.kind, watchdog_.index),
-                                 watchdog_.armed_at_s);
+    const double last =
+        std::max(registers_.lastWrite(watchdog_.kind, watchdog_.index), watchdog_.armed_at_s);
     const double limit = 1.0 / watchdog_.min_frequency_hz;
     if (time_ - last > limit + 1e-9 && watchdog_.action != RtdeWatchdog::Action::kIgnore) {
       std::ostringstream os;

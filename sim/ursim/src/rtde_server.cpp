@@ -26,7 +26,8 @@ struct RtdeServer::Client {
     std::vector<std::uint8_t>& out = session->output();
     std::size_t sent = 0;
     while (sent < out.size() && !closed) {
-      const ssize_t k = ::send(fd, out.data() + sent, out.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+      const ssize_t k =
+          ::send(fd, out.data() + sent, out.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
       if (k > 0) {
         sent += static_cast<std::size_t>(k);
         continue;

@@ -58,9 +58,10 @@ bool RtdeInputOwnership::claim(std::string_view name, const void* session, bool*
 }
 
 void RtdeInputOwnership::release(std::string_view name, const void* session) {
-  owners_.erase(std::remove_if(owners_.begin(), owners_.end(),
-                               [&](const auto& o) { return o.second == session && o.first == name; }),
-                owners_.end());
+  owners_.erase(
+      std::remove_if(owners_.begin(), owners_.end(),
+                     [&](const auto& o) { return o.second == session && o.first == name; }),
+      owners_.end());
 }
 
 void RtdeInputOwnership::releaseAll(const void* session) {
@@ -81,8 +82,8 @@ void RtdeSession::queue(std::size_t n) {
 }
 
 void RtdeSession::message(const std::string& text, ur::rtde::MessageLevel level) {
-  queue(ur::rtde::encodeTextMessage(scratch_.data(), scratch_.size(), text, "petmoco-ursim",
-                                    level));
+  queue(
+      ur::rtde::encodeTextMessage(scratch_.data(), scratch_.size(), text, "petmoco-ursim", level));
 }
 
 void RtdeSession::receive(const std::uint8_t* data, std::size_t n, double arrival_s) {
@@ -131,8 +132,8 @@ void RtdeSession::handle(const ur::rtde::PackageView& p, double arrival_s) {
     }
     case PackageType::kPause:
       started_ = false;
-      queue(ur::rtde::encodeAcceptReply(scratch_.data(), scratch_.size(), PackageType::kPause,
-                                        true));
+      queue(
+          ur::rtde::encodeAcceptReply(scratch_.data(), scratch_.size(), PackageType::kPause, true));
       return;
     case PackageType::kDataPackage:
       return inputData(p, arrival_s);
@@ -189,8 +190,8 @@ void RtdeSession::setupOutputs(const ur::rtde::PackageView& p) {
 
 void RtdeSession::setupInputs(const ur::rtde::PackageView& p) {
   const std::string_view names(reinterpret_cast<const char*>(p.payload), p.size);
-  bool ok = negotiated_ && !started_ && !names.empty() && names.size() <= ur::rtde::kMaxNamesBytes &&
-            inputs_.size() < 255;
+  bool ok = negotiated_ && !started_ && !names.empty() &&
+            names.size() <= ur::rtde::kMaxNamesBytes && inputs_.size() < 255;
   std::string why = !negotiated_ ? "negotiate protocol version 2 first"
                     : started_   ? "setup while synchronising is not allowed; pause first"
                                  : "malformed input setup";
@@ -238,8 +239,8 @@ void RtdeSession::setupInputs(const ur::rtde::PackageView& p) {
     }
     message(why, ur::rtde::MessageLevel::kError);
   }
-  queue(ur::rtde::encodeSetupReply(scratch_.data(), scratch_.size(), PackageType::kSetupInputs,
-                                   id, types));
+  queue(ur::rtde::encodeSetupReply(scratch_.data(), scratch_.size(), PackageType::kSetupInputs, id,
+                                   types));
 }
 
 void RtdeSession::inputData(const ur::rtde::PackageView& p, double arrival_s) {

@@ -109,8 +109,9 @@ std::vector<std::uint8_t> rtdeReply(const std::vector<std::uint8_t>& p) {
                              "VECTOR6D,VECTOR6D,UINT64,VECTOR6D,INT32,VECTOR6INT32,INT32,INT32,"
                              "DOUBLE,UINT32,INT32");
     case ref::kI:
-      return ref::setupReply(ref::kI, 1, "INT32,INT32,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,"
-                                         "DOUBLE,DOUBLE,DOUBLE");
+      return ref::setupReply(ref::kI, 1,
+                             "INT32,INT32,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,"
+                             "DOUBLE,DOUBLE,DOUBLE");
     case ref::kS:
       return ref::acceptReply(ref::kS, true);
     default:

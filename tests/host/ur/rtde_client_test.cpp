@@ -2,13 +2,14 @@
 // RtdeClient against a scripted controller that answers with packages from the RTDE guide's
 // tables (rtde_reference_packages.hpp): the handshake bytes, every refusal, state decoding,
 // missed cycles, text messages, framing errors and the command registers it writes.
+#include "petmoco/ur/rtde_client.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "petmoco/error.hpp"
-#include "petmoco/ur/rtde_client.hpp"
 #include "rtde_fake_stream.hpp"
 #include "rtde_reference_packages.hpp"
 
@@ -66,10 +67,10 @@ Bytes dataPackage(double t, double x, std::int32_t robot_mode, std::uint32_t run
   for (int f = 0; f < 8; ++f) {  // target_q ... target_TCP_speed: 8 x VECTOR6D
     for (int i = 0; i < 6; ++i) p.f64(x + f + 0.1 * i);
   }
-  p.u64(0x8000000000000005ull);                    // actual_digital_input_bits
-  for (int i = 0; i < 6; ++i) p.f64(30.0 + i);     // joint_temperatures
-  p.i32(robot_mode);                               // robot_mode
-  for (int i = 0; i < 6; ++i) p.i32(253);          // joint_mode
+  p.u64(0x8000000000000005ull);                     // actual_digital_input_bits
+  for (int i = 0; i < 6; ++i) p.f64(30.0 + i);      // joint_temperatures
+  p.i32(robot_mode);                                // robot_mode
+  for (int i = 0; i < 6; ++i) p.i32(253);           // joint_mode
   p.i32(1).i32(1).f64(0.75).u32(runtime).i32(ack);  // safety mode/status, scaling, runtime, ack
   return p.finish();
 }
@@ -86,8 +87,7 @@ TEST(RtdeClient, HandshakeSendsTheGuidesPackagesInOrder) {
   EXPECT_EQ(s.requests[0], ref::requestProtocolVersion(2));
   EXPECT_EQ(s.requests[1], ref::getUrControlVersion());
   EXPECT_EQ(s.requests[2], ref::setupOutputs(500.0, std::string(RtdeClient::outputRecipe())));
-  EXPECT_EQ(s.requests[3],
-            ref::setupInputs(std::string(petmoco::ur::rtde::controlInputRecipe())));
+  EXPECT_EQ(s.requests[3], ref::setupInputs(std::string(petmoco::ur::rtde::controlInputRecipe())));
   EXPECT_EQ(s.requests[4], ref::start());
   EXPECT_EQ(client.controllerVersion().major, 5u);
   EXPECT_EQ(client.controllerVersion().minor, 10u);

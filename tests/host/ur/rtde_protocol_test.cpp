@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The RTDE codec against packages built from the RTDE guide's tables by an independent writer
 // (rtde_reference_packages.hpp), plus two byte vectors published in the UR Client Library's tests.
+#include "petmoco/ur/rtde_protocol.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "petmoco/ur/rtde_program.hpp"
-#include "petmoco/ur/rtde_protocol.hpp"
 #include "petmoco/ur/rtde_variables.hpp"
 #include "rtde_reference_packages.hpp"
 
@@ -54,9 +55,9 @@ TEST(RtdeCodec, RepliesMatchTheGuidesLayouts) {
                                             rtde::PackageType::kRequestProtocolVersion, true),
                     buf),
             ref::acceptReply(ref::kV, true));
-  EXPECT_EQ(encoded(rtde::encodeAcceptReply(buf, sizeof buf, rtde::PackageType::kStart, false),
-                    buf),
-            (Bytes{0x00, 0x04, 0x53, 0x00}));
+  EXPECT_EQ(
+      encoded(rtde::encodeAcceptReply(buf, sizeof buf, rtde::PackageType::kStart, false), buf),
+      (Bytes{0x00, 0x04, 0x53, 0x00}));
   EXPECT_EQ(encoded(rtde::encodeUrControlVersion(buf, sizeof buf, {5, 10, 3, 1234}), buf),
             ref::urControlVersion(5, 10, 3, 1234));
   EXPECT_EQ(encoded(rtde::encodeSetupReply(buf, sizeof buf, rtde::PackageType::kSetupOutputs, 1,
@@ -103,8 +104,8 @@ TEST(RtdeCodec, DecodesTheReferencePackages) {
 
 TEST(RtdeCodec, MalformedPayloadsAreRejected) {
   bool ok = false;
-  EXPECT_FALSE(rtde::decodeAcceptReply(view(Bytes{0, 5, 'V', 1, 1}), ok));   // two bytes
-  EXPECT_FALSE(rtde::decodeAcceptReply(view(Bytes{0, 4, 'V', 2}), ok));      // not 0/1
+  EXPECT_FALSE(rtde::decodeAcceptReply(view(Bytes{0, 5, 'V', 1, 1}), ok));  // two bytes
+  EXPECT_FALSE(rtde::decodeAcceptReply(view(Bytes{0, 4, 'V', 2}), ok));     // not 0/1
   rtde::ControllerVersion cv;
   EXPECT_FALSE(rtde::decodeUrControlVersion(view(Bytes{0, 7, 'v', 0, 0, 0, 5}), cv));
   std::string_view msg, src;
@@ -248,10 +249,9 @@ TEST(RtdeCodec, TypeListsReportNotFoundAndInUseByIndex) {
 
 TEST(RtdeFramer, CutsSplitAndCoalescedStreams) {
   Bytes stream;
-  std::vector<Bytes> packages = {ref::acceptReply(ref::kV, true),
-                                 ref::urControlVersion(5, 10, 0, 0),
-                                 ref::textMessage("hi", "src", 3),
-                                 ref::setupReply(ref::kO, 1, "DOUBLE,VECTOR6D")};
+  std::vector<Bytes> packages = {
+      ref::acceptReply(ref::kV, true), ref::urControlVersion(5, 10, 0, 0),
+      ref::textMessage("hi", "src", 3), ref::setupReply(ref::kO, 1, "DOUBLE,VECTOR6D")};
   for (int i = 0; i < 20; ++i) {
     for (const Bytes& p : packages) stream.insert(stream.end(), p.begin(), p.end());
   }
@@ -278,7 +278,8 @@ TEST(RtdeFramer, CutsSplitAndCoalescedStreams) {
 }
 
 TEST(RtdeFramer, BadHeadersBreakTheStream) {
-  for (const Bytes& junk : {Bytes{0x00, 0x02, 'V'}, Bytes{0x20, 0x00, 'U'}, Bytes{0x00, 0x04, 'X', 0}}) {
+  for (const Bytes& junk :
+       {Bytes{0x00, 0x02, 'V'}, Bytes{0x20, 0x00, 'U'}, Bytes{0x00, 0x04, 'X', 0}}) {
     rtde::Framer f;
     f.push(junk.data(), junk.size());
     rtde::PackageView p;

@@ -13,8 +13,8 @@
 namespace petmoco::test::rtde_ref {
 
 /// Package type letters of the guide.
-inline constexpr std::uint8_t kV = 'V', kv = 'v', kM = 'M', kU = 'U', kO = 'O', kI = 'I',
-                              kS = 'S', kP = 'P';
+inline constexpr std::uint8_t kV = 'V', kv = 'v', kM = 'M', kU = 'U', kO = 'O', kI = 'I', kS = 'S',
+                              kP = 'P';
 
 /// Appends big-endian values; finish() writes the uint16 size (header included) in front.
 class Package {
@@ -24,7 +24,9 @@ class Package {
     bytes_.push_back(v);
     return *this;
   }
-  Package& u16(std::uint16_t v) { return u8(static_cast<std::uint8_t>(v >> 8)).u8(static_cast<std::uint8_t>(v & 0xFF)); }
+  Package& u16(std::uint16_t v) {
+    return u8(static_cast<std::uint8_t>(v >> 8)).u8(static_cast<std::uint8_t>(v & 0xFF));
+  }
   Package& u32(std::uint32_t v) {
     for (int s = 24; s >= 0; s -= 8) u8(static_cast<std::uint8_t>(v >> s));
     return *this;

@@ -79,8 +79,8 @@ TEST(RtdeSession, NegotiatesRecipesAndSendsAtTheOutputFrequency) {
   r = talk(s, pkg(rtde::encodeStart(buf, sizeof buf), buf));
   EXPECT_EQ(r.back(), (Bytes{0, 4, 'S', 0}));
   r = talk(s, pkg(rtde::encodeSetupOutputs(buf, sizeof buf, 125,
-                                               "timestamp,actual_q,output_int_register_24"),
-                      buf));
+                                           "timestamp,actual_q,output_int_register_24"),
+                  buf));
   EXPECT_EQ(r.back()[3], 1);
   EXPECT_EQ(std::string(r.back().begin() + 4, r.back().end()), "DOUBLE,VECTOR6D,INT32");
   r = talk(s, pkg(rtde::encodeStart(buf, sizeof buf), buf));
@@ -130,12 +130,12 @@ TEST(RtdeSession, TwoClientsCannotWriteTheSameInputs) {
   std::uint8_t buf[4096];
   for (auto* s : {&a, &b}) talk(*s, pkg(rtde::encodeRequestProtocolVersion(buf, 4096, 2), buf));
   auto r = talk(a, pkg(rtde::encodeSetupInputs(buf, sizeof buf,
-                                                   "input_int_register_24,input_double_register_1"),
-                           buf));
+                                               "input_int_register_24,input_double_register_1"),
+                       buf));
   EXPECT_EQ(r.back()[3], 1);
   r = talk(b, pkg(rtde::encodeSetupInputs(buf, sizeof buf,
-                                              "input_double_register_2,input_int_register_24"),
-                      buf));
+                                          "input_double_register_2,input_int_register_24"),
+                  buf));
   EXPECT_EQ(r.back()[3], 0);
   EXPECT_EQ(std::string(r.back().begin() + 4, r.back().end()), "DOUBLE,IN_USE");
   // b's refused setup released input_double_register_2 again; a disconnecting frees the rest.
@@ -221,7 +221,8 @@ TEST(RtdeControl, CommandToTargetLatencyIsTwoCycles) {
     double t_moved = -1;
     for (int k = 0; k < 10 && t_moved < 0; ++k) {
       ls.cycle(&go);
-      if (std::fabs(ls.client.latest().tcp_speed_target[0]) > 1e-9) t_moved = ls.client.latest().time_s;
+      if (std::fabs(ls.client.latest().tcp_speed_target[0]) > 1e-9)
+        t_moved = ls.client.latest().time_s;
     }
     EXPECT_NEAR(t_moved - t_sent, 2 * period, 1e-9) << "period " << period;
   }
@@ -288,7 +289,8 @@ TEST(RtdeControl, TheWatchdogStopsTheProgramWhenTheHostGoesQuiet) {
   EXPECT_EQ(ls.client.latest().runtime_state, rtde::runtime_state::kStopped);
   EXPECT_NEAR(ls.controller.state().tcp_speed[0], 0.0, 1e-9);
   bool logged = false;
-  for (const auto& line : ls.controller.log()) logged |= line.find("RTDE watchdog") != std::string::npos;
+  for (const auto& line : ls.controller.log())
+    logged |= line.find("RTDE watchdog") != std::string::npos;
   EXPECT_TRUE(logged);
   // Commands no longer move it: the program must be uploaded again.
   for (int k = 0; k < 50; ++k) ls.cycle(&cmd);
@@ -305,8 +307,8 @@ TEST(RtdeControl, InvalidRegistersAndNewProgramsStopTheControlProgram) {
     std::uint8_t buf[256];
     rtde::Recipe in;
     in.id = 1;
-    rtde::parseTypeList("INT32,INT32,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE",
-                        in, nullptr);
+    rtde::parseTypeList(
+        "INT32,INT32,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE,DOUBLE", in, nullptr);
     rtde::DataWriter w(buf, sizeof buf, in);
     w.setInt(0, 1);
     w.setInt(1, 7);
@@ -333,7 +335,8 @@ TEST(RtdeControl, InvalidRegistersAndNewProgramsStopTheControlProgram) {
     EXPECT_FALSE(ls.controller.controlProgram().running);  // refused while protective stopped
     // Other def programs are rejected, never run.
     const auto rejected = ls.controller.scriptsRejected();
-    petmoco::ursim::submitProgram(ls.controller, "def other():\n  speedl([0.1,0,0,0,0,0],1,1)\nend\n");
+    petmoco::ursim::submitProgram(ls.controller,
+                                  "def other():\n  speedl([0.1,0,0,0,0,0],1,1)\nend\n");
     for (int k = 0; k < 3; ++k) ls.cycle(&stop);
     EXPECT_EQ(ls.controller.scriptsRejected(), rejected + 1);
   }

@@ -13,17 +13,17 @@ namespace petmoco::filter {
 /// One encoder's sample as the estimator needs it: the count and the edge-timing fields already
 /// turned into durations (the board layer does that: PERIOD, QTR1, QTR5, RUN and their flags).
 struct EdgeTiming {
-  std::int32_t count = 0;   ///< Position (counts).
-  bool timing = false;      ///< The edge-timing fields below are present.
-  double tick_s = 0.0;      ///< Timing clock period T (1/49.152 MHz on the board).
+  std::int32_t count = 0;  ///< Position (counts).
+  bool timing = false;     ///< The edge-timing fields below are present.
+  double tick_s = 0.0;     ///< Timing clock period T (1/49.152 MHz on the board).
   /// Duration of the last full cycle (the last 4 edges), (PERIOD + 4) T: each quarter holds its
   /// cycles - 1 (docs/registers.md).
   double cycle_s = 0.0;
-  double qtr1_s = 0.0;       ///< Newest quarter (QTR1 + 1) T.
-  double qtr5_s = 0.0;       ///< Quarter four edges earlier (QTR5 + 1) T.
-  double since_edge_s = 0.0; ///< Time since the newest edge, RUN T.
-  bool positive = false;     ///< Direction of the newest edge (PERIOD [30]).
-  bool last_edge_up = false; ///< Direction of the last legal edge (RUN [30]).
+  double qtr1_s = 0.0;        ///< Newest quarter (QTR1 + 1) T.
+  double qtr5_s = 0.0;        ///< Quarter four edges earlier (QTR5 + 1) T.
+  double since_edge_s = 0.0;  ///< Time since the newest edge, RUN T.
+  bool positive = false;      ///< Direction of the newest edge (PERIOD [30]).
+  bool last_edge_up = false;  ///< Direction of the last legal edge (RUN [30]).
   /// The last cycle is 4 edges of one direction: no overflow, no direction change (PERIOD [29]
   /// and QTR5's direction), no illegal edge, not partial.
   bool cycle_valid = false;

@@ -15,11 +15,11 @@ namespace petmoco::ur::rtde {
 /// The registers of the control program (the "upper range" 24..47, which fieldbus adapters do not
 /// claim; fixed, because they are written into the program text).
 namespace control_register {
-inline constexpr int kCommand = 24;     ///< input_int_register: ControlCommand
-inline constexpr int kSequence = 25;    ///< input_int_register: +1 per command; watchdog variable
-inline constexpr int kTwist = 24;       ///< input_double_register 24..29: vx vy vz wx wy wz
-inline constexpr int kAcceleration = 30;         ///< input_double_register: a (m/s^2, rad/s^2)
-inline constexpr int kTime = 31;                 ///< input_double_register: speedl t (s)
+inline constexpr int kCommand = 24;       ///< input_int_register: ControlCommand
+inline constexpr int kSequence = 25;      ///< input_int_register: +1 per command; watchdog variable
+inline constexpr int kTwist = 24;         ///< input_double_register 24..29: vx vy vz wx wy wz
+inline constexpr int kAcceleration = 30;  ///< input_double_register: a (m/s^2, rad/s^2)
+inline constexpr int kTime = 31;          ///< input_double_register: speedl t (s)
 inline constexpr int kAngularAcceleration = 32;  ///< input_double_register: speedl aRot
 inline constexpr int kAcknowledge = 24;  ///< output_int_register: last sequence the program saw
 }  // namespace control_register

@@ -164,8 +164,8 @@ std::size_t forEachName(std::string_view list, Fn&& fn) {
   if (list.empty()) return 0;
   for (;;) {
     const std::size_t comma = list.find(',', start);
-    const std::string_view name =
-        list.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view name = list.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     fn(index++, name);
     if (comma == std::string_view::npos) return index;
     start = comma + 1;
@@ -179,9 +179,9 @@ class DataReader {
   /// recipe's.
   bool bind(const Recipe& recipe, const PackageView& package) noexcept;
 
-  double getDouble(std::size_t field) const noexcept;          ///< DOUBLE
-  std::int64_t getInt(std::size_t field) const noexcept;       ///< BOOL, UINT8, UINT32, INT32
-  std::uint64_t getUint64(std::size_t field) const noexcept;   ///< UINT64 (others widened)
+  double getDouble(std::size_t field) const noexcept;         ///< DOUBLE
+  std::int64_t getInt(std::size_t field) const noexcept;      ///< BOOL, UINT8, UINT32, INT32
+  std::uint64_t getUint64(std::size_t field) const noexcept;  ///< UINT64 (others widened)
   /// VECTOR3D / VECTOR6D into `out` (3 or 6 values).
   void getVector(std::size_t field, double* out) const noexcept;
   /// VECTOR6INT32 / VECTOR6UINT32 into `out` (6 values).

@@ -16,9 +16,9 @@ namespace petmoco::ursim {
 
 struct RtdeServerConfig {
   std::string bind_address = "127.0.0.1";
-  std::uint16_t port = 30004;        ///< 0 = an ephemeral port (see port()).
-  std::size_t max_clients = 8;       ///< Further connections are closed at once.
-  std::size_t max_output = 1u << 20; ///< A client that stops reading is closed.
+  std::uint16_t port = 30004;         ///< 0 = an ephemeral port (see port()).
+  std::size_t max_clients = 8;        ///< Further connections are closed at once.
+  std::size_t max_output = 1u << 20;  ///< A client that stops reading is closed.
 };
 
 class RtdeServer final : public CycleService {
