@@ -55,12 +55,16 @@ class ReplayStream final : public petmoco::ur::ByteStream {
     bytes_ = std::move(bytes);
     setup_ = nullptr;
   }
+  /// The next cycle's package becomes readable (once).
+  void arm() noexcept { armed_ = true; }
   long read(std::uint8_t* buf, std::size_t cap, std::chrono::microseconds t) noexcept override {
     if (setup_ != nullptr) return setup_->read(buf, cap, t);
+    if (!armed_) return 0;
     const std::size_t n = std::min(cap, bytes_.size() - pos_);
     std::copy(bytes_.begin() + static_cast<long>(pos_),
               bytes_.begin() + static_cast<long>(pos_ + n), buf);
     pos_ = (pos_ + n) % bytes_.size();
+    if (pos_ == 0) armed_ = false;
     return static_cast<long>(n);
   }
   bool write(const std::uint8_t* p, std::size_t n) noexcept override {
@@ -72,6 +76,7 @@ class ReplayStream final : public petmoco::ur::ByteStream {
   petmoco::ur::ByteStream* setup_;
   std::vector<std::uint8_t> bytes_;
   std::size_t pos_ = 0;
+  bool armed_ = false;
 };
 
 petmoco::ursim::ControllerConfig eSeries() {
@@ -96,8 +101,12 @@ void BM_RtdeClientCycle(benchmark::State& state) {
   s.acceleration = 5.0;
   s.time_s = 0.008;
   for (auto _ : state) {
+    stream.arm();
     benchmark::DoNotOptimize(client.waitForState(std::chrono::microseconds(0)));
     benchmark::DoNotOptimize(client.send(s));
+  }
+  if (client.stats().packets != static_cast<std::uint64_t>(state.iterations())) {
+    state.SkipWithError("not one package per cycle");
   }
   state.SetLabel("decode 1 data package + write 1 command");
 }

@@ -21,6 +21,10 @@ EncoderInterface::EncoderInterface(const kin::StringPlatform& platform,
       tracker_(platform, config.fk),
       pose_filters_(makeFilters(config.filter_window)),
       twist_filters_(makeFilters(config.filter_window)),
+      kalman_{filter::EdgeTimingKalman(config.kalman), filter::EdgeTimingKalman(config.kalman),
+              filter::EdgeTimingKalman(config.kalman), filter::EdgeTimingKalman(config.kalman),
+              filter::EdgeTimingKalman(config.kalman), filter::EdgeTimingKalman(config.kalman)},
+      estimator_(config.estimator),
       rate_source_(config.rate_source) {}
 
 const char* toString(RateSource source) noexcept {
@@ -35,10 +39,21 @@ const char* toString(RateSource source) noexcept {
   return "?";
 }
 
+const char* toString(Estimator estimator) noexcept {
+  switch (estimator) {
+    case Estimator::kMovingAverage:
+      return "moving-average";
+    case Estimator::kEdgeTimingKalman:
+      return "edge-timing-kalman";
+  }
+  return "?";
+}
+
 void EncoderInterface::reset(const kin::Pose& pose) noexcept {
   tracker_.reset(pose);
   for (auto& f : pose_filters_) f.reset();
   for (auto& f : twist_filters_) f.reset();
+  kalman_reset_ = true;
   have_previous_ = false;
 }
 
@@ -48,6 +63,7 @@ control::HeadMeasurement EncoderInterface::process(const control::EncoderSample&
   m.t_ns = sample.t_ns;
   m.sequence = ++sequence_;
   m.lengths_mm = platform_->lengthsFromCounts(sample.counts);
+  if (estimator_ == Estimator::kEdgeTimingKalman) return processKalman(sample, m);
 
   const kin::FkResult fk = tracker_.update(m.lengths_mm);
   m.fk_status = fk.status;
@@ -89,6 +105,59 @@ control::HeadMeasurement EncoderInterface::process(const control::EncoderSample&
     m.e_xdot[i] = twist_filters_[k].push(m.twist_raw[i]);
   }
   m.filter_ready = pose_filters_[0].ready();
+  last_ = m;
+  return m;
+}
+
+control::HeadMeasurement EncoderInterface::processKalman(const control::EncoderSample& sample,
+                                                         control::HeadMeasurement& m) noexcept {
+  // Per string: count + edge timing -> position, rate, acceleration (counts) at the sample time.
+  const double t_s = static_cast<double>(sample.t_ns) * kSPerNs;
+  const kin::Vector6& offsets = platform_->offsets();
+  const kin::Vector6& cpm = platform_->countsPerMm();
+  kin::Vector6 lengths, rates, accels;
+  for (int i = 0; i < kin::kNumStrings; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    filter::EdgeSample in;
+    in.count = sample.counts[k];
+    if (sample.timing_valid) {
+      in.timing = sample.timing[k];
+      in.velocity_cps = sample.count_rates_cps[i];
+      in.acceleration_cps2 = sample.count_accel_cps2[i];
+    }
+    if (kalman_reset_) kalman_[k].reset(in.count, t_s);
+    const filter::EdgeTimingEstimate& e = kalman_[k].update(in, t_s);
+    lengths[i] = offsets[i] + e.position / cpm[i];
+    rates[i] = e.velocity / cpm[i];
+    accels[i] = e.acceleration / cpm[i];
+  }
+  kalman_reset_ = false;
+  m.rates_mm_s = rates;
+
+  const kin::FkResult fk = tracker_.update(lengths);
+  m.fk_status = fk.status;
+  m.fk_iterations = fk.iterations;
+  m.fk_residual_mm = fk.residual_mm;
+  m.fk_condition = fk.condition;
+  m.T_ring_helmet = fk.T_ring_helmet;
+  if (fk.status != kin::FkStatus::kConverged) {
+    ++counters_.fk_failures;
+    m.e_x = last_.e_x;
+    m.e_xdot = last_.e_xdot;
+    m.e_xddot = last_.e_xddot;
+    m.twist_raw = last_.twist_raw;
+    m.filter_ready = last_.filter_ready;
+    last_ = m;
+    return m;
+  }
+  m.twist_raw = platform_->twistFromStringRates(m.T_ring_helmet, rates);
+  m.e_x.head<3>() = m.T_ring_helmet.translation_mm;
+  m.e_x.tail<3>() = kin::logSo3(m.T_ring_helmet.rotation);
+  m.e_xdot = m.twist_raw;
+  // Acceleration: J x_ddot = l_ddot - J_dot x_dot; the J_dot term (of order |omega| |v|, a few
+  // mm/s^2 for head motion) is left out.
+  m.e_xddot = platform_->twistFromStringRates(m.T_ring_helmet, accels);
+  m.filter_ready = true;
   last_ = m;
   return m;
 }

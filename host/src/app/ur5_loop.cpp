@@ -2,6 +2,8 @@
 // The 125 Hz UR5 loop: safety checks, equation 1, command limits, speedl or stop.
 #include "petmoco/app/ur5_loop.hpp"
 
+#include <limits>
+
 namespace petmoco::app {
 namespace {
 
@@ -12,7 +14,19 @@ constexpr double kSPerNs = 1e-9;
 using control::RobotCommand;
 using control::SafetyReason;
 
-Ur5Loop::Ur5Loop(const Ur5LoopConfig& config) noexcept : config_(config), safety_(config.safety) {}
+namespace {
+control::PredictiveConfig predictiveOf(const Ur5LoopConfig& c) noexcept {
+  control::PredictiveConfig p = c.predictive;
+  p.speedl_acceleration_m_s2 = c.speedl_acceleration_m_s2;
+  p.robot.period_s = c.nominal_period_s;
+  p.p_tcp_ring_m = c.compensation.p_tcp_ring_m;
+  p.R_tcp_ring = c.compensation.R_tcp_ring;
+  return p;
+}
+}  // namespace
+
+Ur5Loop::Ur5Loop(const Ur5LoopConfig& config) noexcept
+    : config_(config), safety_(config.safety), predictor_(predictiveOf(config)) {}
 
 void Ur5Loop::requestStop(std::int64_t now_ns) noexcept {
   safety_.report(control::SafetyEvent{now_ns, SafetyReason::kOperatorStop, 0.0, 0.0});
@@ -37,9 +51,26 @@ const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
   SafetyReason reason = SafetyReason::kNone;
   if (!safety_.stopped()) reason = safety_.checkRobot(robot, now_ns);
   if (!safety_.stopped()) reason = safety_.checkMeasurement(measurement, now_ns, c.clearance_mm);
+  c.predicted_clearance_mm = std::numeric_limits<double>::quiet_NaN();
+  c.horizon_s = 0.0;
+  const bool predictive = config_.controller == Ur5Controller::kPredictive;
   if (!safety_.stopped()) {
-    c.terms = control::computeCompensation(measurement->e_x, measurement->e_xdot, robot,
-                                           config_.compensation);
+    if (predictive) {
+      const control::PredictiveTerms& p = predictor_.step(*measurement, robot, now_ns);
+      c.terms = p.terms;
+      c.horizon_s = p.horizon_s;
+      // The safety checks see the prediction as well as the measurement.
+      predicted_ = *measurement;
+      predicted_.T_ring_helmet = p.T_ring_helmet_predicted;
+      predicted_.e_x.head<3>() = p.T_ring_helmet_predicted.translation_mm;
+      predicted_.e_x.tail<3>() = kin::logSo3(p.T_ring_helmet_predicted.rotation);
+      reason = safety_.checkMeasurement(&predicted_, now_ns, c.predicted_clearance_mm);
+    } else {
+      c.terms = control::computeCompensation(measurement->e_x, measurement->e_xdot, robot,
+                                             config_.compensation);
+    }
+  }
+  if (!safety_.stopped()) {
     kin::Vector6 twist = c.terms.tcp_twist;
     reason = safety_.limitCommand(twist, dt_s, now_ns);
     if (!safety_.stopped()) {
@@ -47,9 +78,11 @@ const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
       c.command.twist = twist;
       c.command.acceleration_m_s2 = config_.speedl_acceleration_m_s2;
       c.command.time_s = config_.speedl_time_s;
+      if (predictive) predictor_.commandSent(twist);
       return c;
     }
   }
+  if (predictive) predictor_.commandSent(kin::Vector6::Zero());
   c.reason = reason != SafetyReason::kNone ? reason : safety_.firstStop().reason;
   c.command.kind = RobotCommand::Kind::kStop;
   c.command.twist.setZero();

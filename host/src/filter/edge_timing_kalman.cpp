@@ -60,20 +60,22 @@ void EdgeTimingKalman::measure(const Eigen::Vector3d& h, double z, double r) noe
   P_ = A * P_ * A.transpose() + std::max(r, kMinVariance) * k * k.transpose();
 }
 
-const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t_s) noexcept {
+const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeSample& sample,
+                                                   double t_s) noexcept {
+  const EdgeTiming& s = sample.timing;
   if (!initialised_ || !std::isfinite(t_s) || t_s - t_s_ > kMaxGapS || t_s < t_s_ - kMaxGapS) {
-    reset(s.count, t_s);
+    reset(sample.count, t_s);
   }
   propagate(t_s - t_s_);
   t_s_ = std::max(t_s_, t_s);
 
   const double tick = s.tick_s > 0.0 ? s.tick_s : 0.0;
   const double edge_var = tick * tick / 12.0 + config_.edge_jitter_s * config_.edge_jitter_s;
-  const double c = static_cast<double>(s.count);
+  const double c = static_cast<double>(sample.count);
   bool new_edge = false;
   if (s.timing && !s.at_rest && std::isfinite(s.since_edge_s) && s.since_edge_s >= 0.0) {
     const double edge_t = t_s - s.since_edge_s;
-    new_edge = edge_t > last_edge_t_s_ + 0.5 * tick + 1e-12 || s.count != last_count_;
+    new_edge = edge_t > last_edge_t_s_ + 0.5 * tick + 1e-12 || sample.count != last_count_;
     if (new_edge) {
       last_edge_t_s_ = edge_t;
       ++edge_updates_;
@@ -83,8 +85,9 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t
       measure(Eigen::Vector3d(1.0, -tau, 0.5 * tau * tau), s.last_edge_up ? c : c + 1.0,
               speed * speed * edge_var);
       if (s.cycle_valid && s.cycle_s > 0.0) {
-        // Mean velocity of the last full cycle (4 counts) at the cycle's centre.
-        const double v = (s.positive ? 4.0 : -4.0) / s.cycle_s;
+        // Mean velocity of the last full cycle (4 counts) at the cycle's centre: the board's
+        // 4 / (PERIOD T) over the cycle's true length (PERIOD + 4) T.
+        const double v = sample.velocity_cps * std::max(s.cycle_s - 4.0 * tick, 0.0) / s.cycle_s;
         const double tau_v = s.since_edge_s + 0.5 * s.cycle_s;
         const double rel = 2.0 * edge_var / (s.cycle_s * s.cycle_s);  // two edge times
         const double jerk_term = std::sqrt(config_.jerk_psd * s.cycle_s) * s.cycle_s / 24.0;
@@ -93,8 +96,7 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t
           const double prev = s.cycle_s - s.qtr1_s + s.qtr5_s;  // the previous full cycle
           if (prev > 0.0) {
             const double dt_c = 0.5 * (s.qtr1_s + s.qtr5_s);  // between the two centres
-            const double sign = s.positive ? 1.0 : -1.0;
-            const double a = sign * (4.0 / s.cycle_s - 4.0 / prev) / dt_c;
+            const double a = sample.acceleration_cps2;
             // Q1 and Q5 each span two edge times.
             const double sd = 4.0 / (s.cycle_s * prev) * std::sqrt(4.0 * edge_var) / dt_c;
             const double tau_a = s.since_edge_s + 0.5 * (0.5 * s.cycle_s + s.qtr1_s + 0.5 * prev);
@@ -105,13 +107,16 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t
       }
     }
   }
-  if (!s.timing && s.count != last_count_) {
+  if (!s.timing && sample.count != last_count_) {
     // No edge timing (another source): the count itself, uniform over its interval.
     measure(Eigen::Vector3d(1.0, 0.0, 0.0), c + 0.5, 1.0 / 12.0);
     new_edge = true;
   }
-  last_count_ = s.count;
-  // Between edges the count bounds the position: count c covers [c, c + 1].
+  last_count_ = sample.count;
+  // Between edges the count bounds the position: count c covers [c, c + 1]. With the newest
+  // edge at c (up) or c + 1 (down), RUN T ago, it also bounds the mean velocity since that edge:
+  // [0, 1 / RUN T] after an up edge, [-1 / RUN T, 0] after a down edge (the firmware caps its
+  // predicted velocity with the same fact).
   if (!new_edge) {
     if (x_(0) < c) {
       measure(Eigen::Vector3d(1.0, 0.0, 0.0), c, kBoundVariance);
@@ -120,12 +125,27 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeTiming& s, double t
       measure(Eigen::Vector3d(1.0, 0.0, 0.0), c + 1.0, kBoundVariance);
       ++bound_updates_;
     }
+    const double tau = s.since_edge_s;
+    if (s.timing && std::isfinite(tau) && tau > 1e-4) {
+      const Eigen::Vector3d h(0.0, 1.0, -0.5 * tau);  // mean velocity over [t - tau, t]
+      const double mean = h.dot(x_);
+      const double lo = s.last_edge_up ? 0.0 : -1.0 / tau;
+      const double hi = s.last_edge_up ? 1.0 / tau : 0.0;
+      const double r = 0.01 / (tau * tau);  // a tenth of the bound's width, squared
+      if (mean > hi) {
+        measure(h, hi, r);
+        ++bound_updates_;
+      } else if (mean < lo) {
+        measure(h, lo, r);
+        ++bound_updates_;
+      }
+    }
   }
   // Hard limits, and never a non-finite state.
   x_(0) = std::clamp(x_(0), c - 1.0, c + 2.0);
   x_(1) = std::clamp(x_(1), -config_.max_velocity, config_.max_velocity);
   x_(2) = std::clamp(x_(2), -config_.max_acceleration, config_.max_acceleration);
-  if (!x_.allFinite() || !P_.allFinite()) reset(s.count, t_s);
+  if (!x_.allFinite() || !P_.allFinite()) reset(sample.count, t_s);
   publish();
   return out_;
 }

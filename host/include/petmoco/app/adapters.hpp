@@ -10,10 +10,19 @@
 
 namespace petmoco::app {
 
+/// Ticks between an encoder edge and the update of the edge-timing registers: the debounce filter
+/// (9) plus the synchroniser and decoder (3), docs/registers.md, plus half a tick for sampling.
+inline constexpr double kEdgeFilterDelayTicks = 12.5;
+
+/// One channel's PERIOD/QTR1/QTR5/RUN as the edge-timing estimator takes them
+/// (durations with the firmware's cycles - 1 per quarter undone, validity from the flags).
+filter::EdgeTiming edgeTimingOf(const board::ChannelFeedback& channel, double tick_s) noexcept;
+
 /// Reads one 60-quadlet feedback block per read(). String i (0-based) is board channel i + 1; the
 /// counts are used as the board reports them (relative to 0x800000), so the encoders must read 0
 /// at the nominal pose (index homing or a preload). Count rates are the board's edge-timing
-/// velocity (4/period, stock dVRK rules). The sample time is the host clock at the end of the read.
+/// velocity (4/period, stock dVRK rules); the edge timing of each channel goes along for the
+/// edge-timing estimator (edgeTimingOf). The sample time is the host clock at the end of the read.
 /// Allocation-free, never throws (Board::readFeedback is the per-cycle path).
 class BoardMeasurementSource final : public control::MeasurementSource {
  public:

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "petmoco/control/compensation.hpp"
+#include "petmoco/control/predictive.hpp"
 #include "petmoco/control/safety.hpp"
 #include "petmoco/rt/clock.hpp"
 #include "petmoco/rt/latest_value.hpp"
@@ -13,8 +14,18 @@
 namespace petmoco::app {
 
 /// Settings of the UR5 loop.
+/// Which law computes the command.
+enum class Ur5Controller : std::uint8_t {
+  kPaperEquation1,  ///< The paper's equation 1 (control/compensation.hpp).
+  kPredictive       ///< The predictive compensator (control/predictive.hpp).
+};
+
 struct Ur5LoopConfig {
+  Ur5Controller controller = Ur5Controller::kPaperEquation1;
   control::CompensationConfig compensation;
+  /// Used with kPredictive; its speedl acceleration and robot period should match the ones below
+  /// and the robot's (Ur5Loop copies speedl_acceleration_m_s2 and nominal_period_s into it).
+  control::PredictiveConfig predictive;
   control::SafetyConfig safety;
   double speedl_acceleration_m_s2 = 5.0;  ///< speedl a (matches the acceleration clamp).
   double speedl_time_s = 0.032;           ///< speedl t: 4 cycles, so one lost packet is bridged.
@@ -29,6 +40,9 @@ struct Ur5Cycle {
   std::uint64_t measurement_sequence = 0;
   std::int64_t measurement_age_ns = 0;
   double clearance_mm = 0.0;
+  /// kPredictive: the clearance of the predicted pose (NaN otherwise) and the prediction.
+  double predicted_clearance_mm = 0.0;
+  double horizon_s = 0.0;
   control::CompensationTerms terms;
   control::RobotCommand command;
   control::SafetyReason reason = control::SafetyReason::kNone;  ///< This cycle's stop, if any.
@@ -41,7 +55,9 @@ class Ur5Loop {
   explicit Ur5Loop(const Ur5LoopConfig& config = {}) noexcept;
 
   /// One cycle at time now_ns from the robot state and the newest measurement (nullptr: none).
-  /// Order: robot checks, measurement checks, equation 1, finite/speed/acceleration limits.
+  /// Order: robot checks, measurement checks, the law (equation 1, or the predictive compensator
+  /// whose predicted pose then goes through the same measurement checks: clearance, range,
+  /// finiteness), finite/speed/acceleration limits.
   /// Once any stop has latched the command is kStop every cycle. Allocation-free, never throws.
   const Ur5Cycle& step(const control::RobotState& robot,
                        const control::HeadMeasurement* measurement, std::int64_t now_ns) noexcept;
@@ -65,6 +81,8 @@ class Ur5Loop {
  private:
   Ur5LoopConfig config_;
   control::SafetyMonitor safety_;
+  control::PredictiveCompensator predictor_;
+  control::HeadMeasurement predicted_;  ///< the prediction as a measurement, for the checks
   Ur5Cycle cycle_;
   control::HeadMeasurement measurement_;
   bool have_measurement_ = false;

@@ -2,8 +2,10 @@
 // Values the controllers exchange and the two small interfaces they need (measurements, robot).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
+#include "petmoco/filter/edge_timing_kalman.hpp"
 #include "petmoco/kin/forward_kinematics.hpp"
 #include "petmoco/kin/pose.hpp"
 
@@ -29,6 +31,11 @@ struct EncoderSample {
   Vector6 predicted_rates_cps = Vector6::Zero();
   bool rates_valid = false;   ///< False: the encoder interface differentiates the lengths.
   double board_time_s = 0.0;  ///< The board's time of the sample (its summed timestamps).
+  /// Each string's edge timing (PERIOD, QTR1, QTR5, RUN as durations, and their flags): when and
+  /// how precisely the rates above were measured, for the edge-timing estimator; used when
+  /// timing_valid.
+  std::array<filter::EdgeTiming, kin::kNumStrings> timing{};
+  bool timing_valid = false;
 };
 
 /// What the 1 kHz encoder interface publishes every cycle (the paper's l_m, l_dot_m through FK and
@@ -49,7 +56,10 @@ struct HeadMeasurement {
   Vector6 twist_raw = Vector6::Zero();   ///< J^-1 l_dot_m, unfiltered.
   Vector6 e_x = Vector6::Zero();         ///< Filtered pose difference (mm, rad).
   Vector6 e_xdot = Vector6::Zero();      ///< Filtered velocity difference (mm/s, rad/s).
-  bool filter_ready = false;             ///< The moving averages hold a full window.
+  /// Acceleration difference (mm/s^2, rad/s^2) from the edge-timing estimator (J^-1 l_ddot);
+  /// zero with the paper's moving average.
+  Vector6 e_xddot = Vector6::Zero();
+  bool filter_ready = false;  ///< The moving averages hold a full window.
 };
 
 /// The latest state reported by the robot controller (one 125 Hz real-time packet).
@@ -60,6 +70,10 @@ struct RobotState {
   /// Actual TCP twist [v (m/s); omega (rad/s)] in the base frame (UR "actual TCP speed", whose
   /// rotational part is the angular velocity).
   Vector6 tcp_twist = Vector6::Zero();
+  /// The controller's target TCP twist (UR "target TCP speed": the commanded, ramped twist the
+  /// servo follows), when the interface reports it (has_target).
+  Vector6 tcp_twist_target = Vector6::Zero();
+  bool has_target = false;
   bool ready = false;  ///< Robot running, safety mode normal, program may move.
 };
 

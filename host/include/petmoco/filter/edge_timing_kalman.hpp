@@ -10,12 +10,11 @@
 
 namespace petmoco::filter {
 
-/// One encoder's sample as the estimator needs it: the count and the edge-timing fields already
-/// turned into durations (the board layer does that: PERIOD, QTR1, QTR5, RUN and their flags).
+/// When and how precisely the board's edge-timing registers say the encoder moved: PERIOD, QTR1,
+/// QTR5 and RUN turned into durations, and their flags (the board layer does that).
 struct EdgeTiming {
-  std::int32_t count = 0;  ///< Position (counts).
-  bool timing = false;     ///< The edge-timing fields below are present.
-  double tick_s = 0.0;     ///< Timing clock period T (1/49.152 MHz on the board).
+  bool timing = false;  ///< The fields below are present.
+  double tick_s = 0.0;  ///< Timing clock period T (1/49.152 MHz on the board).
   /// Duration of the last full cycle (the last 4 edges), (PERIOD + 4) T: each quarter holds its
   /// cycles - 1 (docs/registers.md).
   double cycle_s = 0.0;
@@ -32,6 +31,16 @@ struct EdgeTiming {
   bool acceleration_valid = false;
   /// No edge for longer than the counter holds (RUN [31]): the encoder is at rest.
   bool at_rest = false;
+};
+
+/// One encoder's sample as the estimator takes it: the count, the board's velocity and
+/// acceleration as the stock dVRK host decodes them (board::EncoderVelocity: 4/(PERIOD T) and
+/// 8(Q5 - Q1)/(P Pprev T^2 (Q1 + Q5))), and the timing that says when they apply.
+struct EdgeSample {
+  std::int32_t count = 0;          ///< Position (counts).
+  double velocity_cps = 0.0;       ///< The board's velocity; used when timing.cycle_valid.
+  double acceleration_cps2 = 0.0;  ///< The board's acceleration; used when acceleration_valid.
+  EdgeTiming timing;
 };
 
 /// Parameters. The defaults are for the string encoders (60 counts/mm) and head motion.
@@ -67,10 +76,12 @@ struct EdgeTimingEstimate {
 /// Measurements (each only when new, i.e. when an edge happened since the previous sample):
 /// - the newest edge: position c (edge up) or c + 1 (edge down) at t - RUN T, variance from
 ///   the edge-time quantisation times the speed;
-/// - the last full cycle's mean velocity 4 / cycle_s at its centre, t - RUN T - cycle_s / 2
-///   (H = [0, 1, -tau]); variance from the quantisation of the cycle's two edge times;
-/// - the acceleration from QTR1/QTR5 at the midpoint of the two cycles' centres; variance from
-///   the quantisation of Q1 and Q5.
+/// - the board's velocity, the last full cycle's mean velocity, at the cycle's centre,
+///   t - RUN T - cycle_s / 2 (H = [0, 1, -tau]), rescaled by PERIOD / (PERIOD + 4) (the stock
+///   decode divides 4 counts by PERIOD T, the cycle lasted (PERIOD + 4) T); variance from the
+///   quantisation of the cycle's two edge times;
+/// - the board's acceleration (QTR1/QTR5) at the midpoint of the two cycles' centres; variance
+///   from the quantisation of Q1 and Q5.
 /// Between edges the count bounds the position to [c, c + 1]: an estimate outside is pulled to
 /// the bound (a pseudo-measurement), which also brings the velocity down when the encoder stops.
 class EdgeTimingKalman {
@@ -80,7 +91,7 @@ class EdgeTimingKalman {
   /// Starts at `count` (at rest) at time t_s.
   void reset(std::int32_t count, double t_s) noexcept;
   /// One sample taken at time t_s (seconds, any epoch, increasing).
-  const EdgeTimingEstimate& update(const EdgeTiming& sample, double t_s) noexcept;
+  const EdgeTimingEstimate& update(const EdgeSample& sample, double t_s) noexcept;
   /// The state extrapolated to t_s (constant acceleration), without changing the filter.
   EdgeTimingEstimate predict(double t_s) const noexcept;
 
