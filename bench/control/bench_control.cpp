@@ -3,12 +3,14 @@
 // and the period jitter of a real 1 kHz absolute-deadline loop on this machine.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
 #include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/ur5_loop.hpp"
 #include "petmoco/control/safety.hpp"
+#include "petmoco/filter/edge_timing_kalman.hpp"
 #include "petmoco/rt/periodic_task.hpp"
 
 namespace {
@@ -36,23 +38,77 @@ std::vector<control::EncoderSample> movingSamples(const kin::StringPlatform& pla
   return out;
 }
 
-/// One encoder-interface cycle: lengths, warm FK, Jacobian solve, 12 moving averages, publish.
+/// Edge timing consistent with the counts of `samples` (a string moving at the count rate
+/// between samples, ideal edges): for the edge-timing estimator.
+void addTiming(std::vector<control::EncoderSample>& samples) {
+  constexpr double kTick = 1.0 / 49.152e6;
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    control::EncoderSample& s = samples[k];
+    for (std::size_t i = 0; i < 6; ++i) {
+      const double rate = (s.counts[i] - samples[k - 1].counts[i]) / 1e-3;
+      filter::EdgeTiming& t = s.timing[i];
+      t.timing = true;
+      t.tick_s = kTick;
+      const double speed = std::max(std::fabs(rate), 10.0);
+      t.cycle_s = 4.0 / speed;
+      t.qtr1_s = t.qtr5_s = 1.0 / speed;
+      t.since_edge_s = 0.3 / speed;
+      t.positive = t.last_edge_up = rate >= 0;
+      t.cycle_valid = t.acceleration_valid = std::fabs(rate) >= 10.0;
+      s.count_rates_cps[static_cast<int>(i)] = t.cycle_valid ? rate : 0.0;
+    }
+    s.rates_valid = true;
+    s.timing_valid = true;
+  }
+}
+
+/// One encoder-interface cycle: lengths, warm FK, Jacobian solve, then 12 moving averages (the
+/// paper, args 1/0 with/without the FK condition number) or 6 edge-timing Kalman filters, FK of
+/// their lengths and two Jacobian solves (ours, arg 2); publish.
 void BM_EncoderInterfaceCycle(benchmark::State& state) {
   const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
   app::EncoderInterfaceConfig config;
   config.fk.compute_condition = state.range(0) != 0;
+  if (state.range(0) == 2) config.estimator = app::Estimator::kEdgeTimingKalman;
   app::EncoderInterface encoder(platform, config);
   rt::LatestValue<control::HeadMeasurement> box;
-  const auto samples = movingSamples(platform, 4096);
+  auto samples = movingSamples(platform, 4096);
+  addTiming(samples);
   std::size_t k = 0;
   for (auto _ : state) {
     box.publish(encoder.process(samples[k]));
     k = (k + 1) % samples.size();
     if (k == 0) encoder.reset();  // the sample times restart; keep FK warm from nominal
   }
-  state.SetLabel(config.fk.compute_condition ? "with FK condition number" : "no condition number");
+  state.SetLabel(state.range(0) == 2           ? "edge-timing Kalman, with FK condition"
+                 : config.fk.compute_condition ? "moving average, with FK condition number"
+                                               : "moving average, no condition number");
 }
-BENCHMARK(BM_EncoderInterfaceCycle)->Arg(1)->Arg(0);
+BENCHMARK(BM_EncoderInterfaceCycle)->Arg(1)->Arg(0)->Arg(2);
+
+/// The six edge-timing Kalman filters alone (one 1 kHz cycle of the estimator).
+void BM_EdgeTimingKalmanSixStrings(benchmark::State& state) {
+  const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
+  auto samples = movingSamples(platform, 4096);
+  addTiming(samples);
+  std::array<filter::EdgeTimingKalman, 6> kf;
+  std::size_t k = 1;
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    const control::EncoderSample& s = samples[k];
+    for (std::size_t i = 0; i < 6; ++i) {
+      filter::EdgeSample in;
+      in.count = s.counts[i];
+      in.velocity_cps = s.count_rates_cps[static_cast<int>(i)];
+      in.acceleration_cps2 = s.count_accel_cps2[static_cast<int>(i)];
+      in.timing = s.timing[i];
+      benchmark::DoNotOptimize(kf[i].update(in, t).velocity);
+    }
+    k = k + 1 < samples.size() ? k + 1 : 1;
+  }
+}
+BENCHMARK(BM_EdgeTimingKalmanSixStrings);
 
 /// One UR5 loop step: robot and measurement checks (incl. clearance), equation 1, limits.
 void BM_Ur5LoopStep(benchmark::State& state) {
@@ -75,6 +131,36 @@ void BM_Ur5LoopStep(benchmark::State& state) {
   if (loop.stopped()) state.SkipWithError("the loop stopped");
 }
 BENCHMARK(BM_Ur5LoopStep);
+
+/// One UR5 loop step with the predictive compensator (arg: controller period in ms): checks, the
+/// response-model prediction (three passes over the horizon), the predicted pose's checks
+/// (clearance again), limits.
+void BM_Ur5LoopStepPredictive(benchmark::State& state) {
+  app::Ur5LoopConfig cfg;
+  cfg.controller = app::Ur5Controller::kPredictive;
+  cfg.nominal_period_s = 1e-3 * static_cast<double>(state.range(0));
+  app::Ur5Loop loop(cfg);
+  control::HeadMeasurement m;
+  m.fk_status = kin::FkStatus::kConverged;
+  m.T_ring_helmet = kin::Pose::fromXyzRpyDeg(4.0, -2.0, 1.0, 1.0, -2.0, 3.0);
+  m.e_x << 4.0, -2.0, 1.0, 0.017, -0.035, 0.052;
+  m.e_xdot << 20.0, -10.0, 5.0, 0.1, 0.05, -0.1;
+  m.e_xddot << 200.0, -100.0, 50.0, 1.0, 0.5, -1.0;
+  control::RobotState robot;
+  robot.ready = true;
+  robot.has_target = true;
+  std::int64_t t = 0;
+  const std::int64_t period = state.range(0) * kMs;
+  for (auto _ : state) {
+    t += period;
+    m.t_ns = t;
+    robot.t_ns = t;
+    const app::Ur5Cycle& c = loop.step(robot, &m, t);
+    benchmark::DoNotOptimize(c.command.twist.data());
+  }
+  if (loop.stopped()) state.SkipWithError("the loop stopped");
+}
+BENCHMARK(BM_Ur5LoopStepPredictive)->Arg(8)->Arg(2);
 
 /// The clearance check alone (120 ellipse points).
 void BM_BoreClearance(benchmark::State& state) {

@@ -52,7 +52,7 @@ const Vector6& PredictiveCompensator::commandAt(std::int64_t t_ns,
                                                 const Vector6& fallback) const noexcept {
   for (int i = sent_count_ - 1; i >= 0; --i) {
     const Sent& s = sent_[(sent_head_ + i) % kHistory];
-    if (applicationTime(s.t_ns) <= t_ns) return s.twist;
+    if (s.applies_ns <= t_ns) return s.twist;
   }
   return fallback;
 }
@@ -60,6 +60,7 @@ const Vector6& PredictiveCompensator::commandAt(std::int64_t t_ns,
 void PredictiveCompensator::commandSent(const Vector6& tcp_twist) noexcept {
   Sent s;
   s.t_ns = now_ns_;
+  s.applies_ns = applicationTime(now_ns_);
   // The ring moves with the TCP as one body: v_ring = v_tcp + omega x r.
   s.twist.tail<3>() = tcp_twist.tail<3>();
   s.twist.head<3>() = tcp_twist.head<3>() + tcp_twist.tail<3>().cross(lever_m_);
@@ -78,7 +79,9 @@ Vector6 PredictiveCompensator::ringDisplacement(const Vector6& v_actual, const V
   const double T = config_.robot.period_s;
   const double tau = config_.robot.servo_time_constant_s;
   const double a = config_.speedl_acceleration_m_s2;
-  const int steps = std::max(1, static_cast<int>(std::ceil(horizon_s / std::min(T / 8.0, 5e-4))));
+  // The lag is integrated exactly for a linearly moving target, so steps of a quarter cycle only
+  // approximate where a ramp ends inside a step.
+  const int steps = std::max(1, static_cast<int>(std::ceil(horizon_s / std::min(T / 4.0, 1e-3))));
   const double h = horizon_s / steps;
   const double e = tau > 1e-9 ? std::exp(-h / tau) : 0.0;
   Vector6 ref = v_target;

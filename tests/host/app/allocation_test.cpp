@@ -60,17 +60,25 @@ constexpr std::int64_t kMs = 1'000'000;
 
 long news() { return g_news.load(std::memory_order_relaxed); }
 
-TEST(Allocation, CountingOperatorNewSeesAnAllocation) {
+TEST(AllocationCounter, CountingOperatorNewSeesAnAllocation) {
   const long before = news();
   auto* p = new int(3);
   delete p;
   EXPECT_EQ(news() - before, 1);
 }
 
-TEST(Allocation, EncoderInterfaceAndUr5LoopCyclesAllocateNothing) {
+// Each combination of estimator (the paper's moving average, the edge-timing Kalman filters)
+// and controller (equation 1, predictive).
+class Allocation : public ::testing::TestWithParam<int> {};
+
+TEST_P(Allocation, EncoderInterfaceAndUr5LoopCyclesAllocateNothing) {
   const kin::StringPlatform platform = kin::StringPlatform::proposedGeometry();
-  EncoderInterface encoder(platform);
-  Ur5Loop loop;
+  EncoderInterfaceConfig ecfg;
+  if (GetParam() & 1) ecfg.estimator = Estimator::kEdgeTimingKalman;
+  EncoderInterface encoder(platform, ecfg);
+  Ur5LoopConfig lcfg;
+  if (GetParam() & 2) lcfg.controller = Ur5Controller::kPredictive;
+  Ur5Loop loop(lcfg);
   LatestValue<control::HeadMeasurement> box;
   SimulatedClock clock(0);
   PeriodicTask task(clock, kMs);
@@ -111,6 +119,7 @@ TEST(Allocation, EncoderInterfaceAndUr5LoopCyclesAllocateNothing) {
   EXPECT_EQ(encoder.counters().fk_failures, 0u);
   EXPECT_TRUE(loop.stopped());
 }
+INSTANTIATE_TEST_SUITE_P(EstimatorsAndControllers, Allocation, ::testing::Values(0, 1, 2, 3));
 
 }  // namespace
 }  // namespace petmoco::app

@@ -89,6 +89,7 @@ class PredictiveCompensator {
   /// Sent commands (ring twist, base frame) with their send times, newest last.
   struct Sent {
     std::int64_t t_ns = 0;
+    std::int64_t applies_ns = 0;  ///< applicationTime(t_ns)
     Vector6 twist = Vector6::Zero();
   };
   static constexpr int kHistory = 16;
