@@ -21,6 +21,10 @@ struct ControllerOptionValues {
   double stale_ms = 20.0;
   double delta_r_max_deg = 14.0;
   std::string rate_source = "board-velocity";
+  std::string estimator = "moving-average";
+  std::string controller = "equation-1";
+  double predictive_latency_ms = 0.0;
+  double predictive_servo_lag_ms = 4.0;
 };
 
 /// The UR5 compensation (equation 1, its limits and the safety stops) and the encoder interface.
@@ -53,6 +57,35 @@ inline void addCompensationOptions(CLI::App& app, app::Ur5LoopConfig& ur5,
                  "String rates: board-velocity (4/period, the paper), board-predicted, difference")
       ->check(CLI::IsMember({"board-velocity", "board-predicted", "difference"}))
       ->capture_default_str();
+  app.add_option("--estimator", v.estimator,
+                 "Head estimator: moving-average (the paper's 30-sample average) or "
+                 "edge-timing-kalman (a Kalman filter per string over counts and edge timing)")
+      ->check(CLI::IsMember({"moving-average", "edge-timing-kalman"}))
+      ->capture_default_str();
+  app.add_option("--controller", v.controller,
+                 "UR5 law: equation-1 (the paper) or predictive (robot-latency and head "
+                 "prediction, docs/control.md)")
+      ->check(CLI::IsMember({"equation-1", "predictive"}))
+      ->capture_default_str();
+  auto& p = ur5.predictive;
+  v.predictive_latency_ms = p.robot.command_latency_s * 1e3;
+  v.predictive_servo_lag_ms = p.robot.servo_time_constant_s * 1e3;
+  app.add_option("--predictive-kp-translation", p.kp_translation_per_s,
+                 "predictive: gain (1/s) on the predicted translational difference")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  app.add_option("--predictive-kp-rotation", p.kp_rotation_per_s,
+                 "predictive: gain (1/s) on the predicted rotational difference")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  app.add_option("--predictive-latency-ms", v.predictive_latency_ms,
+                 "predictive: the robot model's extra command-to-motion latency, ms")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--predictive-servo-lag-ms", v.predictive_servo_lag_ms,
+                 "predictive: the robot model's servo lag (first-order time constant), ms")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_option("--speedl-a", ur5.speedl_acceleration_m_s2, "speedl a of the UR5, m/s^2")
       ->check(CLI::Range(0.01, 40.0))
       ->capture_default_str();
@@ -84,6 +117,12 @@ inline bool applyCompensationOptions(const ControllerOptionValues& v, app::Ur5Lo
   enc.rate_source = v.rate_source == "board-predicted" ? app::RateSource::kBoardPredicted
                     : v.rate_source == "difference"    ? app::RateSource::kDifference
                                                        : app::RateSource::kBoardVelocity;
+  enc.estimator = v.estimator == "edge-timing-kalman" ? app::Estimator::kEdgeTimingKalman
+                                                      : app::Estimator::kMovingAverage;
+  ur5.controller = v.controller == "predictive" ? app::Ur5Controller::kPredictive
+                                                : app::Ur5Controller::kPaperEquation1;
+  ur5.predictive.robot.command_latency_s = v.predictive_latency_ms * 1e-3;
+  ur5.predictive.robot.servo_time_constant_s = v.predictive_servo_lag_ms * 1e-3;
   return true;
 }
 
