@@ -60,8 +60,7 @@ void EdgeTimingKalman::measure(const Eigen::Vector3d& h, double z, double r) noe
   P_ = A * P_ * A.transpose() + std::max(r, kMinVariance) * k * k.transpose();
 }
 
-const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeSample& sample,
-                                                   double t_s) noexcept {
+const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeSample& sample, double t_s) noexcept {
   const EdgeTiming& s = sample.timing;
   if (!initialised_ || !std::isfinite(t_s) || t_s - t_s_ > kMaxGapS || t_s < t_s_ - kMaxGapS) {
     reset(sample.count, t_s);
