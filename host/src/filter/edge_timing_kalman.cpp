@@ -9,7 +9,8 @@
 namespace petmoco::filter {
 namespace {
 
-constexpr double kGateSigma = 8.0;         // innovations beyond this many sigma are skipped
+constexpr double kGateSigma = 8.0;         // innovations beyond this many sigma are skipped,
+constexpr int kMaxGated = 2;               // but never more than this many in a row
 constexpr double kBoundVariance = 2.5e-3;  // counts^2: the count interval's edges are exact
 constexpr double kMinVariance = 1e-9;
 constexpr double kMaxGapS = 0.5;  // a longer gap restarts the filter
@@ -29,6 +30,7 @@ void EdgeTimingKalman::reset(std::int32_t count, double t_s) noexcept {
   last_count_ = count;
   last_edge_t_s_ = -1e300;
   initialised_ = true;
+  gated_ = 0;
   publish();
 }
 
@@ -52,7 +54,14 @@ void EdgeTimingKalman::measure(const Eigen::Vector3d& h, double z, double r) noe
   const double s = h.dot(Ph) + std::max(r, kMinVariance);
   const double innovation = z - h.dot(x_);
   if (!(s > 0.0) || !std::isfinite(innovation)) return;
-  if (innovation * innovation > kGateSigma * kGateSigma * s) return;
+  // An innovation far outside the filter's own uncertainty is skipped once or twice (a junk
+  // sample); when the measurements keep disagreeing, the filter has lost them, not the data:
+  // the next one is taken (the noise terms are tiny, so a lag would otherwise never recover).
+  if (innovation * innovation > kGateSigma * kGateSigma * s && gated_ < kMaxGated) {
+    ++gated_;
+    return;
+  }
+  gated_ = 0;
   const Eigen::Vector3d k = Ph / s;
   x_ += k * innovation;
   // Joseph form keeps P symmetric and positive: P = (I - k h') P (I - k h')' + r k k'.

@@ -112,6 +112,7 @@ class EdgeTimingKalman {
   double last_edge_t_s_ = -1e300;
   std::int32_t last_count_ = 0;
   bool initialised_ = false;
+  int gated_ = 0;  // measurements skipped in a row by the innovation gate
   std::uint64_t edge_updates_ = 0;
   std::uint64_t bound_updates_ = 0;
   EdgeTimingEstimate out_{};
