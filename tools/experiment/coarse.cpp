@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // coarse: the UR5 compensates while the UR3 replays the head trajectory (the paper's section
 // "Coarse Motion Correction" and Fig. 8): tracking error, lag, clearance.
+#include "coarse.hpp"
+
 #include <cmath>
 #include <cstdio>
 
 #include "analysis.hpp"
-#include "lab_run.hpp"
 #include "paper_table1.hpp"
 #include "petmoco/app/run_log.hpp"
 #include "plot.hpp"
@@ -14,7 +15,7 @@
 namespace petmoco::experiment {
 namespace {
 
-constexpr double kSkipS = 1.0;  // left out of the error statistics (start-up from rest)
+constexpr double kSkipS = kCoarseSkipS;  // left out of the error statistics (start from rest)
 
 /// The ring pose (UR5 base frame) at time t from the UR5's 125 Hz stream: position by cubic
 /// Hermite with the reported speed, rotation by slerp.
@@ -36,17 +37,45 @@ PoseSample ringAt(const std::vector<PoseSample>& ring, double t, std::size_t& hi
   return out;
 }
 
-void runCoarse(Context& ctx) {
-  double duration = ctx.options().duration_s;
-  const motion::Trajectory head = headTrajectory(ctx, &duration);
-  const cosim::LabConfig cfg = labConfig(ctx.options(), head);
-  const LabSeries s = runLab(ctx, cfg, duration);
+}  // namespace
 
+std::string describeControllers(const cosim::LabConfig& cfg) {
+  char law[400], est[160];
+  const auto& c = cfg.ur5.compensation;
+  const auto& p = cfg.ur5.predictive;
+  if (cfg.ur5.controller == app::Ur5Controller::kPredictive) {
+    std::snprintf(law, sizeof law,
+                  "the predictive compensator (docs/control.md) with K = %.1f / %.1f 1/s, robot "
+                  "model period %.0f ms, latency %.1f ms, servo lag %.1f ms, horizon <= %.0f ms",
+                  p.kp_translation_per_s, p.kp_rotation_per_s, 1e3 * cfg.ur5.nominal_period_s,
+                  1e3 * p.robot.command_latency_s, 1e3 * p.robot.servo_time_constant_s,
+                  1e3 * p.max_horizon_s);
+  } else {
+    std::snprintf(law, sizeof law,
+                  "equation 1 with K_p = %.1f / %.1f 1/s (the paper gives no value), delta_max "
+                  "%.0f mm / %.0f deg",
+                  c.kp_translation_per_s, c.kp_rotation_per_s, c.delta_t_max_mm, c.delta_r_max_deg);
+  }
+  if (cfg.encoder.estimator == app::Estimator::kEdgeTimingKalman) {
+    std::snprintf(est, sizeof est, "the edge-timing Kalman filter per string");
+  } else {
+    std::snprintf(est, sizeof est, "%d-sample moving average", cfg.encoder.filter_window);
+  }
+  char buf[700];
+  std::snprintf(buf, sizeof buf,
+                "Controller: %s; estimator: %s; speedl a = %.1f m/s^2, t = %.3f s.", law, est,
+                cfg.ur5.speedl_acceleration_m_s2, cfg.ur5.speedl_time_s);
+  return buf;
+}
+
+CoarseResult analyseCoarse(Context& ctx, const LabSeries& s) {
+  CoarseResult res;
   // Tracking error over the entire travel: the helmet in the ring frame as the strings measure it
   // (the relative pose the robots' data would give, without their calibration).
   // From t = 1 s: the shipped trajectory starts in mid-stride (278 mm/s), so the first second is
   // both robots catching up from rest (the entire run is reported as well).
-  std::vector<double> exy, exyz, erot, txy, txyz, trot, all_xy;
+  std::vector<double>&exy = res.exy, &exyz = res.exyz, &erot = res.erot, &all_xy = res.all_xy;
+  std::vector<double>&txy = res.txy, &txyz = res.txyz, &trot = res.trot;
   for (std::size_t i = 0; i < s.t.size(); ++i) {
     if (!s.fk_ok[i]) continue;
     const Eigen::Vector3d& p = s.fk[i].translation_mm;
@@ -97,7 +126,8 @@ void runCoarse(Context& ctx) {
     }
     f.close();
   }
-  std::vector<double> lags_t, lags_all[6];
+  std::vector<double>& lags_t = res.lags_t;
+  auto& lags_all = res.lags_axis;
   for (std::size_t k = 0; k < 6; ++k) {
     lags_all[k] = slidingLags(helmet_ax[k], ring_ax[k], 1e-3, 2.0, 0.25, 0.25, k < 3 ? 2.0 : 0.5);
     if (k < 3) lags_t.insert(lags_t.end(), lags_all[k].begin(), lags_all[k].end());
@@ -109,15 +139,15 @@ void runCoarse(Context& ctx) {
     }
     f.close();
   }
-  std::vector<double> clear;
   for (double c : s.clearance_mm) {
-    if (std::isfinite(c)) clear.push_back(c);
+    if (std::isfinite(c)) res.clearance_mm.push_back(c);
   }
 
   // What a pure delay by this run's typical lag leaves on this input (the input's share of the
   // error): the head's own x-y displacement over the lag, from t = 1 s.
-  std::vector<double> delay_xy;
+  std::vector<double>& delay_xy = res.delay_xy;
   const double tau = quantile(lags_t, 0.5);
+  res.typical_lag_s = tau;
   if (std::isfinite(tau)) {
     const auto d = static_cast<std::size_t>(std::llround(tau / 1e-3));
     for (std::size_t i = d; i < helmet_ax[0].size(); ++i) {
@@ -126,6 +156,22 @@ void runCoarse(Context& ctx) {
           std::hypot(helmet_ax[0][i] - helmet_ax[0][i - d], helmet_ax[1][i] - helmet_ax[1][i - d]));
     }
   }
+  return res;
+}
+
+namespace {
+
+void runCoarse(Context& ctx) {
+  double duration = ctx.options().duration_s;
+  const motion::Trajectory head = headTrajectory(ctx, &duration);
+  const cosim::LabConfig cfg = labConfig(ctx.options(), head);
+  const LabSeries s = runLab(ctx, cfg, duration);
+  const CoarseResult res = analyseCoarse(ctx, s);
+  const auto &exy = res.exy, &exyz = res.exyz, &erot = res.erot, &all_xy = res.all_xy;
+  const auto &txy = res.txy, &txyz = res.txyz, &trot = res.trot;
+  const auto &lags_t = res.lags_t, &clear = res.clearance_mm, &delay_xy = res.delay_xy;
+  const auto& lags_all = res.lags_axis;
+  const double tau = res.typical_lag_s;
   Report& r = ctx.report();
   const std::string m_err = "|t_ring_helmet| of the strings' 1 kHz measurement, t >= 1 s";
   r.metric({"x-y tracking error, max", "mm", maxOf(exy), NAN, 14.5, NAN, m_err + " (x-y part)"});
@@ -250,15 +296,7 @@ void runCoarse(Context& ctx) {
                     "give). No documented plant difference is shown to explain the rest.");
     ctx.note(fid);
   }
-  char buf[300];
-  std::snprintf(buf, sizeof buf,
-                "Controller: equation 1 with K_p = %.1f / %.1f 1/s (the paper gives no value), "
-                "delta_max %.0f mm / %.0f deg, %d-sample moving average, speedl a = %.1f m/s^2, "
-                "t = %.3f s.",
-                cfg.ur5.compensation.kp_translation_per_s, cfg.ur5.compensation.kp_rotation_per_s,
-                cfg.ur5.compensation.delta_t_max_mm, cfg.ur5.compensation.delta_r_max_deg,
-                cfg.encoder.filter_window, cfg.ur5.speedl_acceleration_m_s2, cfg.ur5.speedl_time_s);
-  ctx.note(buf);
+  ctx.note(describeControllers(cfg));
 }
 
 }  // namespace

@@ -115,6 +115,52 @@ INSTANTIATE_TEST_SUITE_P(Firmware, Experiments,
                            return cosim::firmwareName(param_info.param);
                          });
 
+/// Runs an experiment that logs into subfolders (one per variant) with the default options.
+Report runVariants(const std::string& name, double duration_s) {
+  Options o;
+  o.duration_s = duration_s;
+  o.plots = false;
+  o.progress = false;
+  o.out_dir = std::string(PETMOCO_TEST_OUT) + "/variants";
+  const std::string dir = o.out_dir + "/" + name;
+  std::filesystem::create_directories(dir);
+  Report report;
+  report.begin(name, "", "", name);
+  Context ctx(o, dir, report);
+  find(name).run(ctx);
+  return report;
+}
+
+// The edge-timing Kalman filter estimates at the sample time: its pose latency is within one
+// 1 kHz read, its velocity latency within the 5 ms, at no more velocity noise than the
+// moving average, whose pose is delayed by its (N - 1)/2 = 14.5 ms group delay.
+TEST(EstimatorExperiment, TheKalmanFilterHasNoDelayAndNoMoreNoiseThanTheMovingAverage) {
+  const Report r = runVariants("estimator", 3.0);
+  for (const char* in : {"sine", "head"}) {
+    const std::string p(in);
+    EXPECT_LE(std::fabs(r.value("estimator", p + ": pose latency (KF)")), 1.0) << in;
+    EXPECT_LE(std::fabs(r.value("estimator", p + ": velocity latency (KF)")), 5.0) << in;
+    EXPECT_LE(r.value("estimator", p + ": velocity noise after own latency, |e| mean ± SD (KF)"),
+              r.value("estimator", p + ": velocity noise after own latency, |e| mean ± SD (MA)"))
+        << in;
+  }
+  EXPECT_NEAR(r.value("estimator", "sine: pose latency (MA)"), 14.5, 1.0);
+}
+
+// The predictive compensator on the Kalman filter keeps the helmet inside the 18 mm design
+// clearance without a safety stop, and its lag stays below the paper's controller's lower bound
+// (the moving average's 14.5 ms plus the servo's 4 ms).
+TEST(PredictiveExperiment, OursStaysInsideTheClearanceAndLagsLessThanTheFilterDelay) {
+  const Report r = runVariants("predictive", 3.0);
+  EXPECT_LT(r.value("predictive", "x-y tracking error, max (ours)"), 18.0);
+  EXPECT_GT(r.value("predictive", "clearance, minimum (ours)"), 0.0);
+  EXPECT_LT(r.value("predictive", "lag, typical (median) (ours)"), 14.5 + 4.0);
+  EXPECT_GE(r.value("predictive", "lag, typical (median) (paper method)"), 14.5 + 4.0);
+  for (const std::string& n : r.notes("predictive")) {
+    EXPECT_EQ(n.find("ours: predictive + Kalman: safety stop"), std::string::npos) << n;
+  }
+}
+
 TEST(ExperimentRegistry, HoldsThePapersExperimentsInOrder) {
   std::vector<std::string> names;
   for (const Experiment& e : registry()) names.push_back(e.name);
