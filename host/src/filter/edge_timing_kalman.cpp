@@ -104,7 +104,12 @@ const EdgeTimingEstimate& EdgeTimingKalman::update(const EdgeSample& sample, dou
           const double prev = s.cycle_s - s.qtr1_s + s.qtr5_s;  // the previous full cycle
           if (prev > 0.0) {
             const double dt_c = 0.5 * (s.qtr1_s + s.qtr5_s);  // between the two centres
-            const double a = sample.acceleration_cps2;
+            // The board's 8 (Q5 - Q1) / (P Pprev T^2 (Q1 + Q5)) with the registers' cycles - 1
+            // per quarter undone: P T = c - 4T, Pprev T = prev - 4T, (Q1 + Q5) T = q1 + q5 - 2T.
+            const double a = sample.acceleration_cps2 * std::max(s.cycle_s - 4.0 * tick, 0.0) *
+                             std::max(prev - 4.0 * tick, 0.0) *
+                             std::max(s.qtr1_s + s.qtr5_s - 2.0 * tick, 0.0) /
+                             (s.cycle_s * prev * (s.qtr1_s + s.qtr5_s));
             // Q1 and Q5 each span two edge times.
             const double sd = 4.0 / (s.cycle_s * prev) * std::sqrt(4.0 * edge_var) / dt_c;
             const double tau_a = s.since_edge_s + 0.5 * (0.5 * s.cycle_s + s.qtr1_s + 0.5 * prev);
