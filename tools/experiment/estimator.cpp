@@ -12,7 +12,6 @@
 namespace petmoco::experiment {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSkipS = 1.0;  // left out of the statistics (start from rest, filter fill)
 
 struct EstimatorResult {
@@ -80,21 +79,7 @@ void runEstimator(Context& ctx) {
   const Options& o = ctx.options();
   // The inputs: the sine of the sine experiment (faded in) and the head trajectory.
   const double sine_s = o.duration_s > 0 ? o.duration_s : 4.0;
-  const int sine_ax = o.sine_axis == 'x' ? 0 : o.sine_axis == 'y' ? 1 : 2;
-  const double A = o.sine_amplitude_mm, w = 2.0 * kPi * o.sine_frequency_hz, fade = 0.5;
-  const motion::Trajectory sine =
-      synthetic(o.replay_rate_hz, sine_s + 0.5, [&](double t, double* p, double* v, double* a) {
-        double e = 1.0, de = 0.0, dde = 0.0;
-        if (t < fade) {
-          e = 0.5 * (1.0 - std::cos(kPi * t / fade));
-          de = 0.5 * kPi / fade * std::sin(kPi * t / fade);
-          dde = 0.5 * (kPi / fade) * (kPi / fade) * std::cos(kPi * t / fade);
-        }
-        p[sine_ax] = A * e * std::sin(w * t);
-        v[sine_ax] = A * (de * std::sin(w * t) + e * w * std::cos(w * t));
-        a[sine_ax] = A * (dde * std::sin(w * t) + 2.0 * de * w * std::cos(w * t) -
-                          e * w * w * std::sin(w * t));
-      });
+  const motion::Trajectory sine = sineTrajectory(o, sine_s + 0.5);
   double head_s = o.duration_s;
   const motion::Trajectory head = headTrajectory(ctx, &head_s);
 

@@ -160,6 +160,26 @@ motion::Trajectory synthetic(double rate_hz, double duration_s,
   return tr;
 }
 
+motion::Trajectory sineTrajectory(const Options& o, double duration_s) {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kFadeS = kSineFadeS;
+  const int ax = o.sine_axis == 'x' ? 0 : o.sine_axis == 'y' ? 1 : 2;
+  const double A = o.sine_amplitude_mm, w = 2.0 * kPi * o.sine_frequency_hz;
+  return synthetic(o.replay_rate_hz, duration_s, [&](double t, double* p, double* v, double* a) {
+    // A e(t) sin(wt) with e rising as a raised cosine over kFadeS.
+    double e = 1.0, de = 0.0, dde = 0.0;
+    if (t < kFadeS) {
+      e = 0.5 * (1.0 - std::cos(kPi * t / kFadeS));
+      de = 0.5 * kPi / kFadeS * std::sin(kPi * t / kFadeS);
+      dde = 0.5 * (kPi / kFadeS) * (kPi / kFadeS) * std::cos(kPi * t / kFadeS);
+    }
+    p[ax] = A * e * std::sin(w * t);
+    v[ax] = A * (de * std::sin(w * t) + e * w * std::cos(w * t));
+    a[ax] =
+        A * (dde * std::sin(w * t) + 2.0 * de * w * std::cos(w * t) - e * w * w * std::sin(w * t));
+  });
+}
+
 motion::Trajectory headTrajectory(Context& ctx, double* duration_s) {
   const Options& o = ctx.options();
   const std::string path =

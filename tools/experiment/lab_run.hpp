@@ -58,6 +58,12 @@ LabSeries runLab(Context& context, const cosim::LabConfig& config, double durati
 /// replay rate when its rate differs (a note says so), the duration checked against its length.
 motion::Trajectory headTrajectory(Context& context, double* duration_s);
 
+/// The test signal of `sine`: amplitude, frequency and helmet axis from the options, the
+/// amplitude faded in by a raised cosine over kSineFadeS (no velocity step), at the replay rate,
+/// from 0 to duration_s.
+inline constexpr double kSineFadeS = 0.5;
+motion::Trajectory sineTrajectory(const Options& options, double duration_s);
+
 /// A synthetic trajectory at `rate_hz` for the test signals: pose(t) in mm / deg with its first
 /// and second derivatives, from 0 to duration_s.
 motion::Trajectory synthetic(

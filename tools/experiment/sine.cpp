@@ -13,8 +13,6 @@
 namespace petmoco::experiment {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kFadeS = 0.5;  // the amplitude fades in over this time (no velocity step)
 constexpr double kSkipS = 1.0;  // left out of the statistics
 
 int axisIndex(char a) { return a == 'x' ? 0 : a == 'y' ? 1 : 2; }
@@ -23,21 +21,8 @@ void runSine(Context& ctx) {
   const Options& o = ctx.options();
   const double duration = o.duration_s > 0 ? o.duration_s : 4.0;
   const int ax = axisIndex(o.sine_axis);
-  const double A = o.sine_amplitude_mm, w = 2.0 * kPi * o.sine_frequency_hz;
-  const motion::Trajectory head =
-      synthetic(o.replay_rate_hz, duration + 0.5, [&](double t, double* p, double* v, double* a) {
-        // A e(t) sin(wt) with e rising as a raised cosine over kFadeS.
-        double e = 1.0, de = 0.0, dde = 0.0;
-        if (t < kFadeS) {
-          e = 0.5 * (1.0 - std::cos(kPi * t / kFadeS));
-          de = 0.5 * kPi / kFadeS * std::sin(kPi * t / kFadeS);
-          dde = 0.5 * (kPi / kFadeS) * (kPi / kFadeS) * std::cos(kPi * t / kFadeS);
-        }
-        p[ax] = A * e * std::sin(w * t);
-        v[ax] = A * (de * std::sin(w * t) + e * w * std::cos(w * t));
-        a[ax] = A * (dde * std::sin(w * t) + 2.0 * de * w * std::cos(w * t) -
-                     e * w * w * std::sin(w * t));
-      });
+  const double A = o.sine_amplitude_mm;
+  const motion::Trajectory head = sineTrajectory(o, duration + 0.5);
   cosim::LabConfig cfg = labConfig(o, head);
   cfg.compensate = false;  // "the other components of our system were inactive"
   const LabSeries s = runLab(ctx, cfg, duration);
@@ -119,7 +104,7 @@ void runSine(Context& ctx) {
   std::snprintf(buf, sizeof buf,
                 "Sine: %.1f mm at %.2f Hz along the helmet's %c axis (the paper gives neither "
                 "amplitude nor axis), faded in over %.1f s; statistics from t = %.0f s.",
-                A, o.sine_frequency_hz, o.sine_axis, kFadeS, kSkipS);
+                A, o.sine_frequency_hz, o.sine_axis, kSineFadeS, kSkipS);
   ctx.note(buf);
 }
 
