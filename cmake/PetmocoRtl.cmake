@@ -4,40 +4,64 @@
 find_program(PETMOCO_VERILATOR_WRAPPER NAMES verilator REQUIRED)
 option(PETMOCO_RTL_TRACE "Compile Verilated models with FST tracing (enable at run time with PETMOCO_FST=file.fst)" OFF)
 
-# petmoco_read_filelist(<out-var> <file.f>): the Verilog sources a file list names, as absolute
-# paths. Paths in the list are relative to the list's own folder (Verilator's -F rule); '#' and
-# '//' start comments.
-function(petmoco_read_filelist out_var filelist)
+# petmoco_read_filelist(<out-sources> <out-incdirs> <file.f>): the Verilog sources and include
+# folders a file list names, as absolute paths, nested lists (`-F other.f`) expanded in place.
+# Paths in a list are relative to the list's own folder (Verilator's -F rule); '#' and '//' start
+# comments; `+incdir+<dir>` names an include folder.
+function(petmoco_read_filelist out_sources out_incdirs filelist)
   get_filename_component(list_dir "${filelist}" DIRECTORY)
   file(STRINGS "${filelist}" lines)
   set(sources "")
+  set(incdirs "")
   foreach(line IN LISTS lines)
     string(REGEX REPLACE "(#|//).*$" "" line "${line}")
     string(STRIP "${line}" line)
     if(line STREQUAL "")
       continue()
     endif()
-    if(NOT IS_ABSOLUTE "${line}")
-      set(line "${list_dir}/${line}")
+    if(line MATCHES "^-F[ \t]+(.+)$")
+      set(nested "${CMAKE_MATCH_1}")
+      get_filename_component(nested "${nested}" ABSOLUTE BASE_DIR "${list_dir}")
+      petmoco_read_filelist(nested_sources nested_incdirs "${nested}")
+      list(APPEND sources ${nested_sources})
+      list(APPEND incdirs ${nested_incdirs})
+      continue()
     endif()
+    if(line MATCHES "^\\+incdir\\+(.+)$")
+      set(dir "${CMAKE_MATCH_1}")
+      get_filename_component(dir "${dir}" ABSOLUTE BASE_DIR "${list_dir}")
+      list(APPEND incdirs "${dir}")
+      continue()
+    endif()
+    get_filename_component(line "${line}" ABSOLUTE BASE_DIR "${list_dir}")
     list(APPEND sources "${line}")
   endforeach()
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${filelist}")
-  set(${out_var} "${sources}" PARENT_SCOPE)
+  set(${out_sources} "${sources}" PARENT_SCOPE)
+  set(${out_incdirs} "${incdirs}" PARENT_SCOPE)
 endfunction()
 
-# petmoco_verilate(TARGET <lib> TOP <module> FILELIST <file.f> [ARGS ...])
-# One Verilated model per top, built once and shared by every test, tool and benchmark.
+# petmoco_verilate(TARGET <lib> TOP <module> FILELIST <file.f> [PREFIX <class>] [ARGS ...])
+# One Verilated model per top, built once and shared by every test, tool and benchmark. The model
+# class is V<top> unless PREFIX names another (two models of one top in a program).
 function(petmoco_verilate)
-  cmake_parse_arguments(PV "" "TARGET;TOP;FILELIST" "ARGS" ${ARGN})
-  petmoco_read_filelist(absolute_sources "${PV_FILELIST}")
-  # Relative to the folder verilate() runs Verilator in (CMAKE_CURRENT_SOURCE_DIR): Verilator
-  # writes the source names into the model (VL_FATAL_MT messages), and no path of the build
-  # machine may be compiled into a program.
+  cmake_parse_arguments(PV "" "TARGET;TOP;FILELIST;PREFIX" "ARGS" ${ARGN})
+  petmoco_read_filelist(absolute_sources absolute_incdirs "${PV_FILELIST}")
+  if(NOT PV_PREFIX)
+    set(PV_PREFIX V${PV_TOP})
+  endif()
+  # Sources and include folders relative to the folder verilate() runs Verilator in
+  # (CMAKE_CURRENT_SOURCE_DIR): Verilator writes the source names into the model (VL_FATAL_MT
+  # messages), and no path of the build machine may be compiled into a program.
   set(sources "")
   foreach(source IN LISTS absolute_sources)
     file(RELATIVE_PATH source "${CMAKE_CURRENT_SOURCE_DIR}" "${source}")
     list(APPEND sources "${source}")
+  endforeach()
+  set(inc_args "")
+  foreach(dir IN LISTS absolute_incdirs)
+    file(RELATIVE_PATH dir "${CMAKE_CURRENT_SOURCE_DIR}" "${dir}")
+    list(APPEND inc_args "-I${dir}")
   endforeach()
   add_library(${PV_TARGET} STATIC)
   set(trace_args "")
@@ -46,15 +70,18 @@ function(petmoco_verilate)
     target_compile_definitions(${PV_TARGET} PUBLIC PETMOCO_RTL_TRACE=1)
   endif()
   verilate(${PV_TARGET} ${trace_args}
-    PREFIX V${PV_TOP}
+    PREFIX ${PV_PREFIX}
     TOP_MODULE ${PV_TOP}
     SOURCES ${sources}
-    VERILATOR_ARGS --x-assign fast --x-initial unique -Wno-fatal ${PV_ARGS}
+    VERILATOR_ARGS --x-assign fast --x-initial unique -Wno-fatal ${inc_args} ${PV_ARGS}
     OPT_FAST -O2)
   set_target_properties(${PV_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   # Verilator's own headers are not -Wconversion clean: include them as system headers.
+  # Nor is the model's root header (V<top>___024root.h, anonymous structs), which the harness
+  # includes: the model's folder as a system folder too (-isystem wins over verilate()'s -I).
   target_include_directories(${PV_TARGET} SYSTEM PUBLIC ${VERILATOR_ROOT}/include
-                             ${VERILATOR_ROOT}/include/vltstd)
+                             ${VERILATOR_ROOT}/include/vltstd
+                             ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${PV_TARGET}.dir/${PV_PREFIX}.dir)
 endfunction()
 
 # petmoco_add_rtl_test(NAME <exe> SOURCES ... LIBS ...): a GoogleTest executable that drives a

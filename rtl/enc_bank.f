@@ -1,7 +1,4 @@
 // File list of the encoder bank top (enc_bank); paths relative to this file.
-enc/enc_input_filter.v
-enc/enc_quadrature.v
-enc/enc_index.v
-enc/enc_period.v
-enc/enc_channel.v
+-F enc_channel.f
+enc/enc_timebase.v
 enc/enc_bank.v

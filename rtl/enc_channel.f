@@ -1,6 +1,3 @@
-// File list of one encoder channel as a top (enc_channel); paths relative to this file.
-enc/enc_input_filter.v
-enc/enc_quadrature.v
-enc/enc_index.v
-enc/enc_period.v
+// File list of one encoder channel (enc_channel); paths relative to this file.
++incdir+enc
 enc/enc_channel.v

@@ -7,16 +7,28 @@
 //   4.. ADC (N, 0) | ENC_DATA (N) | PERIOD | QTR1 | QTR5 | RUN | INDEX_LATCH | then 0.
 //   N = 8: ENC_DATA at 12, INDEX_LATCH 52-59 (60 quadlets); N = 4: ENC_DATA at 8, RUN 24-27 (the
 //   Rev 7 QLA block of 28 quadlets), INDEX_LATCH 28-31.
+//
+// Quiet cycles (docs/rtl.md, "Skipping quiet cycles"): settled_o says that no frame is in flight
+// or being sent and the encoder bank is settled; then, with every input as at the last edge and
+// no frame offered, one evaluation may stand for 1 + skip_i identical edges, skip_i up to
+// quiet_o. The free-running counters (timestamp, watchdog) advance in closed form. The Verilated
+// core is built with QuietSkip = 1; on the board (the default, 0) skip_i is ignored, settled_o and
+// quiet_o are 0 and no skipping logic is built.
 `default_nettype none
 
 module board_core #(
   parameter integer NumEnc           = 8,             // encoder channels: 8 or 4
   parameter [31:0]  HwVersion        = 32'h44514C41,  // VERSION register ("DQLA")
   parameter integer DebounceLen      = 9,             // encoder A/B debounce length
-  parameter integer IndexDebounceLen = 9              // encoder index debounce length
+  parameter integer IndexDebounceLen = 9,             // encoder index debounce length
+  parameter integer QuietSkip        = 0              // 1: skip_i is used (simulation); 0: it is ignored and no skipping logic is built
 ) (
   input  wire        clk_i,
   input  wire        rst_i,
+  // further identical edges this evaluation stands for (0 on the board)
+  input  wire [26:0] skip_i,
+  output wire        settled_o,
+  output wire [26:0] quiet_o,
   input  wire [3:0]  board_id_i,
   // frames in / out (no FCS)
   input  wire [7:0]  s_rx_tdata,
@@ -44,7 +56,8 @@ module board_core #(
 );
 
   // ---- network ----
-  wire        bus_we, bus_rt, snap, refresh, stat_rx, stat_tx, stat_fw, stat_fw_udp, assign_ip;
+  wire        bus_we, bus_re, bus_rt, snap, refresh, stat_rx, stat_tx, stat_fw, stat_fw_udp;
+  wire        assign_ip, net_idle;
   wire [15:0] bus_waddr, bus_raddr;
   wire [31:0] bus_wdata, bus_rdata, new_ip, our_ip;
   wire [4:0]  stat_drop;
@@ -68,6 +81,7 @@ module board_core #(
     .bus_we_o      (bus_we),
     .bus_waddr_o   (bus_waddr),
     .bus_wdata_o   (bus_wdata),
+    .bus_re_o      (bus_re),
     .bus_raddr_o   (bus_raddr),
     .bus_rt_o      (bus_rt),
     .bus_rdata_i   (bus_rdata),
@@ -79,7 +93,8 @@ module board_core #(
     .stat_fw_o     (stat_fw),
     .stat_fw_udp_o (stat_fw_udp),
     .assign_ip_o   (assign_ip),
-    .new_ip_o      (new_ip)
+    .new_ip_o      (new_ip),
+    .idle_o        (net_idle)
   );
 
   // ---- address decode (main space: [15:12] = 0, [11:8] not decoded) ----
@@ -95,10 +110,12 @@ module board_core #(
 
   board_regs #(
     .NumEnc    (NumEnc),
-    .HwVersion (HwVersion)
+    .HwVersion (HwVersion),
+    .QuietSkip (QuietSkip)
   ) u_board_regs (
     .clk_i          (clk_i),
     .rst_i          (rst_i),
+    .skip_i         (skip_i),
     .board_id_i     (board_id_i),
     .enc_a_i        (enc_a_i),
     .enc_b_i        (enc_b_i),
@@ -150,14 +167,19 @@ module board_core #(
   wire [31:0]         enc_rdata, enc_snap_rdata;
   wire [15:0]         rt_enc_off = bus_raddr - RtEncBase;   // used inside the encoder fields only
   wire [SnapBits-1:0] rt_enc_idx = rt_enc_off[SnapBits-1:0];
+  wire                enc_settled;
 
   enc_bank #(
     .NumEnc           (NumEnc),
     .DebounceLen      (DebounceLen),
-    .IndexDebounceLen (IndexDebounceLen)
+    .IndexDebounceLen (IndexDebounceLen),
+    .QuietSkip        (QuietSkip)
   ) u_enc (
     .clk_i        (clk_i),
     .rst_i        (rst_i),
+    .skip_i       (skip_i),
+    .settled_o    (enc_settled),
+    .quiet_o      (quiet_o),
     .enc_a_i      (enc_a_i[NumEnc-1:0]),
     .enc_b_i      (enc_b_i[NumEnc-1:0]),
     .enc_i_i      (enc_i_i[NumEnc-1:0]),
@@ -171,64 +193,52 @@ module board_core #(
     .snap_rdata_o (enc_snap_rdata)
   );
 
+  assign settled_o = (QuietSkip != 0) & enc_settled & net_idle;
+  wire [26:0] skip = (QuietSkip != 0) ? skip_i : 27'd0;
+
   // ---- real-time sample: timestamp and board words, taken with the encoder snapshot ----
-  reg [31:0] ts_cnt_q, ts_cnt_d;
-  reg [31:0] ts_snap_q, ts_snap_d;
-  reg [31:0] status_snap_q, status_snap_d;
-  reg [31:0] digin_snap_q, digin_snap_d;
+  reg [31:0] ts_cnt_q;       // cycles since the last snapshot, saturating
+  reg [31:0] ts_snap_q, status_snap_q, digin_snap_q;
 
-  always @* begin
-    ts_cnt_d      = (ts_cnt_q == 32'hFFFFFFFF) ? ts_cnt_q : ts_cnt_q + 32'd1;
-    ts_snap_d     = ts_snap_q;
-    status_snap_d = status_snap_q;
-    digin_snap_d  = digin_snap_q;
-    if (snap) begin
-      ts_snap_d     = ts_cnt_q;
-      ts_cnt_d      = 32'd0;
-      status_snap_d = status;
-      digin_snap_d  = digin;
+  always @(posedge clk_i) begin : p_sample
+    reg [32:0] ts_last;  // the count at the last of the edges this evaluation stands for
+    ts_last  = {1'b0, ts_cnt_q} + {6'd0, skip};
+    if (ts_last[32]) ts_last = {1'b0, 32'hFFFFFFFF};
+    ts_cnt_q <= (rst_i || snap) ? 32'd0 :
+                (ts_last[31:0] == 32'hFFFFFFFF) ? 32'hFFFFFFFF : ts_last[31:0] + 32'd1;
+    if (rst_i || snap) begin
+      ts_snap_q     <= rst_i ? 32'd0 : ts_last[31:0];
+      status_snap_q <= rst_i ? 32'd0 : status;
+      digin_snap_q  <= rst_i ? 32'd0 : digin;
     end
   end
 
-  // ---- read fabric: data one edge after the address ----
-  reg [31:0] other_q, other_d;   // registered data of everything but the encoder bank
-  reg        use_enc_q, use_enc_d, use_snap_q, use_snap_d;
+  // ---- read fabric: data one edge after the address, taken when the engine issues a read ----
+  reg [31:0] other_q;   // registered data of everything but the encoder bank
+  reg        use_enc_q, use_snap_q;
 
-  always @* begin
-    other_d    = 32'd0;
-    use_enc_d  = 1'b0;
-    use_snap_d = 1'b0;
-    if (bus_rt) begin
-      if (bus_raddr == 16'd0)      other_d = ts_snap_q;
-      else if (bus_raddr == 16'd1) other_d = status_snap_q;
-      else if (bus_raddr == 16'd2) other_d = digin_snap_q;
-      else if (bus_raddr >= RtEncBase && bus_raddr < RtEncEnd) use_snap_d = 1'b1;
-    end else if (r_chan) begin
-      use_enc_d = 1'b1;
-    end else if (net_hit) begin
-      other_d = net_rdata;
-    end else if (r_board) begin
-      other_d = board_rdata;
-    end
-  end
-
-  always @(posedge clk_i) begin
-    if (rst_i) begin
-      ts_cnt_q      <= 32'd0;
-      ts_snap_q     <= 32'd0;
-      status_snap_q <= 32'd0;
-      digin_snap_q  <= 32'd0;
-      other_q       <= 32'd0;
-      use_enc_q     <= 1'b0;
-      use_snap_q    <= 1'b0;
-    end else begin
-      ts_cnt_q      <= ts_cnt_d;
-      ts_snap_q     <= ts_snap_d;
-      status_snap_q <= status_snap_d;
-      digin_snap_q  <= digin_snap_d;
-      other_q       <= other_d;
-      use_enc_q     <= use_enc_d;
-      use_snap_q    <= use_snap_d;
+  always @(posedge clk_i) begin : p_read
+    reg [31:0] other_d;
+    reg        use_enc_d, use_snap_d;
+    if (rst_i || bus_re) begin
+      other_d    = 32'd0;
+      use_enc_d  = 1'b0;
+      use_snap_d = 1'b0;
+      if (bus_rt) begin
+        if (bus_raddr == 16'd0)      other_d = ts_snap_q;
+        else if (bus_raddr == 16'd1) other_d = status_snap_q;
+        else if (bus_raddr == 16'd2) other_d = digin_snap_q;
+        else if (bus_raddr >= RtEncBase && bus_raddr < RtEncEnd) use_snap_d = 1'b1;
+      end else if (r_chan) begin
+        use_enc_d = 1'b1;
+      end else if (net_hit) begin
+        other_d = net_rdata;
+      end else if (r_board) begin
+        other_d = board_rdata;
+      end
+      other_q    <= rst_i ? 32'd0 : other_d;
+      use_enc_q  <= rst_i ? 1'b0 : use_enc_d;
+      use_snap_q <= rst_i ? 1'b0 : use_snap_d;
     end
   end
 

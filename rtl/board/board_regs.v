@@ -10,10 +10,12 @@
 
 module board_regs #(
   parameter integer    NumEnc    = 8,             // encoder channels (STATUS [31:28]): 8 or 4
-  parameter [31:0]     HwVersion = 32'h44514C41   // VERSION: "DQLA" (8), "QLA1" 0x514C4131 (4)
+  parameter [31:0]     HwVersion = 32'h44514C41,  // VERSION: "DQLA" (8), "QLA1" 0x514C4131 (4)
+  parameter integer    QuietSkip = 0              // 1: skip_i is used (simulation); 0: it is ignored and no skipping logic is built
 ) (
   input  wire        clk_i,
   input  wire        rst_i,
+  input  wire [26:0] skip_i,       // further identical edges this evaluation stands for (board: 0)
   input  wire [3:0]  board_id_i,
   input  wire [7:0]  enc_a_i,      // raw encoder lines (for DIGIN)
   input  wire [7:0]  enc_b_i,
@@ -38,13 +40,13 @@ module board_regs #(
 
   localparam [15:0] TimeoutReset = 16'h1680;  // 30 ms in 5.208 us ticks
 
-  reg        pwr_q, pwr_d;
-  reg        relay_q, relay_d;
-  reg [3:0]  amp_q, amp_d;
-  reg [31:0] phyctrl_q, phyctrl_d;
-  reg [15:0] timeout_q, timeout_d;
-  reg [23:0] wdog_cnt_q, wdog_cnt_d;
-  reg        wdog_flag_q, wdog_flag_d;
+  reg        pwr_q;
+  reg        relay_q;
+  reg [3:0]  amp_q;
+  reg [31:0] phyctrl_q;
+  reg [15:0] timeout_q;
+  reg [23:0] wdog_cnt_q;   // cycles since the last write, saturating
+  reg        wdog_flag_q;
   reg [31:0] dig_s1_q, dig_s2_q;     // synchronizers for DIGIN
 
   // DIGIN before synchronization: 8 channels {A, B, I}[7:0] in [31:8]; 4 channels as the Rev 7
@@ -53,22 +55,36 @@ module board_regs #(
       ? {4'd0, enc_a_i[3:0], enc_b_i[3:0], enc_i_i[3:0], 4'd0, sw_i}
       : {enc_a_i, enc_b_i, enc_i_i, 8'd0};
 
-  // The flag as seen now: latched, or the count has just reached the period.
-  wire wdog_now = wdog_flag_q | ((timeout_q != 16'd0) && (wdog_cnt_q[23:8] >= timeout_q));
+  // The watchdog count at the last of the edges this evaluation stands for (skip_i further edges
+  // with no write: the count is monotonic, so the flag and the amplifier cut of those edges are
+  // those of the last one).
+  wire [26:0] skip      = (QuietSkip != 0) ? skip_i : 27'd0;
+  wire [27:0] wdog_sum  = {4'd0, wdog_cnt_q} + {1'b0, skip};
+  wire [23:0] wdog_last = (wdog_sum[27:24] != 4'd0) ? 24'hFFFFFF : wdog_sum[23:0];
+
+  // The flag as seen now (between edges): latched, or the count has just reached the period.
+  wire wdog_now  = wdog_flag_q | ((timeout_q != 16'd0) && (wdog_cnt_q[23:8] >= timeout_q));
+  // The same at the last of the edges this evaluation stands for: what the next state follows.
+  wire wdog_last_now = wdog_flag_q | ((timeout_q != 16'd0) && (wdog_last[23:8] >= timeout_q));
 
   wire status_we = we_i && (waddr_i == 4'd0);
   wire powerup   = status_we && ((wdata_i[19] & wdata_i[18]) | (|wdata_i[11:8]));
 
-  always @* begin
+  always @(posedge clk_i) begin : p_regs
+    reg        pwr_d, relay_d, wdog_flag_d;
+    reg [3:0]  amp_d;
+    reg [31:0] phyctrl_d;
+    reg [15:0] timeout_d;
+    reg [23:0] wdog_cnt_d;
     pwr_d       = pwr_q;
     relay_d     = relay_q;
     amp_d       = amp_q;
     phyctrl_d   = phyctrl_q;
     timeout_d   = timeout_q;
-    wdog_flag_d = wdog_now;
-    wdog_cnt_d  = (wdog_cnt_q == 24'hFFFFFF) ? wdog_cnt_q : wdog_cnt_q + 24'd1;
+    wdog_flag_d = wdog_last_now;
+    wdog_cnt_d  = (wdog_last == 24'hFFFFFF) ? wdog_last : wdog_last + 24'd1;
 
-    if (wdog_now) begin
+    if (wdog_last_now) begin
       amp_d = 4'd0;  // the watchdog holds the amplifiers off
     end
     if (refresh_i) begin
@@ -88,30 +104,26 @@ module board_regs #(
     end
     if (we_i && waddr_i == 4'd1) phyctrl_d = wdata_i;
     if (we_i && waddr_i == 4'd3) timeout_d = wdata_i[15:0];
-  end
 
-  always @(posedge clk_i) begin
     if (rst_i) begin
-      pwr_q       <= 1'b0;
-      relay_q     <= 1'b0;
-      amp_q       <= 4'd0;
-      phyctrl_q   <= 32'd0;
-      timeout_q   <= TimeoutReset;
-      wdog_cnt_q  <= 24'd1;   // as after a refresh: the end of reset counts as a write
-      wdog_flag_q <= 1'b0;
-      dig_s1_q    <= 32'd0;
-      dig_s2_q    <= 32'd0;
-    end else begin
-      pwr_q       <= pwr_d;
-      relay_q     <= relay_d;
-      amp_q       <= amp_d;
-      phyctrl_q   <= phyctrl_d;
-      timeout_q   <= timeout_d;
-      wdog_cnt_q  <= wdog_cnt_d;
-      wdog_flag_q <= wdog_flag_d;
-      dig_s1_q    <= dig_raw;
-      dig_s2_q    <= dig_s1_q;
+      pwr_d       = 1'b0;
+      relay_d     = 1'b0;
+      amp_d       = 4'd0;
+      phyctrl_d   = 32'd0;
+      timeout_d   = TimeoutReset;
+      wdog_cnt_d  = 24'd1;   // as after a refresh: the end of reset counts as a write
+      wdog_flag_d = 1'b0;
     end
+
+    pwr_q       <= pwr_d;
+    relay_q     <= relay_d;
+    amp_q       <= amp_d;
+    phyctrl_q   <= phyctrl_d;
+    timeout_q   <= timeout_d;
+    wdog_cnt_q  <= wdog_cnt_d;
+    wdog_flag_q <= wdog_flag_d;
+    dig_s1_q    <= rst_i ? 32'd0 : dig_raw;
+    dig_s2_q    <= rst_i ? 32'd0 : dig_s1_q;
   end
 
   localparam [3:0] NumEncField = NumEnc[3:0];

@@ -105,6 +105,8 @@ module fpga1394_board #(
   wire       relay_on;     // relay, amplifiers, watchdog: registers only; the pins are held off
   wire [3:0] amp_enable;
   wire       wdog_timeout;
+  wire       settled;      // quiet-cycle skipping is for simulation only: one edge per clock here
+  wire [26:0] quiet;
 
   // The variant decides the channel count and the hardware version the stock host sees:
   // "DQLA" (8 encoders) for petmoco's board, "QLA1" (4 encoders, Rev 7 QLA block) for a QLA.
@@ -117,6 +119,9 @@ module fpga1394_board #(
   ) u_core (
     .clk_i          (clk),
     .rst_i          (rst),
+    .skip_i         (27'd0),
+    .settled_o      (settled),
+    .quiet_o        (quiet),
     .board_id_i     (board_id),
     .s_rx_tdata     (rx_tdata),
     .s_rx_tvalid    (rx_tvalid),
@@ -148,7 +153,7 @@ module fpga1394_board #(
   assign prom_cs_n_o = 1'b1;
 
   // The PME pin and the outputs that drive nothing on this board (see above).
-  wire unused = &{1'b0, eth_pme_i, relay_on, amp_enable, wdog_timeout, prom_miso_i};
+  wire unused = &{1'b0, eth_pme_i, relay_on, amp_enable, wdog_timeout, prom_miso_i, settled, quiet};
 
 endmodule
 

@@ -7,11 +7,12 @@ module byte_ram #(
   parameter integer AddrBits = 11  // 2^AddrBits bytes
 ) (
   input  wire                clk_i,
+  input  wire                re_i,      // read: rdata_o takes mem[raddr_i] at this edge
   input  wire                we_i,
   input  wire [AddrBits-1:0] waddr_i,
   input  wire [7:0]          wdata_i,
   input  wire [AddrBits-1:0] raddr_i,
-  output wire [7:0]          rdata_o   // mem[raddr_i] one edge after the address
+  output wire [7:0]          rdata_o   // mem[raddr_i] one edge after the address (held else)
 );
 
   reg [7:0] mem [0:(1<<AddrBits)-1];
@@ -21,7 +22,9 @@ module byte_ram #(
     if (we_i) begin
       mem[waddr_i] <= wdata_i;
     end
-    rdata_q <= mem[raddr_i];
+    if (re_i) begin
+      rdata_q <= mem[raddr_i];
+    end
   end
 
   assign rdata_o = rdata_q;

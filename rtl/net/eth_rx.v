@@ -35,83 +35,101 @@ module eth_rx (
                                      // frame's end hold older data (the decision checks lengths)
   output wire [15:0]  ip_sum_o,      // folded one's-complement sum of bytes 14..33
   output wire [15:0]  l4_sum_o,      // folded sum of bytes 34 .. 14+total length-1
-  output wire [15:0]  rx_time_o      // cycles from the first byte to the last, saturating
+  output wire [15:0]  rx_time_o,     // cycles from the first byte to the last, saturating
+  output wire         busy_o         // inside a frame, or its end not yet seen by done_o
 );
 
-  reg [11:0]  len_q, len_d;
+`include "net_defs.vh"
+
+  reg [11:0]  len_q;
   reg [511:0] hdr_q;       // datapath: byte registers with enables, not reset
-  reg [25:0]  ip_acc_q, ip_acc_d;
-  reg [25:0]  l4_acc_q, l4_acc_d;
-  reg         mac_err_q, mac_err_d;
-  reg         done_q, done_d;
-  reg         busy_q, busy_d;       // inside a frame (first byte taken)
-  reg [15:0]  time_q, time_d;
-  reg [15:0]  ip_tot_q, ip_tot_d;   // IPv4 total length, captured at byte 17
+  reg [25:0]  ip_acc_q;
+  reg [25:0]  l4_acc_q;
+  reg         mac_err_q;
+  reg         done_q;
+  reg         busy_q;      // inside a frame (first byte taken)
+  reg [15:0]  time_q;
+  reg [15:0]  ip_tot_q;    // IPv4 total length, captured at its bytes
+
+  // Byte offsets as frame indices.
+  localparam integer IpTotalLoI = IpTotal + 1;
+  localparam [11:0] IdxIpTotalHi = IpTotal[11:0];
+  localparam [11:0] IdxIpTotalLo = IpTotalLoI[11:0];
+  localparam [11:0] IdxIpStart   = EthPayload[11:0];
+  localparam [11:0] IdxIpEnd     = IpEnd[11:0];
 
   wire take = s_rx_tvalid & enable_i;
   // Byte offset of the current beat (saturates: bytes past 4095 are not stored or summed).
   wire [11:0] idx = busy_q ? len_q : 12'd0;
-  wire [15:0] l4_end = ip_tot_q + 16'd14;
-  wire [15:0] byte_word = idx[0] ? {8'd0, s_rx_tdata} : {s_rx_tdata, 8'd0};
 
-  always @* begin
-    len_d     = len_q;
-    ip_acc_d  = ip_acc_q;
-    l4_acc_d  = l4_acc_q;
-    mac_err_d = mac_err_q;
-    done_d    = 1'b0;
-    busy_d    = busy_q;
-    time_d    = time_q;
-    ip_tot_d  = ip_tot_q;
+  integer k;
 
-    if (busy_q && time_q != 16'hFFFF) begin
-      time_d = time_q + 16'd1;
-    end
-    if (take) begin
-      if (!busy_q) begin
-        // first byte of a frame: start afresh
-        busy_d    = 1'b1;
-        time_d    = 16'd0;
+  // One process; it does nothing between frames (docs/rtl.md, "Simulation speed").
+  always @(posedge clk_i) begin : p_rx
+    reg [11:0] len_d;
+    reg [25:0] ip_acc_d, l4_acc_d;
+    reg        mac_err_d, done_d, busy_d;
+    reg [15:0] time_d, ip_tot_d, l4_end, byte_word;
+
+    if (rst_i || take || busy_q || done_q) begin
+      len_d     = len_q;
+      ip_acc_d  = ip_acc_q;
+      l4_acc_d  = l4_acc_q;
+      mac_err_d = mac_err_q;
+      done_d    = 1'b0;
+      busy_d    = busy_q;
+      time_d    = time_q;
+      ip_tot_d  = ip_tot_q;
+
+      if (busy_q && time_q != 16'hFFFF) begin
+        time_d = time_q + 16'd1;
+      end
+      if (take) begin
+        if (!busy_q) begin
+          // first byte of a frame: start afresh
+          busy_d    = 1'b1;
+          time_d    = 16'd0;
+          ip_acc_d  = 26'd0;
+          l4_acc_d  = 26'd0;
+          ip_tot_d  = 16'd0;
+          len_d     = 12'd0;
+          mac_err_d = 1'b0;
+        end
+        l4_end    = ip_tot_q + 16'd14;
+        byte_word = idx[0] ? {8'd0, s_rx_tdata} : {s_rx_tdata, 8'd0};
+        if (idx == IdxIpTotalHi) begin
+          ip_tot_d[15:8] = s_rx_tdata;
+        end
+        if (idx == IdxIpTotalLo) begin
+          ip_tot_d[7:0] = s_rx_tdata;
+        end
+        if (idx >= IdxIpStart && idx < IdxIpEnd) begin
+          ip_acc_d = ip_acc_d + {10'd0, byte_word};
+        end
+        if (idx >= IdxIpEnd && {4'd0, idx} < l4_end) begin
+          l4_acc_d = l4_acc_d + {10'd0, byte_word};
+        end
+        if (idx != 12'hFFF) begin
+          len_d = idx + 12'd1;
+        end
+        if (s_rx_tlast) begin
+          busy_d    = 1'b0;
+          done_d    = 1'b1;
+          mac_err_d = s_rx_tuser;
+        end
+      end
+
+      if (rst_i) begin
+        len_d     = 12'd0;
         ip_acc_d  = 26'd0;
         l4_acc_d  = 26'd0;
-        ip_tot_d  = 16'd0;
-        len_d     = 12'd0;
         mac_err_d = 1'b0;
-      end
-      if (idx == 12'd16) begin
-        ip_tot_d[15:8] = s_rx_tdata;
-      end
-      if (idx == 12'd17) begin
-        ip_tot_d[7:0] = s_rx_tdata;
-      end
-      if (idx >= 12'd14 && idx < 12'd34) begin
-        ip_acc_d = ip_acc_d + {10'd0, byte_word};
-      end
-      if (idx >= 12'd34 && {4'd0, idx} < l4_end) begin
-        l4_acc_d = l4_acc_d + {10'd0, byte_word};
-      end
-      if (idx != 12'hFFF) begin
-        len_d = idx + 12'd1;
-      end
-      if (s_rx_tlast) begin
+        done_d    = 1'b0;
         busy_d    = 1'b0;
-        done_d    = 1'b1;
-        mac_err_d = s_rx_tuser;
+        time_d    = 16'd0;
+        ip_tot_d  = 16'd0;
       end
-    end
-  end
 
-  always @(posedge clk_i) begin
-    if (rst_i) begin
-      len_q     <= 12'd0;
-      ip_acc_q  <= 26'd0;
-      l4_acc_q  <= 26'd0;
-      mac_err_q <= 1'b0;
-      done_q    <= 1'b0;
-      busy_q    <= 1'b0;
-      time_q    <= 16'd0;
-      ip_tot_q  <= 16'd0;
-    end else begin
       len_q     <= len_d;
       ip_acc_q  <= ip_acc_d;
       l4_acc_q  <= l4_acc_d;
@@ -121,19 +139,15 @@ module eth_rx (
       time_q    <= time_d;
       ip_tot_q  <= ip_tot_d;
     end
-  end
 
-  // The first 64 bytes, each a clock-enabled byte register (one enable decode, no data muxes).
-  genvar k;
-  generate
-    for (k = 0; k < 64; k = k + 1) begin : g_hdr
-      always @(posedge clk_i) begin
-        if (take && idx == k) begin
-          hdr_q[511 - 8*k -: 8] <= s_rx_tdata;
-        end
+    // The first 64 bytes, as byte registers with enables (not reset): one enable decode, no data
+    // muxes (the loop unrolls into 64 constant-offset writes).
+    if (take && idx < 12'd64) begin
+      for (k = 0; k < 64; k = k + 1) begin
+        if (idx[5:0] == k[5:0]) hdr_q[511 - 8 * k -: 8] <= s_rx_tdata;
       end
     end
-  endgenerate
+  end
 
   // One's-complement folding of the 26-bit accumulators (two end-around carries suffice).
   function [15:0] fold;
@@ -156,6 +170,7 @@ module eth_rx (
   assign ip_sum_o    = fold(ip_acc_q);
   assign l4_sum_o    = fold(l4_acc_q);
   assign rx_time_o   = time_q;
+  assign busy_o      = busy_q | done_q;
 
 endmodule
 

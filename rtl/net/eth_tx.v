@@ -20,46 +20,41 @@ module eth_tx (
   output wire        m_tx_tlast
 );
 
-  reg        busy_q, busy_d;
-  reg        have_q, have_d;   // the buffer output holds byte idx_q
-  reg [10:0] idx_q, idx_d;
-  reg [10:0] last_q, last_d;
+  reg        busy_q;
+  reg        have_q;   // the buffer output holds byte idx_q
+  reg [10:0] idx_q;
+  reg [10:0] last_q;
 
-  always @* begin
-    busy_d = busy_q;
-    have_d = have_q;
-    idx_d  = idx_q;
-    last_d = last_q;
-    if (!busy_q) begin
-      if (start_i) begin
-        busy_d = 1'b1;
+  // One process; nothing happens between frames.
+  always @(posedge clk_i) begin : p_tx
+    reg        busy_d, have_d;
+    reg [10:0] idx_d, last_d;
+    if (rst_i || start_i || busy_q) begin
+      busy_d = busy_q;
+      have_d = have_q;
+      idx_d  = idx_q;
+      last_d = last_q;
+      if (!busy_q) begin
+        if (start_i) begin
+          busy_d = 1'b1;
+          have_d = 1'b0;
+          idx_d  = 11'd0;
+          last_d = len_i - 11'd1;
+        end
+      end else if (!have_q) begin
+        have_d = 1'b1;  // the address was presented this cycle; data valid next cycle
+      end else if (m_tx_tready) begin
         have_d = 1'b0;
-        idx_d  = 11'd0;
-        last_d = len_i - 11'd1;
+        if (idx_q == last_q) begin
+          busy_d = 1'b0;
+        end else begin
+          idx_d = idx_q + 11'd1;
+        end
       end
-    end else if (!have_q) begin
-      have_d = 1'b1;  // the address was presented this cycle; data valid next cycle
-    end else if (m_tx_tready) begin
-      have_d = 1'b0;
-      if (idx_q == last_q) begin
-        busy_d = 1'b0;
-      end else begin
-        idx_d = idx_q + 11'd1;
-      end
-    end
-  end
-
-  always @(posedge clk_i) begin
-    if (rst_i) begin
-      busy_q <= 1'b0;
-      have_q <= 1'b0;
-      idx_q  <= 11'd0;
-      last_q <= 11'd0;
-    end else begin
-      busy_q <= busy_d;
-      have_q <= have_d;
-      idx_q  <= idx_d;
-      last_q <= last_d;
+      busy_q <= rst_i ? 1'b0 : busy_d;
+      have_q <= rst_i ? 1'b0 : have_d;
+      idx_q  <= rst_i ? 11'd0 : idx_d;
+      last_q <= rst_i ? 11'd0 : last_d;
     end
   end
 

@@ -23,6 +23,7 @@ module net_core (
   output wire         bus_we_o,
   output wire [15:0]  bus_waddr_o,
   output wire [31:0]  bus_wdata_o,
+  output wire         bus_re_o,       // a read is issued (its data is used at the next edge)
   output wire [15:0]  bus_raddr_o,
   output wire         bus_rt_o,
   input  wire [31:0]  bus_rdata_i,
@@ -35,16 +36,23 @@ module net_core (
   output wire         stat_fw_o,
   output wire         stat_fw_udp_o,
   output wire         assign_ip_o,
-  output wire [31:0]  new_ip_o
+  output wire [31:0]  new_ip_o,
+  output wire         idle_o          // no frame in flight, nothing being sent
 );
 
+`include "net_defs.vh"
+
+  // The board's MAC address, one place for the decision and the replies.
+  wire [47:0] our_mac = {MacPrefix, board_id_i};
+
   wire         rx_enable, rx_done, rx_mac_err;
-  wire         rxb_we;
+  wire         rxb_we, rxb_re;
   wire [10:0]  rxb_waddr, rxb_raddr;
   wire [7:0]   rxb_wdata, rxb_rdata;
   wire [11:0]  rx_len;
   wire [511:0] hdr;
   wire [15:0]  ip_sum, l4_sum, rx_time;
+  wire         rx_busy;
 
   eth_rx u_rx (
     .clk_i       (clk_i),
@@ -64,11 +72,13 @@ module net_core (
     .hdr_o       (hdr),
     .ip_sum_o    (ip_sum),
     .l4_sum_o    (l4_sum),
-    .rx_time_o   (rx_time)
+    .rx_time_o   (rx_time),
+    .busy_o      (rx_busy)
   );
 
   byte_ram #(.AddrBits(11)) u_rx_buf (
     .clk_i   (clk_i),
+    .re_i    (rxb_re),
     .we_i    (rxb_we),
     .waddr_i (rxb_waddr),
     .wdata_i (rxb_wdata),
@@ -84,6 +94,7 @@ module net_core (
   wire        is_fw;
 
   net_classify u_classify (
+    .valid_i     (rx_done),
     .hdr_i       (hdr),
     .len_i       (rx_len),
     .mac_err_i   (rx_mac_err),
@@ -91,6 +102,7 @@ module net_core (
     .l4_sum_i    (l4_sum),
     .our_ip_i    (our_ip_i),
     .board_id_i  (board_id_i),
+    .our_mac_i   (our_mac),
     .action_o    (action),
     .drop_o      (drop),
     .assign_ip_o (assign_ip),
@@ -100,7 +112,7 @@ module net_core (
     .is_fw_o     (is_fw)
   );
 
-  wire        txb_we, tx_start, tx_busy;
+  wire        txb_we, tx_start, tx_busy, engine_idle;
   wire [10:0] txb_waddr, txb_raddr, tx_len;
   wire [7:0]  txb_wdata, txb_rdata;
 
@@ -108,6 +120,7 @@ module net_core (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
     .board_id_i    (board_id_i),
+    .our_mac_i     (our_mac),
     .our_ip_i      (our_ip_i),
     .drops_i       (drops_i),
     .rx_enable_o   (rx_enable),
@@ -121,6 +134,7 @@ module net_core (
     .via_udp_i     (via_udp),
     .fw_base_i     (fw_base),
     .is_fw_i       (is_fw),
+    .rxb_re_o      (rxb_re),
     .rxb_raddr_o   (rxb_raddr),
     .rxb_rdata_i   (rxb_rdata),
     .txb_we_o      (txb_we),
@@ -132,6 +146,7 @@ module net_core (
     .bus_we_o      (bus_we_o),
     .bus_waddr_o   (bus_waddr_o),
     .bus_wdata_o   (bus_wdata_o),
+    .bus_re_o      (bus_re_o),
     .bus_raddr_o   (bus_raddr_o),
     .bus_rt_o      (bus_rt_o),
     .bus_rdata_i   (bus_rdata_i),
@@ -143,11 +158,13 @@ module net_core (
     .stat_fw_o     (stat_fw_o),
     .stat_fw_udp_o (stat_fw_udp_o),
     .assign_ip_o   (assign_ip_o),
-    .new_ip_o      (new_ip_o)
+    .new_ip_o      (new_ip_o),
+    .idle_o        (engine_idle)
   );
 
   byte_ram #(.AddrBits(11)) u_tx_buf (
     .clk_i   (clk_i),
+    .re_i    (tx_busy),
     .we_i    (txb_we),
     .waddr_i (txb_waddr),
     .wdata_i (txb_wdata),
@@ -168,6 +185,10 @@ module net_core (
     .m_tx_tready (m_tx_tready),
     .m_tx_tlast  (m_tx_tlast)
   );
+
+  // Idle: the engine has nothing to do and nothing is being sent (the receiver is idle too, since
+  // a frame is taken only while the engine is idle and its end wakes the engine).
+  assign idle_o = engine_idle & ~tx_busy & ~rx_busy;
 
 endmodule
 

@@ -11,12 +11,17 @@
 //   payload, refused read:  extra (8), packet-dropped flag set
 //   Q0 = {requester id, tl, 00, tcode 6|7, 0}, Q1 = {0xFFC0 | node, 0}, Q2 = 0
 //   extra: flags, bus generation (0), 0, drops mod 256, receive time (2), total time (2)
+//
+// Written for simulation speed (docs/rtl.md, "Simulation speed"): the request's header fields are
+// decoded once, in the decision cycle, into registers; the sequencer and the reply-byte functions
+// do nothing while the engine is idle and no frame has arrived. Field offsets: net_defs.vh.
 `default_nettype none
 
 module net_engine (
   input  wire         clk_i,
   input  wire         rst_i,
   input  wire [3:0]   board_id_i,
+  input  wire [47:0]  our_mac_i,
   input  wire [31:0]  our_ip_i,       // IPADDR format (first octet in [7:0])
   input  wire [7:0]   drops_i,        // dropped frames, mod 256 (for the extra data)
   // from eth_rx / net_classify
@@ -32,218 +37,239 @@ module net_engine (
   input  wire [10:0]  fw_base_i,
   input  wire         is_fw_i,
   // frame buffer read port (data one edge after the address)
-  output wire [10:0]  rxb_raddr_o,
+  output reg          rxb_re_o,       // the buffer output is used at the next edge
+  output reg  [10:0]  rxb_raddr_o,
   input  wire [7:0]   rxb_rdata_i,
   // reply buffer write port
-  output wire         txb_we_o,
-  output wire [10:0]  txb_waddr_o,
-  output wire [7:0]   txb_wdata_o,
+  output reg          txb_we_o,
+  output reg  [10:0]  txb_waddr_o,
+  output reg  [7:0]   txb_wdata_o,
   // transmitter
-  output wire         tx_start_o,
+  output reg          tx_start_o,
   output wire [10:0]  tx_len_o,
   input  wire         tx_busy_i,
   // register bus master (read data one edge after the address)
-  output wire         bus_we_o,
-  output wire [15:0]  bus_waddr_o,
-  output wire [31:0]  bus_wdata_o,
-  output wire [15:0]  bus_raddr_o,
-  output wire         bus_rt_o,       // read the real-time snapshot, quadlet bus_raddr_o
+  output reg          bus_we_o,
+  output reg  [15:0]  bus_waddr_o,
+  output reg  [31:0]  bus_wdata_o,
+  output reg          bus_re_o,       // a read is issued (the data is used at the next edge)
+  output reg  [15:0]  bus_raddr_o,
+  output reg          bus_rt_o,       // read the real-time snapshot, quadlet bus_raddr_o
   input  wire [31:0]  bus_rdata_i,
   // events
-  output wire         snap_o,         // take the real-time snapshot (this cycle)
-  output wire         refresh_o,      // a write request was accepted (watchdog refresh)
+  output reg          snap_o,         // take the real-time snapshot (this cycle)
+  output reg          refresh_o,      // a write request was accepted (watchdog refresh)
   output wire         stat_rx_o,      // a frame was received
   output wire [4:0]   stat_drop_o,    // ... and dropped with this code (0: not dropped)
   output wire         stat_tx_o,      // a reply is being sent
   output wire         stat_fw_o,      // a 1394 request reached section 4 ...
   output wire         stat_fw_udp_o,  // ... and came by UDP
   output wire         assign_ip_o,
-  output wire [31:0]  new_ip_o
+  output wire [31:0]  new_ip_o,
+  output wire         idle_o          // idle, and no frame waiting to be decided
 );
 
-  localparam [2:0] ActDrop = 3'd0, ActArp = 3'd1, ActIcmp = 3'd2, ActQRead = 3'd3,
-                   ActQWrite = 3'd4, ActBRead = 3'd5, ActBWrite = 3'd6, ActExtraOnly = 3'd7;
+`include "net_defs.vh"
 
   localparam [3:0] SIdle = 4'd0, SQWrite = 4'd1, SFetch = 4'd2, SBWrite = 4'd3, SRtWrite = 4'd4,
                    SHdr = 4'd5, SDataIssue = 4'd6, SDataBytes = 4'd7, SIcmp = 4'd8,
                    STrail = 4'd9, SSend = 4'd10, SSendWait = 4'd11;
 
-  // ---- request fields (the header register is stable until the engine is idle again) ----
-  function [7:0] hb;
-    input [511:0] h;
-    input [5:0] k;
-    begin
-      hb = h[511 - 8*k -: 8];
-    end
-  endfunction
+  // ---- state ----
+  reg [3:0]  state_q;
+  reg [3:0]  ret_q;          // where SFetch returns
+  reg [10:0] ptr_q;          // frame-buffer byte pointer (fetch) / copy source
+  reg [2:0]  fcnt_q;         // fetch byte counter 0..4
+  reg [31:0] word_q;         // fetched or read quadlet
+  reg [8:0]  qidx_q;         // quadlet index (block write, reads)
+  reg [8:0]  nq_q;           // quadlets in the block
+  reg [3:0]  grp_j_q;        // real-time write: quadlet within the 9-quadlet group
+  reg        any_valid_q;
+  reg [10:0] b_q;            // reply byte index
+  reg [10:0] hdr_end_q;      // reply bytes produced by the header function
+  reg [10:0] len_q;          // reply length
+  reg [3:0]  tcnt_q;         // trailer byte counter
+  reg [1:0]  bcnt_q;         // data byte within the quadlet
+  reg [15:0] elapsed_q;      // cycles since the first byte of the request
+  reg        copy_valid_q;   // ICMP copy: the buffer output holds byte ptr-1
+  reg        udp_q;          // the request came by UDP (else raw), or ICMP
+  reg [2:0]  act_q;
+  reg        bcast_q;
+  // the request's header fields, decoded in the decision cycle (the header register holds the
+  // frame until the engine is idle again; these keep its decode)
+  reg [47:0] req_mac_q;      // source MAC
+  reg [31:0] req_ip_q;       // source IP
+  reg [15:0] req_port_q;     // UDP source port
+  reg [15:0] ip_total_q;     // IPv4 total length
+  reg [15:0] icmp_ck_q;      // ICMP checksum
+  reg [47:0] arp_sha_q;
+  reg [31:0] arp_spa_q;
+  reg [5:0]  req_tl_q;       // Q0[15:10]
+  reg [15:0] req_src_q;      // Q1[31:16]
+  reg [15:0] req_addr_q;     // Q2[15:0]
+  reg [31:0] q3_q;
 
-  wire [47:0] req_mac   = hdr_i[511 - 48 -: 48];
-  wire [31:0] req_ip    = hdr_i[511 - 8*26 -: 32];
-  wire [15:0] req_port  = hdr_i[511 - 8*34 -: 16];
-  wire [15:0] ip_total  = hdr_i[511 - 8*16 -: 16];
-  wire [15:0] icmp_ck   = hdr_i[511 - 8*36 -: 16];
-  wire [47:0] arp_sha   = hdr_i[511 - 8*22 -: 48];
-  wire [31:0] arp_spa   = hdr_i[511 - 8*28 -: 32];
+  wire active = (state_q != SIdle) || rx_done_i;
+  // The decision cycle: state idle and a frame just taken.
+  wire decide = (state_q == SIdle) && rx_done_i;
 
-  reg        udp_q, udp_d;         // the request came by UDP (else raw), or ICMP/ARP
-  reg [2:0]  act_q, act_d;
-  reg        bcast_q, bcast_d;
-
-  // Request quadlets after FwCtrl: Q0 at byte 44 (UDP) or 16 (raw), Q1 +4, Q2 +8, Q3 +12.
-  wire [5:0]  req_tl   = udp_q ? hdr_i[511 - 8*46 -: 6] : hdr_i[511 - 8*18 -: 6];    // Q0[15:10]
-  wire [15:0] req_src  = udp_q ? hdr_i[511 - 8*48 -: 16] : hdr_i[511 - 8*20 -: 16];  // Q1[31:16]
-  wire [15:0] req_addr = udp_q ? hdr_i[511 - 8*54 -: 16] : hdr_i[511 - 8*26 -: 16];  // Q2[15:0]
-  wire [31:0] q3       = udp_q ? hdr_i[511 - 8*56 -: 32] : hdr_i[511 - 8*28 -: 32];
-
-  // The same fields in the decision cycle, before udp_q is registered.
-  wire [5:0]  in_node = via_udp_i ? hdr_i[511 - 8*45 - 2 -: 6] : hdr_i[511 - 8*17 - 2 -: 6];
-  wire [15:0] in_addr = via_udp_i ? hdr_i[511 - 8*54 -: 16] : hdr_i[511 - 8*26 -: 16];
-  // N / 4 from Q3[31:16] (N < 2048 for every request net_classify accepts)
-  wire [8:0]  in_nq   = via_udp_i ? hdr_i[511 - 8*56 - 5 -: 9] : hdr_i[511 - 8*28 - 5 -: 9];
-
-  wire [47:0] our_mac = {44'hFA610E13940, board_id_i};
   wire [31:0] our_ip_be = {our_ip_i[7:0], our_ip_i[15:8], our_ip_i[23:16], our_ip_i[31:24]};
 
-  // ---- state ----
-  reg [3:0]  state_q, state_d;
-  reg [3:0]  ret_q, ret_d;          // where SFetch returns
-  reg [10:0] ptr_q, ptr_d;          // frame-buffer byte pointer (fetch) / copy source
-  reg [2:0]  fcnt_q, fcnt_d;        // fetch byte counter 0..4
-  reg [31:0] word_q, word_d;        // fetched or read quadlet
-  reg [8:0]  qidx_q, qidx_d;        // quadlet index (block write, reads)
-  reg [8:0]  nq_q, nq_d;            // quadlets in the block
-  reg [3:0]  grp_j_q, grp_j_d;      // real-time write: quadlet within the 9-quadlet group
-  reg        any_valid_q, any_valid_d;
-  reg [10:0] b_q, b_d;              // reply byte index
-  reg [10:0] hdr_end_q, hdr_end_d;  // reply bytes produced by the header function
-  reg [10:0] len_q, len_d;          // reply length
-  reg [3:0]  tcnt_q, tcnt_d;        // trailer byte counter
-  reg [1:0]  bcnt_q, bcnt_d;        // data byte within the quadlet
-  reg [15:0] elapsed_q, elapsed_d;  // cycles since the first byte of the request
-  reg        copy_valid_q, copy_valid_d;  // ICMP copy: the buffer output holds byte ptr-1
-
-  // outputs (registered where they are strobes of a state)
-  reg        bus_we_d;
-  reg [15:0] bus_waddr_d;
-  reg [31:0] bus_wdata_d;
-  reg [15:0] bus_raddr_d;
-  reg        bus_rt_d;
-  reg        txb_we_d;
-  reg [10:0] txb_waddr_d;
-  reg [7:0]  txb_wdata_d;
-  reg        tx_start_d;
-  reg [10:0] rxb_raddr_d;
+  // ---- the decision cycle's fields (FwCtrl at 14 raw, 42 UDP) ----
+  reg [7:0]  in_node;  // destination node (Q0[21:16]), in [5:0]
+  reg [15:0] in_addr;  // Q2[15:0]
+  reg [15:0] in_blen;  // Q3[31:16], the block length N (in_blen[10:2] = N / 4)
+  always @* begin
+    in_node = 8'd0;
+    in_addr = 16'd0;
+    in_blen = 16'd0;
+    snap_o    = 1'b0;
+    refresh_o = 1'b0;
+    if (decide) begin
+      in_node   = (via_udp_i ? hdr8(hdr_i, UdpPayload + FwQ0 + 1)
+                             : hdr8(hdr_i, EthPayload + FwQ0 + 1)) & 8'h3F;
+      in_addr   = via_udp_i ? hdr16(hdr_i, UdpPayload + FwQ2 + 2)
+                            : hdr16(hdr_i, EthPayload + FwQ2 + 2);
+      in_blen   = via_udp_i ? hdr16(hdr_i, UdpPayload + FwQ3) : hdr16(hdr_i, EthPayload + FwQ3);
+      snap_o    = (action_i == ActBRead) && (in_addr == 16'd0);
+      refresh_o = (action_i == ActQWrite) || (action_i == ActBWrite);
+    end
+  end
 
   // ---- reply sizes ----
-  wire [10:0] fw_p      = udp_q ? 11'd42 : 11'd14;            // payload offset in the reply
-  wire [10:0] pay_len   = (act_q == ActQRead) ? 11'd28 :
-                          (act_q == ActBRead) ? {nq_q, 2'b00} + 11'd32 : 11'd8;
-  wire [15:0] rep_total = (act_q == ActIcmp) ? ip_total : {5'd0, pay_len} + 16'd28;  // IPv4 total
-  wire [15:0] udp_len   = {5'd0, pay_len} + 16'd8;
-  wire [7:0]  ip_proto  = (act_q == ActIcmp) ? 8'd1 : 8'd17;
+  wire [10:0] fw_p    = udp_q ? UdpPayload[10:0] : EthPayload[10:0];  // payload in the reply
+  wire [10:0] pay_len = (act_q == ActQRead) ? 11'd28 :
+                        (act_q == ActBRead) ? {nq_q, 2'b00} + 11'd32 : 11'd8;
 
-  // IPv4 header checksum of the reply.
-  wire [19:0] ip_acc = 20'h04500 + {4'd0, rep_total} + 20'h04000 + {4'd0, 8'h40, ip_proto} +
-                       {4'd0, our_ip_be[31:16]} + {4'd0, our_ip_be[15:0]} +
-                       {4'd0, req_ip[31:16]} + {4'd0, req_ip[15:0]};
-  wire [16:0] ip_f1  = {1'b0, ip_acc[15:0]} + {13'd0, ip_acc[19:16]};
-  wire [15:0] ip_ck  = ~(ip_f1[15:0] + {15'd0, ip_f1[16]});
-
-  // ICMP checksum after type 8 -> 0 (RFC 1624 eqn. 3: HC' = ~(~HC + ~m + m'), m = 0x0800, m' = 0).
-  wire [16:0] ic_1   = {1'b0, ~icmp_ck} + 17'h0F7FF;
-  wire [15:0] icmp_new = ~(ic_1[15:0] + {15'd0, ic_1[16]});
-
-  // The header bytes of the reply (0 .. hdr_end-1).
+  // ---- the header bytes of the reply (0 .. hdr_end-1), built only in SHdr ----
   reg [7:0] rbyte;
-  reg [4:0] f;  // payload-relative index (0..19)
-  // Byte index within a field, (b - field start) mod 8 or mod 4.
-  wire [2:0] b6  = b_q[2:0] - 3'd6;   // 6..11
-  wire [2:0] b22 = b_q[2:0] - 3'd6;   // 22..27 (22 mod 8 = 6)
-  wire [1:0] b26 = b_q[1:0] - 2'd2;   // 26..29
-  wire [1:0] b28 = b_q[1:0];          // 28..31
-  wire [1:0] b30 = b_q[1:0] - 2'd2;   // 30..33
-  wire [2:0] b32 = b_q[2:0];          // 32..37
-  wire [1:0] b38 = b_q[1:0] - 2'd2;   // 38..41
+  always @* begin : p_rbyte
+    reg [15:0] rep_total, udp_len;
+    reg [7:0]  ip_proto;
+    reg [19:0] ip_acc;
+    reg [16:0] ip_f1;
+    reg [15:0] ip_ck;
+    reg [4:0]  f;      // payload-relative index (0..19)
+    reg [2:0]  b6;     // byte index within a field, (b - field start) mod 8 or mod 4
+    reg [1:0]  b2;
+    rbyte     = 8'd0;
+    rep_total = 16'd0;
+    udp_len   = 16'd0;
+    ip_proto  = 8'd0;
+    ip_acc    = 20'd0;
+    ip_f1     = 17'd0;
+    ip_ck     = 16'd0;
+    f         = 5'd0;
+    b6        = 3'd0;
+    b2        = 2'd0;
+    if (state_q == SHdr) begin
+      rep_total = (act_q == ActIcmp) ? ip_total_q : {5'd0, pay_len} + 16'd28;  // IPv4 total
+      udp_len   = {5'd0, pay_len} + 16'd8;
+      ip_proto  = (act_q == ActIcmp) ? 8'd1 : 8'd17;
+      // IPv4 header checksum of the reply.
+      ip_acc = 20'h04500 + {4'd0, rep_total} + 20'h04000 + {4'd0, 8'h40, ip_proto} +
+               {4'd0, our_ip_be[31:16]} + {4'd0, our_ip_be[15:0]} +
+               {4'd0, req_ip_q[31:16]} + {4'd0, req_ip_q[15:0]};
+      ip_f1  = {1'b0, ip_acc[15:0]} + {13'd0, ip_acc[19:16]};
+      ip_ck  = ~(ip_f1[15:0] + {15'd0, ip_f1[16]});
+      f  = b_q[4:0] - fw_p[4:0];
+      b6 = b_q[2:0] - 3'd6;  // 6..11 and 22..27 (22 mod 8 = 6)
+      b2 = b_q[1:0] - 2'd2;  // 26..29, 30..33, 38..41
+      if (act_q == ActArp) begin
+        case (b_q[5:0])
+          6'd0, 6'd1, 6'd2, 6'd3, 6'd4, 6'd5: rbyte = req_mac_q[47 - 8*b_q[2:0] -: 8];
+          6'd6, 6'd7, 6'd8, 6'd9, 6'd10, 6'd11: rbyte = our_mac_i[47 - 8*b6 -: 8];
+          6'd12: rbyte = 8'h08;
+          6'd13: rbyte = 8'h06;
+          6'd15: rbyte = 8'h01;
+          6'd16: rbyte = 8'h08;
+          6'd18: rbyte = 8'h06;
+          6'd19: rbyte = 8'h04;
+          6'd21: rbyte = 8'h02;
+          6'd22, 6'd23, 6'd24, 6'd25, 6'd26, 6'd27: rbyte = our_mac_i[47 - 8*b6 -: 8];
+          6'd28, 6'd29, 6'd30, 6'd31: rbyte = our_ip_be[31 - 8*b_q[1:0] -: 8];
+          6'd32, 6'd33, 6'd34, 6'd35, 6'd36, 6'd37: rbyte = arp_sha_q[47 - 8*b_q[2:0] -: 8];
+          6'd38, 6'd39, 6'd40, 6'd41: rbyte = arp_spa_q[31 - 8*b2 -: 8];
+          default: rbyte = 8'd0;
+        endcase
+      end else if (b_q < 11'd14) begin
+        case (b_q[3:0])
+          4'd0, 4'd1, 4'd2, 4'd3, 4'd4, 4'd5: rbyte = req_mac_q[47 - 8*b_q[2:0] -: 8];
+          4'd6, 4'd7, 4'd8, 4'd9, 4'd10, 4'd11: rbyte = our_mac_i[47 - 8*b6 -: 8];
+          4'd12: rbyte = udp_q ? 8'h08 : {5'd0, pay_len[10:8]};
+          default: rbyte = udp_q ? 8'h00 : pay_len[7:0];
+        endcase
+      end else if (udp_q && b_q < 11'd42) begin
+        case (b_q[5:0])
+          6'd14: rbyte = 8'h45;
+          6'd16: rbyte = rep_total[15:8];
+          6'd17: rbyte = rep_total[7:0];
+          6'd20: rbyte = 8'h40;
+          6'd22: rbyte = 8'h40;
+          6'd23: rbyte = ip_proto;
+          6'd24: rbyte = ip_ck[15:8];
+          6'd25: rbyte = ip_ck[7:0];
+          6'd26, 6'd27, 6'd28, 6'd29: rbyte = our_ip_be[31 - 8*b2 -: 8];
+          6'd30, 6'd31, 6'd32, 6'd33: rbyte = req_ip_q[31 - 8*b2 -: 8];
+          6'd34: rbyte = 8'h05;  // 1394 = 0x0572
+          6'd35: rbyte = 8'h72;
+          6'd36: rbyte = req_port_q[15:8];
+          6'd37: rbyte = req_port_q[7:0];
+          6'd38: rbyte = udp_len[15:8];
+          6'd39: rbyte = udp_len[7:0];
+          default: rbyte = 8'd0;
+        endcase
+      end else begin
+        // 1394 reply header, payload bytes 0..19
+        case (f)
+          5'd0: rbyte = req_src_q[15:8];
+          5'd1: rbyte = req_src_q[7:0];
+          5'd2: rbyte = {req_tl_q, 2'b00};
+          5'd3: rbyte = (act_q == ActBRead) ? 8'h70 : 8'h60;
+          5'd4: rbyte = 8'hFF;
+          5'd5: rbyte = {4'hC, board_id_i};
+          5'd12: rbyte = {5'd0, nq_q[8:6]};  // Q3 = {N, 0}, N = 4 nq
+          5'd13: rbyte = {nq_q[5:0], 2'b00};
+          default: rbyte = 8'd0;
+        endcase
+      end
+    end
+  end
+
+  // ---- the trailer: 4 zero bytes (Q4 or data CRC) unless a refused read, then the extra data ----
+  wire [3:0] tx_pos = (act_q == ActExtraOnly) ? tcnt_q + 4'd4 : tcnt_q;
+  reg  [7:0] tbyte;
   always @* begin
-    rbyte = 8'd0;
-    f = b_q[4:0] - fw_p[4:0];
-    if (act_q == ActArp) begin
-      case (b_q[5:0])
-        6'd0, 6'd1, 6'd2, 6'd3, 6'd4, 6'd5: rbyte = req_mac[47 - 8*b_q[2:0] -: 8];
-        6'd6, 6'd7, 6'd8, 6'd9, 6'd10, 6'd11: rbyte = our_mac[47 - 8*b6 -: 8];
-        6'd12: rbyte = 8'h08;
-        6'd13: rbyte = 8'h06;
-        6'd15: rbyte = 8'h01;
-        6'd16: rbyte = 8'h08;
-        6'd18: rbyte = 8'h06;
-        6'd19: rbyte = 8'h04;
-        6'd21: rbyte = 8'h02;
-        6'd22, 6'd23, 6'd24, 6'd25, 6'd26, 6'd27: rbyte = our_mac[47 - 8*b22 -: 8];
-        6'd28, 6'd29, 6'd30, 6'd31: rbyte = our_ip_be[31 - 8*b28 -: 8];
-        6'd32, 6'd33, 6'd34, 6'd35, 6'd36, 6'd37: rbyte = arp_sha[47 - 8*b32 -: 8];
-        6'd38, 6'd39, 6'd40, 6'd41: rbyte = arp_spa[31 - 8*b38 -: 8];
-        default: rbyte = 8'd0;
-      endcase
-    end else if (b_q < 11'd14) begin
-      case (b_q[3:0])
-        4'd0, 4'd1, 4'd2, 4'd3, 4'd4, 4'd5: rbyte = req_mac[47 - 8*b_q[2:0] -: 8];
-        4'd6, 4'd7, 4'd8, 4'd9, 4'd10, 4'd11: rbyte = our_mac[47 - 8*b6 -: 8];
-        4'd12: rbyte = udp_q ? 8'h08 : {5'd0, pay_len[10:8]};
-        default: rbyte = udp_q ? 8'h00 : pay_len[7:0];
-      endcase
-    end else if (udp_q && b_q < 11'd42) begin
-      case (b_q[5:0])
-        6'd14: rbyte = 8'h45;
-        6'd16: rbyte = rep_total[15:8];
-        6'd17: rbyte = rep_total[7:0];
-        6'd20: rbyte = 8'h40;
-        6'd22: rbyte = 8'h40;
-        6'd23: rbyte = ip_proto;
-        6'd24: rbyte = ip_ck[15:8];
-        6'd25: rbyte = ip_ck[7:0];
-        6'd26, 6'd27, 6'd28, 6'd29: rbyte = our_ip_be[31 - 8*b26 -: 8];
-        6'd30, 6'd31, 6'd32, 6'd33: rbyte = req_ip[31 - 8*b30 -: 8];
-        6'd34: rbyte = 8'h05;  // 1394 = 0x0572
-        6'd35: rbyte = 8'h72;
-        6'd36: rbyte = req_port[15:8];
-        6'd37: rbyte = req_port[7:0];
-        6'd38: rbyte = udp_len[15:8];
-        6'd39: rbyte = udp_len[7:0];
-        default: rbyte = 8'd0;
-      endcase
-    end else begin
-      // 1394 reply header, payload bytes 0..19
-      case (f)
-        5'd0: rbyte = req_src[15:8];
-        5'd1: rbyte = req_src[7:0];
-        5'd2: rbyte = {req_tl, 2'b00};
-        5'd3: rbyte = (act_q == ActBRead) ? 8'h70 : 8'h60;
-        5'd4: rbyte = 8'hFF;
-        5'd5: rbyte = {4'hC, board_id_i};
-        5'd12: rbyte = {5'd0, nq_q[8:6]};  // Q3 = {N, 0}, N = 4 nq
-        5'd13: rbyte = {nq_q[5:0], 2'b00};
-        default: rbyte = 8'd0;
+    tbyte = 8'd0;
+    if (state_q == STrail) begin
+      case (tx_pos)
+        4'd4:  tbyte = (act_q == ActExtraOnly) ? 8'h02 : 8'h00;
+        4'd7:  tbyte = drops_i;
+        4'd8:  tbyte = rx_time_i[15:8];
+        4'd9:  tbyte = rx_time_i[7:0];
+        4'd10: tbyte = elapsed_q[15:8];
+        4'd11: tbyte = elapsed_q[7:0];
+        default: tbyte = 8'd0;
       endcase
     end
   end
 
-  // The trailer: 4 zero bytes (Q4 or data CRC) unless a refused read, then the extra data.
-  reg [7:0] tbyte;
-  wire [3:0] tx_pos = (act_q == ActExtraOnly) ? tcnt_q + 4'd4 : tcnt_q;
-  always @* begin
-    case (tx_pos)
-      4'd4:  tbyte = (act_q == ActExtraOnly) ? 8'h02 : 8'h00;
-      4'd7:  tbyte = drops_i;
-      4'd8:  tbyte = rx_time_i[15:8];
-      4'd9:  tbyte = rx_time_i[7:0];
-      4'd10: tbyte = elapsed_q[15:8];
-      4'd11: tbyte = elapsed_q[7:0];
-      default: tbyte = 8'd0;
-    endcase
-  end
+  // ICMP checksum after type 8 -> 0 (RFC 1624 eqn. 3: HC' = ~(~HC + ~m + m'), m = 0x0800, m' = 0).
+  wire [16:0] ic_1     = {1'b0, ~icmp_ck_q} + 17'h0F7FF;
+  wire [15:0] icmp_new = ~(ic_1[15:0] + {15'd0, ic_1[16]});
 
   wire [10:0] trail_len = (act_q == ActExtraOnly) ? 11'd8 : 11'd12;
-  wire [10:0] icmp_end  = ip_total[10:0] + 11'd14;
+  wire [10:0] icmp_end  = ip_total_q[10:0] + 11'd14;
+
+  // ---- the sequencer: next state (registered below) and the memory and bus ports ----
+  reg [3:0]  state_d, ret_d, grp_j_d, tcnt_d;
+  reg [10:0] ptr_d, b_d, hdr_end_d, len_d;
+  reg [2:0]  fcnt_d, act_d;
+  reg [31:0] word_d;
+  reg [8:0]  qidx_d, nq_d;
+  reg        any_valid_d, copy_valid_d, udp_d, bcast_d;
+  reg [1:0]  bcnt_d;
+  reg [15:0] elapsed_d;
 
   always @* begin
     state_d      = state_q;
@@ -264,33 +290,37 @@ module net_engine (
     udp_d        = udp_q;
     bcast_d      = bcast_q;
     copy_valid_d = 1'b0;
-    elapsed_d    = (elapsed_q == 16'hFFFF) ? elapsed_q : elapsed_q + 16'd1;
+    elapsed_d    = elapsed_q;
 
-    bus_we_d     = 1'b0;
-    bus_waddr_d  = 16'd0;
-    bus_wdata_d  = 32'd0;
-    bus_raddr_d  = 16'd0;
-    bus_rt_d     = 1'b0;
-    txb_we_d     = 1'b0;
-    txb_waddr_d  = b_q;
-    txb_wdata_d  = 8'd0;
-    tx_start_d   = 1'b0;
-    rxb_raddr_d  = ptr_q;
+    bus_we_o     = 1'b0;
+    bus_waddr_o  = 16'd0;
+    bus_wdata_o  = 32'd0;
+    bus_re_o     = 1'b0;
+    bus_raddr_o  = 16'd0;
+    bus_rt_o     = 1'b0;
+    txb_we_o     = 1'b0;
+    txb_waddr_o  = b_q;
+    txb_wdata_o  = 8'd0;
+    tx_start_o   = 1'b0;
+    rxb_re_o     = 1'b0;
+    rxb_raddr_o  = ptr_q;
 
-    case (state_q)
-      SIdle: begin
-        if (rx_done_i) begin
-          act_d     = action_i;
-          udp_d     = via_udp_i | (action_i == ActIcmp);
-          bcast_d   = (in_node == 6'h3F);
-          elapsed_d = (rx_time_i == 16'hFFFF) ? rx_time_i : rx_time_i + 16'd1;
-          b_d       = 11'd0;
-          tcnt_d    = 4'd0;
-          qidx_d    = 9'd0;
-          grp_j_d   = 4'd0;
+    if (active) begin
+      elapsed_d = (elapsed_q == 16'hFFFF) ? elapsed_q : elapsed_q + 16'd1;
+      case (state_q)
+        SIdle: begin
+          // (rx_done_i: the decision cycle)
+          act_d       = action_i;
+          udp_d       = via_udp_i | (action_i == ActIcmp);
+          bcast_d     = (in_node == 8'h3F);
+          elapsed_d   = (rx_time_i == 16'hFFFF) ? rx_time_i : rx_time_i + 16'd1;
+          b_d         = 11'd0;
+          tcnt_d      = 4'd0;
+          qidx_d      = 9'd0;
+          grp_j_d     = 4'd0;
           any_valid_d = 1'b0;
-          nq_d      = in_nq;
-          ptr_d     = fw_base_i + 11'd22;  // first data quadlet of a block write
+          nq_d        = in_blen[10:2];  // N / 4 (N < 2048 for every accepted request)
+          ptr_d       = fw_base_i + FwBlockData[10:0];  // first data quadlet of a block write
           case (action_i)
             ActQWrite: state_d = SQWrite;
             ActBWrite: begin
@@ -311,252 +341,236 @@ module net_engine (
             default: state_d = SIdle;
           endcase
         end
-      end
 
-      SQWrite: begin
-        bus_we_d    = 1'b1;
-        bus_waddr_d = req_addr;
-        bus_wdata_d = q3;
-        state_d     = SIdle;
-      end
-
-      // Fetch the quadlet at frame-buffer offset ptr (big-endian) into word, then go to ret.
-      SFetch: begin
-        rxb_raddr_d = ptr_q + {8'd0, fcnt_q};
-        if (fcnt_q != 3'd0) begin
-          word_d = {word_q[23:0], rxb_rdata_i};
+        SQWrite: begin
+          bus_we_o    = 1'b1;
+          bus_waddr_o = req_addr_q;
+          bus_wdata_o = q3_q;
+          state_d     = SIdle;
         end
-        if (fcnt_q == 3'd4) begin
-          state_d = ret_q;
-          ptr_d   = ptr_q + 11'd4;
-        end else begin
-          fcnt_d = fcnt_q + 3'd1;
-        end
-      end
 
-      SBWrite: begin
-        bus_we_d    = 1'b1;
-        bus_waddr_d = req_addr + {7'd0, qidx_q};
-        bus_wdata_d = word_q;
-        if (qidx_q + 9'd1 >= nq_q) begin
-          state_d = SIdle;
-        end else begin
-          qidx_d  = qidx_q + 9'd1;
-          fcnt_d  = 3'd0;
-          state_d = SFetch;
+        // Fetch the quadlet at frame-buffer offset ptr (big-endian) into word, then go to ret.
+        SFetch: begin
+          rxb_re_o    = 1'b1;
+          rxb_raddr_o = ptr_q + {8'd0, fcnt_q};
+          if (fcnt_q != 3'd0) begin
+            word_d = {word_q[23:0], rxb_rdata_i};
+          end
+          if (fcnt_q == 3'd4) begin
+            state_d = ret_q;
+            ptr_d   = ptr_q + 11'd4;
+          end else begin
+            fcnt_d = fcnt_q + 3'd1;
+          end
         end
-      end
 
-      // Real-time write: word holds quadlet grp_j of the current group.
-      SRtWrite: begin
-        fcnt_d  = 3'd0;
-        state_d = SFetch;
-        if (nq_q < 9'd9) begin
-          state_d = SIdle;                      // too short: nothing to apply
-        end else if (grp_j_q == 4'd0 && bcast_q && word_q[27:24] != board_id_i) begin
-          // not our group: skip to the next one
-          if (qidx_q + 9'd18 > nq_q) begin
+        SBWrite: begin
+          bus_we_o    = 1'b1;
+          bus_waddr_o = req_addr_q + {7'd0, qidx_q};
+          bus_wdata_o = word_q;
+          if (qidx_q + 9'd1 >= nq_q) begin
             state_d = SIdle;
           end else begin
-            qidx_d = qidx_q + 9'd9;
-            ptr_d  = ptr_q + 11'd32;
-          end
-        end else if (grp_j_q == 4'd8) begin
-          if (word_q[19:0] != 20'd0 || !any_valid_q) begin
-            bus_we_d    = 1'b1;
-            bus_waddr_d = 16'h0000;             // STATUS
-            bus_wdata_d = {12'd0, word_q[19:0]};
-          end
-          state_d = SIdle;
-        end else begin
-          any_valid_d = any_valid_q | word_q[31];
-          grp_j_d     = grp_j_q + 4'd1;
-        end
-      end
-
-      // Header bytes from the function above.
-      SHdr: begin
-        if (b_q == 11'd0) begin
-          // sizes, now that act/udp are registered
-          if (act_q != ActArp && act_q != ActIcmp) begin
-            hdr_end_d = fw_p + ((act_q == ActQRead) ? 11'd12 : (act_q == ActBRead) ? 11'd20 : 11'd0);
-            len_d     = fw_p + pay_len;
-            if (act_q == ActQRead) begin
-              nq_d = 9'd1;
-            end
-          end else if (act_q == ActIcmp) begin
-            len_d = icmp_end;
-          end
-        end
-        if (b_q < hdr_end_d) begin
-          txb_we_d    = 1'b1;
-          txb_wdata_d = rbyte;
-          b_d         = b_q + 11'd1;
-        end
-        if (b_q + 11'd1 >= hdr_end_d) begin
-          qidx_d = 9'd0;
-          ptr_d  = 11'd34;
-          case (act_q)
-            ActArp:              state_d = SSend;
-            ActIcmp:             state_d = SIcmp;
-            ActQRead, ActBRead:  state_d = SDataIssue;
-            default:             state_d = STrail;
-          endcase
-        end
-      end
-
-      // Data quadlets: issue a read, then write its four bytes.
-      SDataIssue: begin
-        bus_raddr_d = (act_q == ActQRead) ? req_addr : req_addr + {7'd0, qidx_q};
-        bus_rt_d    = (act_q == ActBRead) && (req_addr == 16'd0);
-        if (bus_rt_d) begin
-          bus_raddr_d = {7'd0, qidx_q};
-        end
-        bcnt_d  = 2'd0;
-        state_d = SDataBytes;
-      end
-
-      SDataBytes: begin
-        txb_we_d = 1'b1;
-        if (bcnt_q == 2'd0) begin
-          word_d      = bus_rdata_i;
-          txb_wdata_d = bus_rdata_i[31:24];
-        end else begin
-          txb_wdata_d = word_q[31 - 8*bcnt_q -: 8];
-        end
-        b_d    = b_q + 11'd1;
-        bcnt_d = bcnt_q + 2'd1;
-        if (bcnt_q == 2'd3) begin
-          if (qidx_q + 9'd1 >= nq_q) begin
-            state_d = STrail;
-          end else begin
             qidx_d  = qidx_q + 9'd1;
-            state_d = SDataIssue;
+            fcnt_d  = 3'd0;
+            state_d = SFetch;
           end
         end
-      end
 
-      // ICMP echo: copy bytes 34 .. 14+total-1 from the request, replacing type and checksum.
-      SIcmp: begin
-        rxb_raddr_d  = ptr_q;
-        copy_valid_d = (ptr_q < icmp_end);
-        if (ptr_q < icmp_end) begin
-          ptr_d = ptr_q + 11'd1;
+        // Real-time write: word holds quadlet grp_j of the current group.
+        SRtWrite: begin
+          fcnt_d  = 3'd0;
+          state_d = SFetch;
+          if (nq_q < 9'd9) begin
+            state_d = SIdle;                      // too short: nothing to apply
+          end else if (grp_j_q == 4'd0 && bcast_q && word_q[27:24] != board_id_i) begin
+            // not our group: skip to the next one
+            if (qidx_q + 9'd18 > nq_q) begin
+              state_d = SIdle;
+            end else begin
+              qidx_d = qidx_q + 9'd9;
+              ptr_d  = ptr_q + 11'd32;
+            end
+          end else if (grp_j_q == 4'd8) begin
+            if (word_q[19:0] != 20'd0 || !any_valid_q) begin
+              bus_we_o    = 1'b1;
+              bus_waddr_o = 16'h0000;             // STATUS
+              bus_wdata_o = {12'd0, word_q[19:0]};
+            end
+            state_d = SIdle;
+          end else begin
+            any_valid_d = any_valid_q | word_q[31];
+            grp_j_d     = grp_j_q + 4'd1;
+          end
         end
-        if (copy_valid_q) begin
-          txb_we_d    = 1'b1;
-          txb_waddr_d = ptr_q - 11'd1;
-          case (ptr_q - 11'd1)
-            11'd34:  txb_wdata_d = 8'd0;            // echo reply
-            11'd36:  txb_wdata_d = icmp_new[15:8];
-            11'd37:  txb_wdata_d = icmp_new[7:0];
-            default: txb_wdata_d = rxb_rdata_i;
-          endcase
-        end
-        if (!copy_valid_q && ptr_q >= icmp_end) begin
-          state_d = SSend;
-        end
-      end
 
-      STrail: begin
-        txb_we_d    = 1'b1;
-        txb_wdata_d = tbyte;
-        if (tx_pos == 4'd10) begin
-          elapsed_d = elapsed_q;  // hold it while its two bytes are written (no torn value)
+        // Header bytes from the function above.
+        SHdr: begin
+          if (b_q == 11'd0) begin
+            // sizes, now that act/udp are registered
+            if (act_q != ActArp && act_q != ActIcmp) begin
+              hdr_end_d = fw_p + ((act_q == ActQRead) ? 11'd12 : (act_q == ActBRead) ? 11'd20 : 11'd0);
+              len_d     = fw_p + pay_len;
+              if (act_q == ActQRead) begin
+                nq_d = 9'd1;
+              end
+            end else if (act_q == ActIcmp) begin
+              len_d = icmp_end;
+            end
+          end
+          if (b_q < hdr_end_d) begin
+            txb_we_o    = 1'b1;
+            txb_wdata_o = rbyte;
+            b_d         = b_q + 11'd1;
+          end
+          if (b_q + 11'd1 >= hdr_end_d) begin
+            qidx_d = 9'd0;
+            ptr_d  = IpEnd[10:0];
+            case (act_q)
+              ActArp:              state_d = SSend;
+              ActIcmp:             state_d = SIcmp;
+              ActQRead, ActBRead:  state_d = SDataIssue;
+              default:             state_d = STrail;
+            endcase
+          end
         end
-        b_d         = b_q + 11'd1;
-        tcnt_d      = tcnt_q + 4'd1;
-        if ({7'd0, tcnt_q} + 11'd1 >= trail_len) begin
-          state_d = SSend;
+
+        // Data quadlets: issue a read, then write its four bytes.
+        SDataIssue: begin
+          bus_re_o    = 1'b1;
+          bus_raddr_o = (act_q == ActQRead) ? req_addr_q : req_addr_q + {7'd0, qidx_q};
+          bus_rt_o    = (act_q == ActBRead) && (req_addr_q == 16'd0);
+          if (bus_rt_o) begin
+            bus_raddr_o = {7'd0, qidx_q};
+          end
+          bcnt_d  = 2'd0;
+          state_d = SDataBytes;
         end
-      end
 
-      SSend: begin
-        if (!tx_busy_i) begin
-          tx_start_d = 1'b1;
-          state_d    = SSendWait;
+        SDataBytes: begin
+          txb_we_o = 1'b1;
+          if (bcnt_q == 2'd0) begin
+            word_d      = bus_rdata_i;
+            txb_wdata_o = bus_rdata_i[31:24];
+          end else begin
+            txb_wdata_o = word_q[31 - 8*bcnt_q -: 8];
+          end
+          b_d    = b_q + 11'd1;
+          bcnt_d = bcnt_q + 2'd1;
+          if (bcnt_q == 2'd3) begin
+            if (qidx_q + 9'd1 >= nq_q) begin
+              state_d = STrail;
+            end else begin
+              qidx_d  = qidx_q + 9'd1;
+              state_d = SDataIssue;
+            end
+          end
         end
-      end
 
-      SSendWait: begin
-        if (!tx_busy_i) begin
-          state_d = SIdle;
+        // ICMP echo: copy bytes 34 .. 14+total-1 from the request, replacing type and checksum.
+        SIcmp: begin
+          rxb_re_o     = 1'b1;
+          rxb_raddr_o  = ptr_q;
+          copy_valid_d = (ptr_q < icmp_end);
+          if (ptr_q < icmp_end) begin
+            ptr_d = ptr_q + 11'd1;
+          end
+          if (copy_valid_q) begin
+            txb_we_o    = 1'b1;
+            txb_waddr_o = ptr_q - 11'd1;
+            case (ptr_q - 11'd1)
+              11'd34:  txb_wdata_o = 8'd0;            // echo reply
+              11'd36:  txb_wdata_o = icmp_new[15:8];
+              11'd37:  txb_wdata_o = icmp_new[7:0];
+              default: txb_wdata_o = rxb_rdata_i;
+            endcase
+          end
+          if (!copy_valid_q && ptr_q >= icmp_end) begin
+            state_d = SSend;
+          end
         end
-      end
 
-      default: state_d = SIdle;
-    endcase
-  end
+        STrail: begin
+          txb_we_o    = 1'b1;
+          txb_wdata_o = tbyte;
+          if (tx_pos == 4'd10) begin
+            elapsed_d = elapsed_q;  // hold it while its two bytes are written (no torn value)
+          end
+          b_d         = b_q + 11'd1;
+          tcnt_d      = tcnt_q + 4'd1;
+          if ({7'd0, tcnt_q} + 11'd1 >= trail_len) begin
+            state_d = SSend;
+          end
+        end
 
-  always @(posedge clk_i) begin
-    if (rst_i) begin
-      state_q      <= SIdle;
-      ret_q        <= SIdle;
-      ptr_q        <= 11'd0;
-      fcnt_q       <= 3'd0;
-      word_q       <= 32'd0;
-      qidx_q       <= 9'd0;
-      nq_q         <= 9'd0;
-      grp_j_q      <= 4'd0;
-      any_valid_q  <= 1'b0;
-      b_q          <= 11'd0;
-      hdr_end_q    <= 11'd0;
-      len_q        <= 11'd0;
-      tcnt_q       <= 4'd0;
-      bcnt_q       <= 2'd0;
-      act_q        <= ActDrop;
-      udp_q        <= 1'b0;
-      bcast_q      <= 1'b0;
-      copy_valid_q <= 1'b0;
-      elapsed_q    <= 16'd0;
-    end else begin
-      state_q      <= state_d;
-      ret_q        <= ret_d;
-      ptr_q        <= ptr_d;
-      fcnt_q       <= fcnt_d;
-      word_q       <= word_d;
-      qidx_q       <= qidx_d;
-      nq_q         <= nq_d;
-      grp_j_q      <= grp_j_d;
-      any_valid_q  <= any_valid_d;
-      b_q          <= b_d;
-      hdr_end_q    <= hdr_end_d;
-      len_q        <= len_d;
-      tcnt_q       <= tcnt_d;
-      bcnt_q       <= bcnt_d;
-      act_q        <= act_d;
-      udp_q        <= udp_d;
-      bcast_q      <= bcast_d;
-      copy_valid_q <= copy_valid_d;
-      elapsed_q    <= elapsed_d;
+        SSend: begin
+          if (!tx_busy_i) begin
+            tx_start_o = 1'b1;
+            state_d    = SSendWait;
+          end
+        end
+
+        SSendWait: begin
+          if (!tx_busy_i) begin
+            state_d = SIdle;
+          end
+        end
+
+        default: state_d = SIdle;
+      endcase
     end
   end
 
-  // The decision cycle: state idle and a frame just taken.
-  wire decide = (state_q == SIdle) && rx_done_i;
+  // ---- registers: one process, one assignment each; nothing happens while idle ----
+  always @(posedge clk_i) begin
+    if (rst_i || active) begin
+      state_q      <= rst_i ? SIdle : state_d;
+      ret_q        <= rst_i ? SIdle : ret_d;
+      ptr_q        <= rst_i ? 11'd0 : ptr_d;
+      fcnt_q       <= rst_i ? 3'd0 : fcnt_d;
+      word_q       <= rst_i ? 32'd0 : word_d;
+      qidx_q       <= rst_i ? 9'd0 : qidx_d;
+      nq_q         <= rst_i ? 9'd0 : nq_d;
+      grp_j_q      <= rst_i ? 4'd0 : grp_j_d;
+      any_valid_q  <= rst_i ? 1'b0 : any_valid_d;
+      b_q          <= rst_i ? 11'd0 : b_d;
+      hdr_end_q    <= rst_i ? 11'd0 : hdr_end_d;
+      len_q        <= rst_i ? 11'd0 : len_d;
+      tcnt_q       <= rst_i ? 4'd0 : tcnt_d;
+      bcnt_q       <= rst_i ? 2'd0 : bcnt_d;
+      act_q        <= rst_i ? ActDrop : act_d;
+      udp_q        <= rst_i ? 1'b0 : udp_d;
+      bcast_q      <= rst_i ? 1'b0 : bcast_d;
+      copy_valid_q <= rst_i ? 1'b0 : copy_valid_d;
+      elapsed_q    <= rst_i ? 16'd0 : elapsed_d;
+    end
+    // The request's fields, decoded once (datapath, not reset).
+    if (decide) begin
+      req_mac_q  <= hdr48(hdr_i, EthSrc);
+      req_ip_q   <= hdr32(hdr_i, IpSrc);
+      req_port_q <= hdr16(hdr_i, UdpSport);
+      ip_total_q <= hdr16(hdr_i, IpTotal);
+      icmp_ck_q  <= hdr16(hdr_i, IcmpCksum);
+      arp_sha_q  <= hdr48(hdr_i, ArpSha);
+      arp_spa_q  <= hdr32(hdr_i, ArpSpa);
+      req_tl_q   <= udp_d ? hdr6(hdr_i, UdpPayload + FwQ0 + 2) : hdr6(hdr_i, EthPayload + FwQ0 + 2);
+      req_src_q  <= udp_d ? hdr16(hdr_i, UdpPayload + FwQ1) : hdr16(hdr_i, EthPayload + FwQ1);
+      req_addr_q <= udp_d ? hdr16(hdr_i, UdpPayload + FwQ2 + 2)
+                          : hdr16(hdr_i, EthPayload + FwQ2 + 2);
+      q3_q       <= udp_d ? hdr32(hdr_i, UdpPayload + FwQ3) : hdr32(hdr_i, EthPayload + FwQ3);
+    end
+  end
 
   assign rx_enable_o   = (state_q == SIdle) && !rx_done_i;
-  // Memory and bus ports are driven combinationally: the RAMs and the register fabric register them.
-  assign rxb_raddr_o   = rxb_raddr_d;
-  assign txb_we_o      = txb_we_d;
-  assign txb_waddr_o   = txb_waddr_d;
-  assign txb_wdata_o   = txb_wdata_d;
-  assign tx_start_o    = tx_start_d;
   assign tx_len_o      = len_q;
-  assign bus_we_o      = bus_we_d;
-  assign bus_waddr_o   = bus_waddr_d;
-  assign bus_wdata_o   = bus_wdata_d;
-  assign bus_raddr_o   = bus_raddr_d;
-  assign bus_rt_o      = bus_rt_d;
-  assign snap_o        = decide && (action_i == ActBRead) && (in_addr == 16'd0);
-  assign refresh_o     = decide && (action_i == ActQWrite || action_i == ActBWrite);
   assign stat_rx_o     = decide;
-  assign stat_drop_o   = decide ? drop_i : 5'd0;
-  assign stat_tx_o     = tx_start_d;
+  assign stat_drop_o   = decide ? drop_i : DropNone;
+  assign stat_tx_o     = tx_start_o;
   assign stat_fw_o     = decide && is_fw_i;
   assign stat_fw_udp_o = via_udp_i;
   assign assign_ip_o   = decide && assign_ip_i;
   assign new_ip_o      = new_ip_i;
+  assign idle_o        = (state_q == SIdle) && !rx_done_i;
 
 endmodule
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "Venc_bank.h"
+#include "Venc_bank___024root.h"
 #include "petmoco/board/encoder_velocity.hpp"
 #include "petmoco/model/enc_bank.hpp"
 #include "petmoco/plant/string_encoder.hpp"
@@ -47,6 +48,7 @@ class RtlBank {
   void step(const petmoco::model::EncBankInputs& in) {
     auto& t = sim_.top();
     t.rst_i = in.rst;
+    t.skip_i = 0;
     t.enc_a_i = static_cast<CData>(in.a);
     t.enc_b_i = static_cast<CData>(in.b);
     t.enc_i_i = static_cast<CData>(in.index);

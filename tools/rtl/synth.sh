@@ -2,13 +2,14 @@
 # SPDX-License-Identifier: MIT
 # Synthesize one firmware top with yosys for the Spartan-6 and print its utilization.
 #   synth.sh --top MODULE --filelist FILE.f [--out DIR] [--family xc6s] [--lut-budget N]
-#            [--param NAME=VALUE ...]
-# Writes DIR/MODULE.edif (for ISE's back end), DIR/MODULE.netlist.v (the mapped netlist, flattened,
-# for checks) and DIR/MODULE.stat, and prints LUT/FF/CARRY4 counts. --param sets a parameter of the
-# top (integer values). Exits 1 if yosys fails or if --lut-budget is given and the design uses
-# more LUTs.
+#            [--param NAME=VALUE ...] [--flatten]
+# Writes the yosys script DIR/MODULE.ys (generated from the file list), DIR/MODULE.edif (for
+# ISE's back end, constraints/ise_build.sh --edif), DIR/MODULE.netlist.v (the mapped netlist,
+# flattened, for checks) and DIR/MODULE.stat, and prints LUT/FF/CARRY4 counts. --param sets a
+# parameter of the top (integer values). Exits 1 if yosys fails or if --lut-budget is given and
+# the design uses more LUTs.
 set -euo pipefail
-top="" filelist="" out="" family="xc6s" lut_budget="" params=()
+top="" filelist="" out="" family="xc6s" lut_budget="" flatten="" params=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --top) top="$2"; shift 2 ;;
@@ -17,25 +18,25 @@ while [ $# -gt 0 ]; do
     --family) family="$2"; shift 2 ;;
     --lut-budget) lut_budget="$2"; shift 2 ;;
     --param) params+=("$2"); shift 2 ;;
-    -h|--help) sed -n '3,10p' "$0"; exit 0 ;;
+    --flatten) flatten=" -flatten"; shift ;;
+    -h|--help) sed -n '3,11p' "$0"; exit 0 ;;
     *) echo "synth.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 [ -n "$top" ] && [ -n "$filelist" ] || { echo "synth.sh: --top and --filelist are required" >&2; exit 2; }
 out="${out:-synth_${top}}"
 mkdir -p "$out"
-list_dir=$(cd "$(dirname "$filelist")" && pwd)
-sources=()
-while IFS= read -r line; do
-  line="${line%%#*}"; line="${line%%//*}"; line="$(echo "$line" | xargs)"
-  [ -z "$line" ] && continue
-  case "$line" in /*) sources+=("$line") ;; *) sources+=("$list_dir/$line") ;; esac
-done < "$filelist"
+here=$(cd "$(dirname "$0")" && pwd)
+mapfile -t sources < <("$here/filelist.sh" "$filelist")
+mapfile -t incdirs < <("$here/filelist.sh" --incdirs "$filelist")
+[ ${#sources[@]} -gt 0 ] || { echo "synth.sh: $filelist names no sources" >&2; exit 1; }
+inc_args=""
+for d in "${incdirs[@]}"; do inc_args="$inc_args -I$d"; done
 script="$out/$top.ys"
 {
-  for s in "${sources[@]}"; do echo "read_verilog -defer $s"; done
+  for s in "${sources[@]}"; do echo "read_verilog -defer$inc_args $s"; done
   for p in "${params[@]}"; do echo "chparam -set ${p%%=*} ${p#*=} $top"; done
-  echo "synth_xilinx -family $family -top $top"
+  echo "synth_xilinx -family $family -top $top${flatten}"
   echo "tee -o $out/$top.stat stat"
   echo "write_edif -pvector bra $out/$top.edif"
   echo "flatten"

@@ -29,7 +29,7 @@ void RtlBoard::drive(const plant::Lines& l) {
 
 void RtlBoard::runConstant(const plant::Lines& l, std::uint64_t n) {
   drive(l);
-  for (std::uint64_t i = 0; i < n; ++i) sim_.tick();
+  sim_.runQuiet(n);  // quiet cycles in one evaluation each stretch while the core is settled
 }
 
 void RtlBoard::advanceTo(std::uint64_t target) {

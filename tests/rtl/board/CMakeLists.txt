@@ -41,8 +41,9 @@ foreach(variant 8ch qla)
                        PROPERTIES LABELS "rtl;rtl/board")
 endforeach()
 
-# The yosys script for ISE reads rtl/board.f.
-add_test(NAME board_ys_matches_filelist
-  COMMAND bash -c "diff <(grep -v '^//' rtl/board.f | sed '/^$/d') <(sed -n 's|^read_verilog -defer rtl/||p' constraints/synth_board.ys)"
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(board_ys_matches_filelist PROPERTIES LABELS "rtl;rtl/board")
+# The ISE script's XST project lists every file of rtl/board.f (nested lists expanded; it fails if
+# one is missing) and its include folders.
+add_test(NAME board_ise_project_from_filelist
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_ise_project.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/ise)
+set_tests_properties(board_ise_project_from_filelist PROPERTIES LABELS "rtl;rtl/board")

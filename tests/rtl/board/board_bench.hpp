@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "Vfpga1394_board.h"
+#include "Vfpga1394_board___024root.h"
 // The root header (for the public init_ok/link wires) has anonymous structs: not -Wpedantic clean.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpedantic"

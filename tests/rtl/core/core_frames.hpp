@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "petmoco/proto/packet.hpp"
@@ -80,6 +81,98 @@ inline std::vector<std::uint8_t> viaRaw(int board_id, const std::vector<std::uin
 inline bool freeRunning(std::uint16_t addr) {
   return (addr & 0xF000) == 0 && ((addr >> 4) & 0xF) >= 1 && ((addr >> 4) & 0xF) <= 8 &&
          (addr & 0xF) == 10;
+}
+
+/// One random frame to board `board_id`: a valid request of some kind, often mutated (bit flips,
+/// truncation, junk tails, wrong length fields and tcodes, huge lengths, junk, a bad FCS in `bad`).
+/// Writes stay away from TIMEOUT (3).
+inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, Fw fw, bool& bad) {
+  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  fw.tl = static_cast<std::uint8_t>(pick(64));
+  if (pick(8) == 0) fw.node = static_cast<std::uint8_t>(pick(64));
+  if (pick(16) == 0) fw.gen = static_cast<std::uint8_t>(pick(256));
+  // Writes stay away from TIMEOUT (3): the watchdog is off for the fuzz (see below).
+  static constexpr std::uint16_t kAddrs[] = {0,    1,    2,    4,      7,      10,     11,
+                                             12,   15,   0x14, 0x15,   0x16,   0x1C,   0x24,
+                                             0x4C, 0x8C, 0x8A, 0x4100, 0x4105, 0x1800, 0x2000};
+  const std::uint16_t addr = kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])];
+  std::vector<std::uint8_t> req;
+  switch (pick(6)) {
+    case 0:
+      req = quadReadReq(fw, addr);
+      break;
+    case 1:
+      req = quadWriteReq(fw, addr == 3 ? 4 : addr, static_cast<std::uint32_t>(rng()));
+      break;
+    case 2:
+      req = blockReadReq(fw, pick(2) ? 0 : addr, 4 * static_cast<std::size_t>(1 + pick(80)));
+      break;
+    case 3: {
+      std::vector<std::uint32_t> q(static_cast<std::size_t>(1 + pick(20)));
+      for (auto& v : q) v = static_cast<std::uint32_t>(rng());
+      req = blockWriteReq(fw, pick(2) ? 0 : static_cast<std::uint16_t>(0x14 + 16 * pick(8)), q);
+      break;
+    }
+    case 4: {
+      std::vector<std::uint8_t> data(static_cast<std::size_t>(pick(64)));
+      for (auto& v : data) v = static_cast<std::uint8_t>(rng());
+      return simnet::padded(simnet::pingFrame(simnet::boardMac(fw.node & 0xF), kHostMac, kHostIp,
+                                              kBoardIp, static_cast<std::uint16_t>(rng()), 1,
+                                              data));
+    }
+    default:
+      req = quadReadReq(fw, addr);
+      break;
+  }
+  std::vector<std::uint8_t> f =
+      pick(4) == 0 ? viaRaw(board_id, req) : viaUdp(board_id, req, 40000, pick(16) ? 1394 : 1395);
+  // Mutations: bit flips, truncation, junk tails, wrong length fields, wrong tcodes, huge lengths.
+  switch (pick(10)) {
+    case 0:
+      break;  // valid
+    case 1:
+      for (int k = 1 + pick(4); k > 0; --k)
+        f[static_cast<std::size_t>(pick(static_cast<int>(f.size())))] ^=
+            static_cast<std::uint8_t>(1 << pick(8));
+      break;
+    case 2:
+      f.resize(static_cast<std::size_t>(pick(static_cast<int>(f.size()) + 1)));
+      break;
+    case 3:
+      for (int k = pick(40); k > 0; --k) f.push_back(static_cast<std::uint8_t>(rng()));
+      break;
+    case 4:  // wrong IPv4 or UDP length field (checksums left as they were)
+      if (f.size() > 40)
+        f[static_cast<std::size_t>(pick(2) ? 17 : 39)] ^= static_cast<std::uint8_t>(1 + pick(255));
+      break;
+    case 5:  // wrong tcode in the 1394 header (UDP: byte 47, raw: 19)
+      if (f.size() > 47) f[f[12] == 0x08 ? 47 : 19] = static_cast<std::uint8_t>(pick(16) << 4);
+      break;
+    case 6:  // a huge block length
+      if (f.size() > 57) {
+        f[f[12] == 0x08 ? 56 : 28] = static_cast<std::uint8_t>(rng());
+        f[f[12] == 0x08 ? 57 : 29] = static_cast<std::uint8_t>(rng() & 0xFC);
+      }
+      break;
+    case 7: {  // pure junk of any length up to 1600
+      f.resize(static_cast<std::size_t>(pick(1600)));
+      for (auto& v : f) v = static_cast<std::uint8_t>(rng());
+      if (f.size() >= 6 && pick(2)) {
+        const auto mac = simnet::boardMac(board_id);
+        for (int i = 0; i < 6; ++i)
+          f[static_cast<std::size_t>(i)] = mac[static_cast<std::size_t>(i)];
+      }
+      break;
+    }
+    case 8:
+      bad = true;
+      break;  // the MAC saw a bad FCS
+    default:  // destination bus
+      if (f.size() > 44) f[f[12] == 0x08 ? 44 : 16] ^= 0x80;
+      break;
+  }
+  if (f.empty()) f.push_back(0);
+  return f;
 }
 
 }  // namespace petmoco::test

@@ -10,7 +10,8 @@
 #include <random>
 
 #include "Venc_bank.h"
-#include "enc_stimulus.hpp"
+#include "Venc_bank___024root.h"
+#include "bank_stimulus.hpp"
 #include "petmoco/model/enc_bank.hpp"
 #include "petmoco/proto/registers.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
@@ -19,72 +20,13 @@
 namespace petmoco::test {
 namespace {
 
-constexpr int kChannels = 8;
+constexpr int kChannels = kBankChannels;
 using Sim = rtl::RtlSim<Venc_bank>;
 
 void apply(Venc_bank& top, const model::EncBankInputs& in) {
-  top.rst_i = in.rst;
-  top.enc_a_i = static_cast<CData>(in.a);
-  top.enc_b_i = static_cast<CData>(in.b);
-  top.enc_i_i = static_cast<CData>(in.index);
-  top.reg_wen_i = in.reg_wen;
-  top.reg_waddr_i = in.reg_waddr;
-  top.reg_wdata_i = in.reg_wdata;
-  top.reg_raddr_i = in.reg_raddr;
-  top.snap_i = in.snap;
-  top.snap_raddr_i = in.snap_raddr;
+  applyBankInputs(top, in);
+  top.skip_i = 0;
 }
-
-/// Drives the bank with eight independent channel stimuli and random bus traffic.
-class BankStimulus {
- public:
-  BankStimulus(std::uint64_t seed, double write_rate, double snap_rate)
-      : rng_(seed ^ 0xBA4Cull), write_rate_(write_rate), snap_rate_(snap_rate) {
-    StimulusRates rates;
-    rates.load = 0.0;  // writes come through the register bus below
-    rates.ctrl = 0.0;
-    for (int k = 0; k < kChannels; ++k) {
-      rates.reset = k == 0 ? 2e-7 : 0.0;
-      channels_[k] = std::make_unique<ChannelStimulus>(seed * 131 + k, 9, rates);
-    }
-  }
-
-  model::EncBankInputs next() {
-    model::EncBankInputs in;
-    for (int k = 0; k < kChannels; ++k) {
-      const ChannelCycle c = channels_[k]->next();
-      in.a |= static_cast<std::uint32_t>(c.a) << k;
-      in.b |= static_cast<std::uint32_t>(c.b) << k;
-      in.index |= static_cast<std::uint32_t>(c.index) << k;
-      if (k == 0) in.rst = c.rst;
-    }
-    if (unit_(rng_) < write_rate_) {
-      in.reg_wen = true;
-      in.reg_waddr = randomAddress();
-      in.reg_wdata = static_cast<std::uint32_t>(rng_());
-      if (unit_(rng_) < 0.3) in.reg_wdata = 0xFFFFF0u + (in.reg_wdata & 0xF);  // near the wrap
-    }
-    in.reg_raddr = randomAddress();
-    in.snap = unit_(rng_) < snap_rate_;
-    in.snap_raddr = static_cast<std::uint8_t>(rng_() % 64);  // 48..63 are past the end
-    return in;
-  }
-
- private:
-  std::uint8_t randomAddress() {
-    static constexpr std::uint8_t kOffsets[] = {4, 5, 6, 7, 9, 10, 11, 12};
-    if (unit_(rng_) < 0.8) {
-      const auto ch = static_cast<std::uint8_t>(1 + rng_() % kChannels);
-      return static_cast<std::uint8_t>((ch << 4) | kOffsets[rng_() % 8]);
-    }
-    return static_cast<std::uint8_t>(rng_());
-  }
-
-  std::mt19937_64 rng_;
-  std::uniform_real_distribution<double> unit_{0.0, 1.0};
-  double write_rate_, snap_rate_;
-  std::array<std::unique_ptr<ChannelStimulus>, kChannels> channels_;
-};
 
 std::uint64_t runBank(std::uint64_t seed, std::uint64_t cycles, double write_rate,
                       double snap_rate) {

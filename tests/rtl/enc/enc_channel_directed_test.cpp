@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "Venc_channel.h"
+#include "Venc_channel___024root.h"
 #include "petmoco/plant/string_encoder.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
 #include "rtl_test_env.hpp"

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "Venc_channel.h"
+#include "Venc_channel___024root.h"
 #include "enc_stimulus.hpp"
 #include "petmoco/model/enc_channel.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
@@ -29,6 +30,9 @@ void apply(Venc_channel& top, const model::EncChannelInputs& in) {
   top.ctrl_clear_i = in.ctrl_wdata & 1u;
 }
 
+/// The cycle's inputs for both. The channel sits on the bank's register bus, which carries one
+/// write per cycle (enc_channel_top.v): in the rare cycle with both writes, the INDEX_STATUS write
+/// is dropped for both.
 model::EncChannelInputs toModel(const ChannelCycle& c) {
   model::EncChannelInputs in;
   in.rst = c.rst;
@@ -37,7 +41,7 @@ model::EncChannelInputs toModel(const ChannelCycle& c) {
   in.index = c.index;
   in.load = c.load;
   in.load_value = c.load_value & 0xFFFFFFu;
-  in.ctrl_we = c.ctrl_we;
+  in.ctrl_we = c.ctrl_we && !c.load;
   in.ctrl_wdata = c.ctrl_wdata;
   return in;
 }

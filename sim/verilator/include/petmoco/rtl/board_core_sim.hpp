@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Drives the Verilated board core: frames in on the receive stream (optionally with idle beats),
 // replies collected from the transmit stream (optionally with back-pressure), one sysclk cycle per
-// tick, with the cycle of every beat recorded for timing checks.
+// tick, with the cycle of every beat recorded for timing checks; and quiet stretches run with
+// quiet-cycle skipping (runQuiet, docs/rtl.md "Skipping quiet cycles").
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <random>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "Vboard_core.h"
+#include "Vboard_core___024root.h"
 #include "petmoco/rtl/rtl_sim.hpp"
 
 namespace petmoco::rtl {
@@ -41,6 +44,7 @@ class BoardCoreSim {
     t.enc_i_i = 0;
     t.eth_init_ok_i = 1;
     t.eth_link_i = 1;
+    t.skip_i = 0;
     sim_.reset(4);
   }
 
@@ -73,6 +77,10 @@ class BoardCoreSim {
       t.s_rx_tuser = 0;
     }
     t.m_tx_tready = !(stall_ > 0 && unit_(rng_) < stall_);
+    last_a_ = t.enc_a_i;
+    last_b_ = t.enc_b_i;
+    last_i_ = t.enc_i_i;
+    last_edge_quiet_ = !offer && t.m_tx_tready;
     // Handshakes as the edge will see them (the ready/valid outputs depend only on registers).
     const bool rx_beat = offer && t.s_rx_tready;
     const bool tx_beat = t.m_tx_tvalid && t.m_tx_tready;
@@ -93,6 +101,36 @@ class BoardCoreSim {
       }
     }
     sim_.tick();
+  }
+
+  /// Runs `n` cycles with the encoder lines as set and no frame coming in (nothing may be queued
+  /// to merge cycles). While the core reports settled_o and its inputs are those of the last edge,
+  /// one evaluation stands for up to quiet_o + 1 cycles (the core's skip input); otherwise, and
+  /// with idle beats or back-pressure set, cycle by cycle. Every evaluated cycle is the cycle the
+  /// core would reach edge by edge (tests/rtl/core/core_skip_test.cpp). Returns the evaluations.
+  std::uint64_t runQuiet(std::uint64_t n) {
+    auto& t = sim_.top();
+    std::uint64_t evals = 0;
+    while (n > 0) {
+      const bool held =
+          last_edge_quiet_ && t.enc_a_i == last_a_ && t.enc_b_i == last_b_ && t.enc_i_i == last_i_;
+      if (held && t.settled_o && queue_.empty() && !in_reply_ && gap_ <= 0 && stall_ <= 0) {
+        const std::uint64_t extra = std::min<std::uint64_t>(n - 1, t.quiet_o);
+        t.s_rx_tvalid = 0;
+        t.s_rx_tlast = 0;
+        t.s_rx_tuser = 0;
+        t.m_tx_tready = 1;
+        t.skip_i = static_cast<IData>(extra);
+        sim_.tickMerged(extra);
+        t.skip_i = 0;
+        n -= extra + 1;
+      } else {
+        tick();
+        --n;
+      }
+      ++evals;
+    }
+    return evals;
   }
 
   /// Nothing queued, nothing being sent, and the core ready for the next frame.
@@ -124,6 +162,9 @@ class BoardCoreSim {
   std::deque<Frame> queue_;
   std::size_t pos_ = 0;
   bool in_reply_ = false;
+  // the inputs of the last edge: lines, and whether no beat was offered and tready was high
+  CData last_a_ = 0, last_b_ = 0, last_i_ = 0;
+  bool last_edge_quiet_ = false;
   std::deque<Sent> out_;
   std::vector<Taken> taken_;
 };

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// Board registers (docs/board.md section 7): STATUS with power, relay and amplifier enables,
+// PHYCTRL, TIMEOUT and the watchdog, constant identification registers, DIGIN.
+//
+//   STATUS read:  [31:28] 8 channels | [27:24] board id | [23] watchdog timeout |
+//                 [19] supply good (= power) | [18] power | [17] relay feedback | [16] relay |
+//                 [11:8] amp status (= enables) | [3:0] amp enables
+//   STATUS write: [19]/[18] power mask/value, [17]/[16] relay, [11:8] masks of [3:0] amp enables
+`default_nettype none
+
+module board_regs (
+  input  wire        clk_i,
+  input  wire        rst_i,
+  input  wire [3:0]  board_id_i,
+  input  wire [7:0]  enc_a_i,      // raw encoder lines (for DIGIN)
+  input  wire [7:0]  enc_b_i,
+  input  wire [7:0]  enc_i_i,
+  // register writes (board register offset, main space channel 0)
+  input  wire        we_i,
+  input  wire [3:0]  waddr_i,
+  input  wire [31:0] wdata_i,
+  input  wire        refresh_i,    // watchdog refresh (a write request was accepted)
+  // register read (combinational)
+  input  wire [3:0]  raddr_i,
+  output reg  [31:0] rdata_o,
+  // board state
+  output wire [31:0] status_o,
+  output wire [31:0] digin_o,
+  output wire        pwr_enable_o,
+  output wire        relay_on_o,
+  output wire [3:0]  amp_enable_o,
+  output wire        wdog_timeout_o
+);
+
+  localparam [15:0] TimeoutReset = 16'h1680;  // 30 ms in 5.208 us ticks
+
+  reg        pwr_q, pwr_d;
+  reg        relay_q, relay_d;
+  reg [3:0]  amp_q, amp_d;
+  reg [31:0] phyctrl_q, phyctrl_d;
+  reg [15:0] timeout_q, timeout_d;
+  reg [23:0] wdog_cnt_q, wdog_cnt_d;
+  reg        wdog_flag_q, wdog_flag_d;
+  reg [23:0] dig_s1_q, dig_s2_q;     // synchronizers for DIGIN
+
+  // The flag as seen now: latched, or the count has just reached the period.
+  wire wdog_now = wdog_flag_q | ((timeout_q != 16'd0) && (wdog_cnt_q[23:8] >= timeout_q));
+
+  wire status_we = we_i && (waddr_i == 4'd0);
+  wire powerup   = status_we && ((wdata_i[19] & wdata_i[18]) | (|wdata_i[11:8]));
+
+  always @* begin
+    pwr_d       = pwr_q;
+    relay_d     = relay_q;
+    amp_d       = amp_q;
+    phyctrl_d   = phyctrl_q;
+    timeout_d   = timeout_q;
+    wdog_flag_d = wdog_now;
+    wdog_cnt_d  = (wdog_cnt_q == 24'hFFFFFF) ? wdog_cnt_q : wdog_cnt_q + 24'd1;
+
+    if (wdog_now) begin
+      amp_d = 4'd0;  // the watchdog holds the amplifiers off
+    end
+    if (refresh_i) begin
+      wdog_cnt_d = 24'd1;
+    end
+    if (powerup) begin
+      wdog_flag_d = 1'b0;
+      wdog_cnt_d  = 24'd1;
+    end
+    if (status_we) begin
+      if (wdata_i[19]) pwr_d = wdata_i[18];
+      if (wdata_i[17]) relay_d = wdata_i[16];
+      if (wdata_i[8])  amp_d[0] = wdata_i[0] & pwr_q;
+      if (wdata_i[9])  amp_d[1] = wdata_i[1] & pwr_q;
+      if (wdata_i[10]) amp_d[2] = wdata_i[2] & pwr_q;
+      if (wdata_i[11]) amp_d[3] = wdata_i[3] & pwr_q;
+    end
+    if (we_i && waddr_i == 4'd1) phyctrl_d = wdata_i;
+    if (we_i && waddr_i == 4'd3) timeout_d = wdata_i[15:0];
+  end
+
+  always @(posedge clk_i) begin
+    if (rst_i) begin
+      pwr_q       <= 1'b0;
+      relay_q     <= 1'b0;
+      amp_q       <= 4'd0;
+      phyctrl_q   <= 32'd0;
+      timeout_q   <= TimeoutReset;
+      wdog_cnt_q  <= 24'd1;   // as after a refresh: the end of reset counts as a write
+      wdog_flag_q <= 1'b0;
+      dig_s1_q    <= 24'd0;
+      dig_s2_q    <= 24'd0;
+    end else begin
+      pwr_q       <= pwr_d;
+      relay_q     <= relay_d;
+      amp_q       <= amp_d;
+      phyctrl_q   <= phyctrl_d;
+      timeout_q   <= timeout_d;
+      wdog_cnt_q  <= wdog_cnt_d;
+      wdog_flag_q <= wdog_flag_d;
+      dig_s1_q    <= {enc_a_i, enc_b_i, enc_i_i};
+      dig_s2_q    <= dig_s1_q;
+    end
+  end
+
+  assign status_o = {4'd8, board_id_i, wdog_now, 3'd0, pwr_q, pwr_q, relay_q, relay_q,
+                     4'd0, amp_q, 4'd0, amp_q};
+  assign digin_o  = {dig_s2_q, 8'd0};
+
+  always @* begin
+    case (raddr_i)
+      4'd0:    rdata_o = status_o;
+      4'd1:    rdata_o = phyctrl_q;
+      4'd2:    rdata_o = 32'd5;           // PHYDATA: a gap count, as a PHY answers
+      4'd3:    rdata_o = {16'd0, timeout_q};
+      4'd4:    rdata_o = 32'h44514C41;    // "DQLA"
+      4'd7:    rdata_o = 32'd7;           // firmware version
+      4'd10:   rdata_o = digin_o;
+      default: rdata_o = 32'd0;
+    endcase
+  end
+
+  assign pwr_enable_o   = pwr_q;
+  assign relay_on_o     = relay_q;
+  assign amp_enable_o   = amp_q;
+  assign wdog_timeout_o = wdog_now;
+
+endmodule
+
+`default_nettype wire
