@@ -11,6 +11,7 @@
 
 #include "../enc/rtl_test_env.hpp"
 #include "Vprom_if.h"
+#include "Vprom_if___024root.h"
 #include "petmoco/m25p16/m25p16.hpp"
 #include "petmoco/model/prom_if.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
