@@ -40,6 +40,7 @@ declare -A allowed=(
   [plant]=""
   [simnet]=""
   [ksz8851]=""
+  [m25p16]=""
   [pet]=""
   [ursim]="plant"
   [rtl]="model"
