@@ -8,6 +8,11 @@ option(PETMOCO_BUILD_TOOLS "Build the petmoco-* command-line programs" ${PROJECT
 option(PETMOCO_BUILD_RTL_SIM "Verilate the firmware (needs Verilator 5)" ${PROJECT_IS_TOP_LEVEL})
 option(PETMOCO_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 
+# No path of the build machine goes into the programs: __FILE__ (in asserts and in Verilator's
+# generated code) is written relative to the source folder, and to build/ for generated files.
+# The build folder's map comes last so that it wins when build/ lies inside the source folder.
+add_compile_options("-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=" "-ffile-prefix-map=${PROJECT_BINARY_DIR}/=build/")
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PetmocoOptions)
 include(PetmocoData)
