@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-# Command-line programs, one folder each, sharing CLI11.
+# Command-line programs, one folder each, sharing CLI11 and tools/common.
+add_subdirectory(common)
 if(PETMOCO_BUILD_RTL_SIM)
   add_subdirectory(encdemo)
   add_subdirectory(vboard)

@@ -37,6 +37,7 @@ class FakeBoard final : public net::DatagramHandler {
       return;
     }
     if (silent_) return;
+    if (silent_unicast_ && r.header.node != proto::kBroadcastNode) return;
     const proto::ReplyHeader h = proto::replyHeaderFor(r, static_cast<std::uint8_t>(board_id_));
     proto::EncodeResult e;
     if (r.tcode == proto::Tcode::kQuadRead) {
@@ -53,6 +54,8 @@ class FakeBoard final : public net::DatagramHandler {
   std::array<std::uint32_t, 16>& regs() { return regs_; }
   std::array<std::uint32_t, 60>& block() { return block_; }
   void setSilent(bool silent) { silent_ = silent; }
+  /// Answer broadcast reads only (a board that is there but whose unicast replies are lost).
+  void setSilentUnicast(bool silent) { silent_unicast_ = silent; }
   void setTimestamp(std::uint32_t t) { timestamp_ = t; }
   std::uint64_t requests() const { return requests_; }
 
@@ -61,6 +64,7 @@ class FakeBoard final : public net::DatagramHandler {
   std::array<std::uint32_t, 16> regs_{};
   std::array<std::uint32_t, 60> block_{};
   bool silent_ = false;
+  bool silent_unicast_ = false;
   std::uint32_t timestamp_ = 49151;
   std::uint64_t requests_ = 0;
 };

@@ -23,6 +23,7 @@ constexpr int kLinkRawOld2 = 14;
 constexpr int kLinkLinuxSll = 113;
 constexpr int kLinkLinuxSll2 = 276;
 constexpr int kLinkLoop = 108;
+constexpr int kLinkIpv4 = 228;  // LINKTYPE_IPV4 / DLT_IPV4: raw IPv4, no link header
 
 std::string endpoint(std::uint32_t ip, std::uint16_t port) {
   char b[32];
@@ -54,9 +55,20 @@ std::string jsonEscape(const std::string& s) {
 
 }  // namespace
 
+std::string formatTimeNs(std::int64_t t_ns) {
+  const bool negative = t_ns < 0;
+  // Magnitude as unsigned: -INT64_MIN does not fit an int64.
+  const std::uint64_t m =
+      negative ? 0 - static_cast<std::uint64_t>(t_ns) : static_cast<std::uint64_t>(t_ns);
+  char b[48];
+  std::snprintf(b, sizeof b, "%s%" PRIu64 ".%09" PRIu64, negative ? "-" : "", m / 1000000000u,
+                m % 1000000000u);
+  return b;
+}
+
 struct Analyzer::Line {
   std::uint64_t index = 0;
-  double time_s = 0;
+  std::int64_t time_ns = 0;
   std::string dir;
   std::string src;
   std::string dst;
@@ -78,8 +90,12 @@ Analyzer::Analyzer(std::ostream& out, Format format, bool per_packet, std::uint1
                    double timeout_us)
     : out_(out), format_(format), per_packet_(per_packet), port_(port), timeout_us_(timeout_us) {}
 
-void Analyzer::frame(int linktype, double time_s, const std::uint8_t* data, std::size_t size) {
+void Analyzer::frame(int linktype, std::int64_t time_ns, const std::uint8_t* data,
+                     std::size_t size) {
   ++summary_.frames;
+  if (have_time_ && time_ns < last_time_ns_) ++summary_.backwards;
+  have_time_ = true;
+  last_time_ns_ = time_ns;
   std::size_t off = 0;
   std::uint16_t ethertype = 0;
   switch (linktype) {
@@ -105,7 +121,8 @@ void Analyzer::frame(int linktype, double time_s, const std::uint8_t* data, std:
     case kLinkRaw:
     case kLinkRawOld1:
     case kLinkRawOld2:
-      ethertype = 0x0800;
+    case kLinkIpv4:
+      ethertype = 0x0800;  // the version nibble is checked below (raw IP may carry IPv6)
       break;
     case kLinkNull:
     case kLinkLoop:
@@ -149,15 +166,15 @@ void Analyzer::frame(int linktype, double time_s, const std::uint8_t* data, std:
     return;
   }
   std::size_t payload = std::min(udp_len >= 8 ? udp_len - 8 : 0, total - ihl - 8);
-  udp(time_s, src_ip, src_port, dst_ip, dst_port, udp_hdr + 8, payload);
+  udp(time_ns, src_ip, src_port, dst_ip, dst_port, udp_hdr + 8, payload);
 }
 
-void Analyzer::udp(double time_s, std::uint32_t src_ip, std::uint16_t src_port,
+void Analyzer::udp(std::int64_t time_ns, std::uint32_t src_ip, std::uint16_t src_port,
                    std::uint32_t dst_ip, std::uint16_t dst_port, const std::uint8_t* payload,
                    std::size_t size) {
   Line line;
   line.index = ++index_;
-  line.time_s = time_s;
+  line.time_ns = time_ns;
   line.src = endpoint(src_ip, src_port);
   line.dst = endpoint(dst_ip, dst_port);
   line.size = size;
@@ -192,7 +209,7 @@ void Analyzer::udp(double time_s, std::uint32_t src_ip, std::uint16_t src_port,
       const Key key{src_ip, src_port, req.header.tl};
       auto it = pending_.find(key);
       if (it != pending_.end() && !it->second.answered) ++summary_.lost;  // label reused
-      pending_[key] = Pending{time_s, line.index, false};
+      pending_[key] = Pending{time_ns, line.index, false};
       last_read_[{src_ip, src_port}] = key;
     } else {
       ++summary_.writes;
@@ -246,12 +263,18 @@ void Analyzer::udp(double time_s, std::uint32_t src_ip, std::uint16_t src_port,
   } else if (pending->answered) {
     ++summary_.duplicates;
     line.status = "dup";
+  } else if (time_ns < pending->time_ns) {
+    // Time-stamped before its request: the capture reordered them; no round trip to report.
+    pending->answered = true;
+    ++summary_.reordered;
+    line.status = "reordered";
   } else {
     pending->answered = true;
     ++summary_.answered;
-    const double rtt = (time_s - pending->time_s) * 1e6;
-    summary_.rtt_us.push_back(rtt);
-    line.rtt_us = number(rtt, 1);
+    const std::int64_t rtt_ns = time_ns - pending->time_ns;
+    summary_.rtt_ns.push_back(rtt_ns);
+    const double rtt = static_cast<double>(rtt_ns) * 1e-3;
+    line.rtt_us = number(rtt, 3);
     if (rtt > timeout_us_) {
       ++summary_.late;
       line.status = "late";
@@ -264,7 +287,7 @@ void Analyzer::udp(double time_s, std::uint32_t src_ip, std::uint16_t src_port,
 
 void Analyzer::emit(const Line& l) {
   if (!per_packet_) return;
-  const std::string t = number(l.time_s, 6);
+  const std::string t = formatTimeNs(l.time_ns);
   switch (format_) {
     case Format::kText: {
       std::string s = "#" + std::to_string(l.index) + " " + t + " " + l.dir + " " + l.src + " > " +
@@ -330,7 +353,9 @@ void Analyzer::finish() {
   }
   pending_.clear();
   const Summary& s = summary_;
-  std::vector<double> rtt = s.rtt_us;
+  std::vector<double> rtt;
+  rtt.reserve(s.rtt_ns.size());
+  for (const std::int64_t ns : s.rtt_ns) rtt.push_back(static_cast<double>(ns) * 1e-3);
   std::sort(rtt.begin(), rtt.end());
   auto pct = [&rtt](double q) {
     if (rtt.empty()) return 0.0;
@@ -344,11 +369,12 @@ void Analyzer::finish() {
   const double loss =
       s.reads == 0 ? 0.0 : 100.0 * static_cast<double>(s.lost) / static_cast<double>(s.reads);
   const std::pair<const char*, std::uint64_t> counts[] = {
-      {"frames", s.frames},       {"requests", s.requests},        {"reads", s.reads},
-      {"writes", s.writes},       {"replies", s.replies},          {"answered", s.answered},
-      {"lost", s.lost},           {"duplicates", s.duplicates},    {"unmatched", s.unmatched},
-      {"late", s.late},           {"extra_only", s.extra_only},    {"malformed", s.malformed},
-      {"fragments", s.fragments}, {"not_protocol", s.not_protocol}};
+      {"frames", s.frames},       {"requests", s.requests},         {"reads", s.reads},
+      {"writes", s.writes},       {"replies", s.replies},           {"answered", s.answered},
+      {"lost", s.lost},           {"duplicates", s.duplicates},     {"unmatched", s.unmatched},
+      {"late", s.late},           {"extra_only", s.extra_only},     {"malformed", s.malformed},
+      {"fragments", s.fragments}, {"not_protocol", s.not_protocol}, {"reordered", s.reordered},
+      {"backwards", s.backwards}};
   const std::pair<const char*, double> times[] = {{"rtt_min_us", rtt.empty() ? 0.0 : rtt.front()},
                                                   {"rtt_mean_us", mean},
                                                   {"rtt_p50_us", pct(0.5)},

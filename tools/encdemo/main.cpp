@@ -21,6 +21,7 @@
 #include "petmoco/proto/registers.hpp"
 #include "petmoco/rtl/rtl_sim.hpp"
 #include "petmoco/version.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -198,6 +199,10 @@ bool runDemo(Bank& bank, const DemoConfig& cfg, std::array<ChannelResult, kChann
     }
   }
   cycles_run = total;
+  if (csv.is_open()) {
+    csv.close();  // every write and the close checked
+    if (!csv) return false;
+  }
   return true;
 }
 
@@ -233,52 +238,59 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--csv", cfg.csv_path,
                  "Write every read (t, channel, truth, measurement) to this CSV file");
-  CLI11_PARSE(app, argc, argv);
-
-  std::array<ChannelResult, kChannels> results{};
-  std::uint64_t cycles = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  bool ok;
-  if (backend == "rtl") {
-    auto bank = std::make_unique<RtlBank>();
-    ok = runDemo(*bank, cfg, results, cycles);
-  } else {
-    auto bank = std::make_unique<ModelBank>();
-    ok = runDemo(*bank, cfg, results, cycles);
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!ok) {
-    std::fprintf(stderr, "petmoco-encdemo: cannot write %s\n", cfg.csv_path.c_str());
-    return 1;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
   }
 
-  std::printf(
-      "petmoco-encdemo: %s backend, %d strings, %.3g Hz sines around %.1f mm, %.0f counts/mm, "
-      "snapshot read at %.0f Hz, %.3f s simulated\n",
-      backend.c_str(), kChannels, cfg.frequency_hz, cfg.nominal_mm, cfg.counts_per_mm,
-      cfg.read_rate_hz, cfg.seconds);
-  std::printf("\nlast read:\n%3s %6s %11s %11s %11s %11s %11s\n", "ch", "A mm", "true mm",
-              "meas mm", "true mm/s", "meas mm/s", "pred mm/s");
-  for (int k = 0; k < kChannels; ++k) {
-    const auto& r = results[static_cast<std::size_t>(k)];
-    std::printf("%3d %6.1f %11.4f %11.4f %11.3f %11.3f %11.3f\n", k + 1,
-                cfg.amplitudes_mm[static_cast<std::size_t>(k) % cfg.amplitudes_mm.size()],
-                r.true_mm, r.measured_mm, r.true_mm_s, r.measured_mm_s, r.predicted_mm_s);
-  }
-  std::printf("\nerrors over %llu reads per channel (measured - true):\n",
-              static_cast<unsigned long long>(results[0].position.n));
-  std::printf("%3s %24s %30s %30s\n", "ch", "position mm mean/SD/max", "velocity mm/s mean/SD/max",
-              "predicted mm/s mean/SD/max");
-  for (int k = 0; k < kChannels; ++k) {
-    const auto& r = results[static_cast<std::size_t>(k)];
-    std::printf("%3d %8.4f %7.4f %7.4f %10.3f %9.3f %9.3f %10.3f %9.3f %9.3f\n", k + 1,
-                r.position.mean, r.position.sd(), r.position.max_abs, r.velocity.mean,
-                r.velocity.sd(), r.velocity.max_abs, r.predicted.mean, r.predicted.sd(),
-                r.predicted.max_abs);
-  }
-  std::printf(
-      "\n%llu sysclk cycles in %.2f s wall: %.2f M cycles/s, %.3fx real time (49.152 MHz)\n",
-      static_cast<unsigned long long>(cycles), wall, static_cast<double>(cycles) / wall / 1e6,
-      static_cast<double>(cycles) / wall / kSysclkHz);
-  return 0;
+  return petmoco::tools::guardedMain("petmoco-encdemo", [&] {
+    std::array<ChannelResult, kChannels> results{};
+    std::uint64_t cycles = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    bool ok;
+    if (backend == "rtl") {
+      auto bank = std::make_unique<RtlBank>();
+      ok = runDemo(*bank, cfg, results, cycles);
+    } else {
+      auto bank = std::make_unique<ModelBank>();
+      ok = runDemo(*bank, cfg, results, cycles);
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ok) {
+      std::fprintf(stderr, "petmoco-encdemo: cannot write %s\n", cfg.csv_path.c_str());
+      return 1;
+    }
+
+    std::printf(
+        "petmoco-encdemo: %s backend, %d strings, %.3g Hz sines around %.1f mm, %.0f counts/mm, "
+        "snapshot read at %.0f Hz, %.3f s simulated\n",
+        backend.c_str(), kChannels, cfg.frequency_hz, cfg.nominal_mm, cfg.counts_per_mm,
+        cfg.read_rate_hz, cfg.seconds);
+    std::printf("\nlast read:\n%3s %6s %11s %11s %11s %11s %11s\n", "ch", "A mm", "true mm",
+                "meas mm", "true mm/s", "meas mm/s", "pred mm/s");
+    for (int k = 0; k < kChannels; ++k) {
+      const auto& r = results[static_cast<std::size_t>(k)];
+      std::printf("%3d %6.1f %11.4f %11.4f %11.3f %11.3f %11.3f\n", k + 1,
+                  cfg.amplitudes_mm[static_cast<std::size_t>(k) % cfg.amplitudes_mm.size()],
+                  r.true_mm, r.measured_mm, r.true_mm_s, r.measured_mm_s, r.predicted_mm_s);
+    }
+    std::printf("\nerrors over %llu reads per channel (measured - true):\n",
+                static_cast<unsigned long long>(results[0].position.n));
+    std::printf("%3s %24s %30s %30s\n", "ch", "position mm mean/SD/max",
+                "velocity mm/s mean/SD/max", "predicted mm/s mean/SD/max");
+    for (int k = 0; k < kChannels; ++k) {
+      const auto& r = results[static_cast<std::size_t>(k)];
+      std::printf("%3d %8.4f %7.4f %7.4f %10.3f %9.3f %9.3f %10.3f %9.3f %9.3f\n", k + 1,
+                  r.position.mean, r.position.sd(), r.position.max_abs, r.velocity.mean,
+                  r.velocity.sd(), r.velocity.max_abs, r.predicted.mean, r.predicted.sd(),
+                  r.predicted.max_abs);
+    }
+    std::printf(
+        "\n%llu sysclk cycles in %.2f s wall: %.2f M cycles/s, %.3fx real time (49.152 MHz)\n",
+        static_cast<unsigned long long>(cycles), wall, static_cast<double>(cycles) / wall / 1e6,
+        static_cast<double>(cycles) / wall / kSysclkHz);
+    return 0;
+  });
 }

@@ -16,6 +16,7 @@
 #include "petmoco/motion/markers.hpp"
 #include "petmoco/motion/trajectory.hpp"
 #include "petmoco/version.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -121,7 +122,19 @@ int main(int argc, char** argv) {
   const std::map<std::string, motion::UpAxis> ups = {
       {"auto", motion::UpAxis::kAuto}, {"y", motion::UpAxis::kY}, {"z", motion::UpAxis::kZ}};
 
-  try {
+  // The output must never replace the input (or one output the other).
+  if (petmoco::tools::sameFile(input, output) || input == output) {
+    std::cerr << "petmoco-headmotion: the output " << output << " is the input file; refusing "
+              << "to overwrite it\n";
+    return 2;
+  }
+  if (!plot.empty() && (petmoco::tools::sameFile(input, plot) || plot == input || plot == output ||
+                        petmoco::tools::sameFile(output, plot))) {
+    std::cerr << "petmoco-headmotion: --plot " << plot << " is the input or the output file\n";
+    return 2;
+  }
+
+  return petmoco::tools::guardedMain("petmoco-headmotion", [&] {
     const motion::MarkerData data = motion::readMarkers(input, formats.at(format));
     motion::HeadPoseOptions options;
     options.markers = sets.at(markers);
@@ -162,9 +175,6 @@ int main(int argc, char** argv) {
       }
       std::cout << "wrote " << plot << "\n";
     }
-  } catch (const petmoco::Error& e) {
-    std::cerr << "petmoco-headmotion: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -15,6 +15,7 @@
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
 #include "regs_format.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -113,8 +114,18 @@ int main(int argc, char** argv) {
   app.add_option("--board-id", board_id, "Board id (rotary switch); -1 = as the board reports")
       ->check(CLI::Range(-1, 15))
       ->capture_default_str();
-  app.add_option("--timeout", timeout_ms, "Reply timeout, ms")
+  app.add_option("--timeout", timeout_ms, "Reply timeout of register access, ms")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  const petmoco::board::BoardOptions defaults;
+  double discovery_timeout_ms = static_cast<double>(defaults.discovery_timeout.count()) / 1000.0;
+  int discovery_attempts = defaults.discovery_attempts;
+  app.add_option("--discovery-timeout", discovery_timeout_ms,
+                 "Reply timeout of each discovery read, ms (docs/safety.md)")
+      ->check(CLI::Range(0.1, 60000.0))
+      ->capture_default_str();
+  app.add_option("--discovery-attempts", discovery_attempts, "Attempts per discovery read")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   app.add_option("--counts-per-mm", cpm, "Encoder counts per mm (x4)")
       ->check(CLI::PositiveNumber)
@@ -174,9 +185,12 @@ int main(int argc, char** argv) {
   options.board_id = board_id;
   options.timeout = std::chrono::microseconds(static_cast<long>(timeout_ms * 1000.0));
   options.feedback_timeout = options.timeout;
+  options.discovery_timeout =
+      std::chrono::microseconds(static_cast<long>(discovery_timeout_ms * 1000.0));
+  options.discovery_attempts = discovery_attempts;
   options.assign_ip = !no_assign;
   options.feedback.counts_per_mm = cpm;
-  try {
+  return petmoco::tools::guardedMain("petmoco-regs", [&] {
     auto board = Board::open(ip, static_cast<std::uint16_t>(port), options);
     if (read_cmd->parsed()) {
       std::printf("0x%08X\n", board->readQuadlet(address));
@@ -190,8 +204,5 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     return watch(*board, rate_hz, count);
-  } catch (const petmoco::Error& e) {
-    std::cerr << "petmoco-regs: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }

@@ -10,6 +10,7 @@
 #include "petmoco/error.hpp"
 #include "petmoco/ur/rt_client.hpp"
 #include "petmoco/version.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -59,32 +60,30 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  petmoco::ur::RtClient client(cfg);
-  try {
+  return petmoco::tools::guardedMain("petmoco-ur", [&] {
+    petmoco::ur::RtClient client(cfg);
     client.connect();
-  } catch (const petmoco::Error& e) {
-    std::cerr << "petmoco-ur: " << e.what() << "\n";
-    return 1;
-  }
-  std::uint64_t printed = 0;
-  auto last_packet = std::chrono::steady_clock::now();
-  while (g_stop == 0) {
-    if (client.waitForState(std::chrono::milliseconds(50))) {
-      last_packet = std::chrono::steady_clock::now();
-      std::cout << petmoco::urtool::stateJson(client.latest(), client.stats()) << std::endl;
-      ++printed;
-      if (!follow || (count > 0 && printed >= count)) return 0;
-      continue;
+    std::uint64_t printed = 0;
+    auto last_packet = std::chrono::steady_clock::now();
+    while (g_stop == 0) {
+      if (client.waitForState(std::chrono::milliseconds(50))) {
+        last_packet = std::chrono::steady_clock::now();
+        std::cout << petmoco::urtool::stateJson(client.latest(), client.stats()) << std::endl;
+        if (!std::cout) return 1;  // guardedMain reports the write error
+        ++printed;
+        if (!follow || (count > 0 && printed >= count)) return 0;
+        continue;
+      }
+      if (!client.connected()) {
+        std::cerr << "petmoco-ur: connection closed by " << host << ":" << port << "\n";
+        return 1;
+      }
+      if (std::chrono::steady_clock::now() - last_packet > std::chrono::milliseconds(timeout_ms)) {
+        std::cerr << "petmoco-ur: no packet from " << host << ":" << port << " within "
+                  << timeout_ms << " ms\n";
+        return 1;
+      }
     }
-    if (!client.connected()) {
-      std::cerr << "petmoco-ur: connection closed by " << host << ":" << port << "\n";
-      return 1;
-    }
-    if (std::chrono::steady_clock::now() - last_packet > std::chrono::milliseconds(timeout_ms)) {
-      std::cerr << "petmoco-ur: no packet from " << host << ":" << port << " within " << timeout_ms
-                << " ms\n";
-      return 1;
-    }
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -13,6 +13,7 @@
 #include "petmoco/ursim/rtde_server.hpp"
 #include "petmoco/ursim/server.hpp"
 #include "petmoco/version.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "Stop after this long (0 = until Ctrl-C)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_flag("-q,--quiet", quiet, "Do not log rejected scripts and safety events");
+  bool realtime = false;
+  app.add_flag("--rt", realtime, "Run the 125 Hz loop SCHED_FIFO if permitted");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -133,65 +136,64 @@ int main(int argc, char** argv) {
   cfg.controller.command_latency_s = latency_ms * 1e-3;
   cfg.controller.servo_time_constant_s = servo_ms * 1e-3;
   cfg.faults.late_s = late_ms * 1e-3;
+  if (realtime) cfg.realtime_priority = 80;
 
-  petmoco::ursim::UrSimServer server(cfg);
-  petmoco::ursim::RtdeServerConfig rtde_cfg;
-  rtde_cfg.bind_address = cfg.bind_address;
-  rtde_cfg.port = static_cast<std::uint16_t>(rtde_port < 0 ? 0 : rtde_port);
-  petmoco::ursim::RtdeServer rtde(rtde_cfg);
-  if (!quiet) {
-    server.withController([](petmoco::ursim::UrController& c) {
-      c.setLogSink([](std::string_view line) { std::cerr << "petmoco-ursim: " << line << "\n"; });
-    });
-  }
-  try {
+  return petmoco::tools::guardedMain("petmoco-ursim", [&] {
+    petmoco::ursim::UrSimServer server(cfg);
+    petmoco::ursim::RtdeServerConfig rtde_cfg;
+    rtde_cfg.bind_address = cfg.bind_address;
+    rtde_cfg.port = static_cast<std::uint16_t>(rtde_port < 0 ? 0 : rtde_port);
+    petmoco::ursim::RtdeServer rtde(rtde_cfg);
+    if (!quiet) {
+      server.withController([](petmoco::ursim::UrController& c) {
+        c.setLogSink([](std::string_view line) { std::cerr << "petmoco-ursim: " << line << "\n"; });
+      });
+    }
     if (rtde_port >= 0) {
       rtde.listen();
       server.addService(&rtde);
     }
     server.start();
-  } catch (const petmoco::Error& e) {
-    std::cerr << "petmoco-ursim: " << e.what() << "\n";
-    return 1;
-  }
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  std::cout << "petmoco-ursim: rt " << cfg.bind_address << ":" << server.rtPort() << " dashboard "
-            << cfg.bind_address << ":" << server.dashboardPort() << " robot " << robot
-            << " version " << petmoco::ur::rtVersionName(cfg.controller.version) << " ("
-            << petmoco::ur::rtPacketSize(cfg.controller.version) << " bytes)";
-  if (rtde_port >= 0) std::cout << " rtde " << cfg.bind_address << ":" << rtde.port();
-  std::cout << std::endl;
-  const auto start = std::chrono::steady_clock::now();
-  bool estopped = false;
-  while (g_stop == 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (duration_s > 0.0 &&
-        std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration_s)) {
-      break;
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    std::cout << "petmoco-ursim: rt " << cfg.bind_address << ":" << server.rtPort() << " dashboard "
+              << cfg.bind_address << ":" << server.dashboardPort() << " robot " << robot
+              << " version " << petmoco::ur::rtVersionName(cfg.controller.version) << " ("
+              << petmoco::ur::rtPacketSize(cfg.controller.version) << " bytes)";
+    if (rtde_port >= 0) std::cout << " rtde " << cfg.bind_address << ":" << rtde.port();
+    std::cout << std::endl;
+    const auto start = std::chrono::steady_clock::now();
+    bool estopped = false;
+    while (g_stop == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (duration_s > 0.0 &&
+          std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration_s)) {
+        break;
+      }
+      if (estop_at_s >= 0.0 && !estopped) {
+        server.withController([&](petmoco::ursim::UrController& c) {
+          if (c.time() >= estop_at_s) {
+            c.injectEmergencyStop();
+            estopped = true;
+          }
+        });
+      }
     }
-    if (estop_at_s >= 0.0 && !estopped) {
-      server.withController([&](petmoco::ursim::UrController& c) {
-        if (c.time() >= estop_at_s) {
-          c.injectEmergencyStop();
-          estopped = true;
-        }
-      });
+    server.stop();
+    std::uint64_t accepted = 0, rejected = 0;
+    server.withController([&](petmoco::ursim::UrController& c) {
+      accepted = c.scriptsAccepted();
+      rejected = c.scriptsRejected();
+    });
+    std::cout << "petmoco-ursim: packets " << server.packetsSent() << " clients "
+              << server.clientsAccepted() << " scripts accepted " << accepted << " rejected "
+              << rejected << " refused connections " << server.clientsRefused()
+              << " over-long lines " << server.linesTooLong();
+    if (rtde_port >= 0) {
+      std::cout << " rtde clients " << rtde.clientsAccepted() << " data packages "
+                << rtde.dataPackagesSent();
     }
-  }
-  server.stop();
-  std::uint64_t accepted = 0, rejected = 0;
-  server.withController([&](petmoco::ursim::UrController& c) {
-    accepted = c.scriptsAccepted();
-    rejected = c.scriptsRejected();
+    std::cout << std::endl;
+    return 0;
   });
-  std::cout << "petmoco-ursim: packets " << server.packetsSent() << " clients "
-            << server.clientsAccepted() << " scripts accepted " << accepted << " rejected "
-            << rejected;
-  if (rtde_port >= 0) {
-    std::cout << " rtde clients " << rtde.clientsAccepted() << " data packages "
-              << rtde.dataPackagesSent();
-  }
-  std::cout << std::endl;
-  return 0;
 }

@@ -9,5 +9,6 @@ target_link_libraries(petmoco_vboard
   PRIVATE petmoco::sim_net PkgConfig::PCAP petmoco::options)
 
 add_executable(petmoco-vboard main.cpp)
-target_link_libraries(petmoco-vboard PRIVATE petmoco_vboard CLI11::CLI11 petmoco::options)
+target_link_libraries(petmoco-vboard PRIVATE petmoco_vboard petmoco::tool_common CLI11::CLI11
+                      petmoco::options)
 install(TARGETS petmoco-vboard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

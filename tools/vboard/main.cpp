@@ -12,6 +12,7 @@
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
 #include "robot_lines.hpp"
+#include "tool_main.hpp"
 #include "vboard.hpp"
 
 namespace {
@@ -39,19 +40,7 @@ void printSummary(const petmoco::vboard::VirtualBoard& vb) {
       static_cast<unsigned long long>(s.send_errors),
       static_cast<unsigned long long>(s.non_udp_replies), static_cast<unsigned long long>(s.wedged),
       static_cast<unsigned long long>(s.pcap_frames));
-  if (!s.core_counters_valid) {
-    std::printf("core counters: the read of 0x4100..0x4115 got no answer\n");
-    return;
-  }
-  unsigned total = 0;
-  for (int k = 2; k < 22; ++k) total += s.core_counters[static_cast<std::size_t>(k)];
-  std::printf("core counters (0x4100+k): frames received %u, frames sent %u, dropped %u",
-              s.core_counters[0], s.core_counters[1], total);
-  for (int k = 2; k < 22; ++k) {
-    const unsigned v = s.core_counters[static_cast<std::size_t>(k)];
-    if (v != 0) std::printf(", %s %u", petmoco::vboard::coreCounterName(k), v);
-  }
-  std::printf("\n");
+  std::printf("%s\n", petmoco::vboard::coreCounterSummary(s).c_str());
 }
 
 }  // namespace
@@ -113,6 +102,11 @@ int main(int argc, char** argv) {
   app.add_option("--geometry", geometry, "--robots: string geometry file (default: the proposed)")
       ->check(CLI::ExistingFile)
       ->needs(robots_opt);
+  double string_range = petmoco::vboard::kDefaultStringRangeMm;
+  app.add_option("--string-range", string_range,
+                 "Longest string length, mm: stimulus lengths must stay within 0 .. this")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--counts-per-mm", cfg.encoder.counts_per_mm, "Encoder resolution, x4 counts/mm")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
@@ -137,7 +131,7 @@ int main(int argc, char** argv) {
   cfg.pcap_clock = pcap_clock == "wall" ? petmoco::vboard::PcapClock::kWall
                                         : petmoco::vboard::PcapClock::kSimulated;
 
-  try {
+  return petmoco::tools::guardedMain("petmoco-vboard", [&] {
     if (!robots.empty()) {
       petmoco::vboard::RobotAddress ur3, ur5;
       petmoco::vboard::parseRobots(robots, ur3, ur5);
@@ -146,10 +140,11 @@ int main(int argc, char** argv) {
                            : petmoco::kin::StringPlatform::load(geometry);
       cfg.lines = std::make_shared<petmoco::vboard::RobotLines>(ur3, ur5, platform, cfg.encoder);
     } else if (!trajectory.empty()) {
-      cfg.stimulus = std::make_shared<petmoco::vboard::TrajectoryStimulus>(trajectory);
-    } else {
       cfg.stimulus =
-          std::make_shared<petmoco::vboard::SineStimulus>(amplitudes, frequencies, nominal);
+          std::make_shared<petmoco::vboard::TrajectoryStimulus>(trajectory, string_range);
+    } else {
+      cfg.stimulus = std::make_shared<petmoco::vboard::SineStimulus>(amplitudes, frequencies,
+                                                                     nominal, string_range);
     }
     petmoco::vboard::VirtualBoard vb(cfg);
     struct sigaction sa {};
@@ -168,10 +163,6 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     vb.run(g_stop);
     printSummary(vb);
-    std::fflush(stdout);
-  } catch (const petmoco::Error& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -29,11 +29,20 @@ Lengths spread(const std::vector<double>& values, const char* what) {
 }  // namespace
 
 SineStimulus::SineStimulus(const std::vector<double>& amplitudes_mm,
-                           const std::vector<double>& frequencies_hz, double nominal_mm)
+                           const std::vector<double>& frequencies_hz, double nominal_mm,
+                           double range_mm)
     : amp_(spread(amplitudes_mm, "amplitude list")),
       freq_(spread(frequencies_hz, "frequency list")),
       nominal_(nominal_mm) {
   if (!std::isfinite(nominal_mm)) throw ConfigError("stimulus: nominal length is not finite");
+  for (std::size_t k = 0; k < amp_.size(); ++k) {
+    const double a = std::fabs(amp_[k]);
+    if (!(nominal_mm - a >= 0.0 && nominal_mm + a <= range_mm)) {
+      throw ConfigError("stimulus: channel " + std::to_string(k + 1) + " swings " +
+                        std::to_string(nominal_mm - a) + " .. " + std::to_string(nominal_mm + a) +
+                        " mm, outside the string range 0 .. " + std::to_string(range_mm) + " mm");
+    }
+  }
 }
 
 void SineStimulus::lengthsAt(double t_s, Lengths& out_mm) const {
@@ -49,7 +58,7 @@ void SineStimulus::ratesAt(double t_s, Lengths& out_mm_s) const {
   }
 }
 
-TrajectoryStimulus::TrajectoryStimulus(const std::string& path) {
+TrajectoryStimulus::TrajectoryStimulus(const std::string& path, double range_mm) {
   std::ifstream in(path);
   if (!in) throw ConfigError("trajectory " + path + ": cannot open");
   std::string line;
@@ -94,6 +103,14 @@ TrajectoryStimulus::TrajectoryStimulus(const std::string& path) {
     if (!t_.empty() && v[0] <= t_.back()) {
       throw ConfigError("trajectory " + path + ":" + std::to_string(line_no) +
                         ": times must increase strictly");
+    }
+    for (std::size_t k = 1; k < v.size(); ++k) {
+      if (!(v[k] >= 0.0 && v[k] <= range_mm)) {
+        throw ConfigError("trajectory " + path + ":" + std::to_string(line_no) + ": L" +
+                          std::to_string(k) + " = " + std::to_string(v[k]) +
+                          " mm is outside the string range 0 .. " + std::to_string(range_mm) +
+                          " mm");
+      }
     }
     t_.push_back(v[0]);
     Lengths l{};

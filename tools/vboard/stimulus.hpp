@@ -22,6 +22,10 @@ inline constexpr int kChannels = 8;
 
 using Lengths = std::array<double, kChannels>;
 
+/// Longest string a stimulus may ask for (mm): the 200 mm working range of the string encoders of
+/// the proposed geometry (docs/kinematics.md). A length outside 0..range is refused at load.
+inline constexpr double kDefaultStringRangeMm = 200.0;
+
 /// String lengths (mm) of the eight channels at a simulated time (s, from the end of reset).
 class Stimulus {
  public:
@@ -40,9 +44,10 @@ class SineStimulus final : public Stimulus {
  public:
   /// `amplitudes_mm` and `frequencies_hz` hold one value (used for every channel) or up to eight
   /// (missing channels repeat the last given value).
-  /// @throws ConfigError if a list is empty or longer than 8, or a value is not finite.
+  /// @throws ConfigError if a list is empty or longer than 8, a value is not finite, or a string
+  /// would leave 0..range_mm.
   SineStimulus(const std::vector<double>& amplitudes_mm, const std::vector<double>& frequencies_hz,
-               double nominal_mm);
+               double nominal_mm, double range_mm = kDefaultStringRangeMm);
   void lengthsAt(double t_s, Lengths& out_mm) const override;
   void ratesAt(double t_s, Lengths& out_mm_s) const override;
   const Lengths& amplitudes() const { return amp_; }
@@ -60,8 +65,9 @@ class SineStimulus final : public Stimulus {
 /// last row (the rates jump at every row: each row time is a break).
 class TrajectoryStimulus final : public Stimulus {
  public:
-  /// @throws ConfigError naming the file and line if it cannot be read or a row is malformed.
-  explicit TrajectoryStimulus(const std::string& path);
+  /// @throws ConfigError naming the file and line if it cannot be read, a row is malformed, or a
+  /// length is outside the string range 0..range_mm.
+  explicit TrajectoryStimulus(const std::string& path, double range_mm = kDefaultStringRangeMm);
   void lengthsAt(double t_s, Lengths& out_mm) const override;
   void ratesAt(double t_s, Lengths& out_mm_s) const override;
   void ratesBefore(double t_s, Lengths& out_mm_s) const override;

@@ -341,12 +341,39 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
       for (std::size_t k = 0; k < stats_.core_counters.size(); ++k) {
         stats_.core_counters[k] = static_cast<std::uint16_t>(simnet::get32(&f[34 + 4 * k]));
       }
-      // The read itself was received (and counted) before the registers were read.
-      if (stats_.core_counters[0] > 0) --stats_.core_counters[0];
+      // The read itself was received (and counted) before the registers were read; a saturated
+      // counter stays saturated (its true value is unknown).
+      if (stats_.core_counters[0] > 0 && stats_.core_counters[0] != 0xFFFF) {
+        --stats_.core_counters[0];
+      }
       stats_.core_counters_valid = true;
     }
   }
   if (im.dumper != nullptr) pcap_dump_flush(im.dumper);
+}
+
+std::string formatSaturating16(std::uint16_t value) {
+  return value == 0xFFFF ? std::string("\u226565535") : std::to_string(value);
+}
+
+std::string coreCounterSummary(const VboardStats& s) {
+  if (!s.core_counters_valid) return "core counters: the read of 0x4100..0x4115 got no answer";
+  unsigned long total = 0;
+  bool saturated = false;
+  for (int k = 2; k < 22; ++k) {
+    const std::uint16_t v = s.core_counters[static_cast<std::size_t>(k)];
+    total += v;
+    saturated = saturated || v == 0xFFFF;
+  }
+  std::string out = "core counters (0x4100+k): frames received " +
+                    formatSaturating16(s.core_counters[0]) + ", frames sent " +
+                    formatSaturating16(s.core_counters[1]) + ", dropped " +
+                    (saturated ? "\u2265" : "") + std::to_string(total);
+  for (int k = 2; k < 22; ++k) {
+    const std::uint16_t v = s.core_counters[static_cast<std::size_t>(k)];
+    if (v != 0) out += std::string(", ") + coreCounterName(k) + " " + formatSaturating16(v);
+  }
+  return out;
 }
 
 }  // namespace petmoco::vboard

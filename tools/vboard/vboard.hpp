@@ -62,6 +62,14 @@ struct VboardStats {
 /// Name of core counter k ("frames received", "kDropFwNotOurNode", ...).
 const char* coreCounterName(int k) noexcept;
 
+/// A 16-bit saturating counter as text: "≥65535" once it has saturated (the true count is not
+/// known), else the number.
+std::string formatSaturating16(std::uint16_t value);
+
+/// The exit summary's line of core counters ("core counters (0x4100+k): frames received N, ...");
+/// saturated counters, and a total that includes one, are shown with "≥".
+std::string coreCounterSummary(const VboardStats& stats);
+
 class VirtualBoard {
  public:
   /// Creates the stimulus lines and the board stepper, binds the sockets and opens the pcap file.

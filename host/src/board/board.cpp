@@ -121,22 +121,52 @@ IndexStatus decodeIndexStatus(std::uint32_t v) noexcept {
 
 BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const BoardOptions& options) {
   const std::string where = "board discovery (" + net::formatIpv4(board_ip) + ")";
+  if (options.discovery_attempts < 1 || options.discovery_timeout.count() <= 0) {
+    throw ConfigError(where + ": discovery needs at least one attempt and a positive timeout");
+  }
+  if (options.board_id > 15) {
+    throw ConfigError(where + ": board id " + std::to_string(options.board_id) + " is not 0..15");
+  }
+  char timeout_ms[32];
+  std::snprintf(timeout_ms, sizeof timeout_ms, "%g",
+                static_cast<double>(options.discovery_timeout.count()) / 1000.0);
+  const int attempts = options.discovery_attempts;
+  // "no reply from node N in X ms after K attempts" (the reason, with what was asked).
+  const auto noReply = [&](int node, const std::string& what) {
+    return where + ": no reply from node " + std::to_string(node) + " in " + timeout_ms +
+           " ms after " + std::to_string(attempts) + (attempts == 1 ? " attempt" : " attempts") +
+           " (" + what + ")";
+  };
+  // A read tried `attempts` times while it times out; any other failure ends it.
+  const auto readWithRetries = [&](net::Client& client, int node, std::uint16_t address,
+                                   Destination dest, std::uint32_t& value) {
+    Status s = Status::kTimeout;
+    for (int k = 0; k < attempts && s == Status::kTimeout; ++k) {
+      s = client.readQuadlet(static_cast<std::uint8_t>(node), address, value, dest);
+    }
+    return s;
+  };
   // The stock host sets NOFORWARD on the discovery broadcasts (bridge mode, EthUdpPort of
   // jhu-cisst/mechatronics-software).
   net::ClientConfig bc_config;
-  bc_config.timeout = options.timeout;
+  bc_config.timeout = options.discovery_timeout;
   bc_config.fw_flags = proto::kFwCtrlNoForward;
   bc_config.tl_quarantine = options.tl_quarantine;
   net::Client bc(transport, bc_config);
   const auto broadcastRead = [&](std::uint16_t address) {
     std::uint32_t value = 0;
-    const Status s = bc.readQuadlet(proto::kBroadcastNode, address, value, Destination::kBroadcast);
+    const Status s =
+        readWithRetries(bc, proto::kBroadcastNode, address, Destination::kBroadcast, value);
+    if (s == Status::kTimeout) {
+      throw TimeoutError(noReply(proto::kBroadcastNode,
+                                 std::string("broadcast read of ") + boardRegName(address) +
+                                     ", register " + std::to_string(address) +
+                                     "; is the board powered and on this network? a board "
+                                     "simulator must also listen on the broadcast address"));
+    }
     if (s != Status::kOk) {
-      throwFor(s,
-               where + ", broadcast read of " + boardRegName(address) + " (register " +
-                   std::to_string(address) +
-                   "); a board simulator must also listen on the broadcast address",
-               options.timeout);
+      throwFor(s, where + ", broadcast read of " + boardRegName(address),
+               options.discovery_timeout);
     }
     return value;
   };
@@ -160,23 +190,33 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
   }
 
   BoardInfo info;
-  if (options.board_id > 15) {
-    throw ConfigError(where + ": board id " + std::to_string(options.board_id) + " is not 0..15");
-  }
+  const int answering_id = static_cast<int>((status_bc >> 24) & 0xFu);
   info.board_id = options.board_id >= 0 ? static_cast<std::uint8_t>(options.board_id)
-                                        : static_cast<std::uint8_t>((status_bc >> 24) & 0xFu);
+                                        : static_cast<std::uint8_t>(answering_id);
   // Unicast scan of the one node (row 7), flags 0 as in bridge mode.
   net::ClientConfig uc_config = bc_config;
   uc_config.fw_flags = 0;
   net::Client uc(transport, uc_config);
   const auto unicastRead = [&](std::uint16_t address) {
     std::uint32_t value = 0;
-    const Status s = uc.readQuadlet(info.board_id, address, value);
+    const Status s = readWithRetries(uc, info.board_id, address, Destination::kUnicast, value);
+    if (s == Status::kTimeout) {
+      // The rotary-switch hint only when the asked id differs from the one that answered the
+      // broadcast; otherwise the board is there, just slow (or its replies are lost).
+      const std::string hint =
+          info.board_id != answering_id
+              ? "; the broadcast STATUS came from board " + std::to_string(answering_id) + ": is " +
+                    std::to_string(info.board_id) + " its rotary-switch id?"
+              : "; the board answered the broadcasts, so it is slow or losing replies: raise the "
+                "discovery timeout";
+      throw TimeoutError(
+          noReply(info.board_id, std::string("read of ") + boardRegName(address) + hint));
+    }
     if (s != Status::kOk) {
       throwFor(s,
                where + ", read of " + boardRegName(address) + " from board " +
-                   std::to_string(info.board_id) + " (is that its rotary-switch id?)",
-               options.timeout);
+                   std::to_string(info.board_id),
+               options.discovery_timeout);
     }
     return value;
   };

@@ -3,16 +3,20 @@
 #include "petmoco/kin/string_platform.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <vector>
 
 #include "petmoco/data_files.hpp"
 #include "petmoco/error.hpp"
+#include "petmoco/kin/forward_kinematics.hpp"
 
 namespace petmoco::kin {
 namespace {
@@ -23,15 +27,73 @@ constexpr char kFormatTag[] = "petmoco-string-platform 1";
 /// so its Jacobian row, is undefined).
 constexpr double kMinNominalLengthMm = 1e-3;
 
+std::string number(double v) {
+  std::ostringstream out;
+  out << std::setprecision(6) << v;
+  return out.str();
+}
+
 /// Empty if the string is usable, else the reason it is not.
-std::string checkString(const StringSpec& s) {
+std::string checkString(const StringSpec& s, const GeometryLimits& limits) {
   if (!s.b_ring_mm.allFinite()) return "ring point is not finite";
   if (!s.p_helmet_mm.allFinite()) return "helmet point is not finite";
   if (!std::isfinite(s.offset_mm)) return "offset_mm is not finite";
   if (!std::isfinite(s.counts_per_mm)) return "counts_per_mm is not finite";
   if (!(s.counts_per_mm > 0.0)) return "counts_per_mm must be positive";
+  if (!(s.counts_per_mm >= limits.min_counts_per_mm &&
+        s.counts_per_mm <= limits.max_counts_per_mm)) {
+    return "counts_per_mm " + number(s.counts_per_mm) + " is outside the physical range " +
+           number(limits.min_counts_per_mm) + " .. " + number(limits.max_counts_per_mm);
+  }
+  const double max_coord =
+      std::max(s.b_ring_mm.cwiseAbs().maxCoeff(), s.p_helmet_mm.cwiseAbs().maxCoeff());
+  if (!(max_coord <= limits.max_coordinate_mm)) {
+    return "a coordinate of " + number(max_coord) + " mm is beyond the physical range +-" +
+           number(limits.max_coordinate_mm) + " mm";
+  }
+  if (!(s.offset_mm >= 0.0 && s.offset_mm <= limits.max_coordinate_mm)) {
+    return "offset_mm " + number(s.offset_mm) + " is outside the physical range 0 .. " +
+           number(limits.max_coordinate_mm) + " mm";
+  }
   if ((s.p_helmet_mm - s.b_ring_mm).norm() < kMinNominalLengthMm) {
     return "zero length at the nominal pose (ring and helmet points coincide)";
+  }
+  return {};
+}
+
+/// Empty if the two sets of attachment points are usable together, else the reason.
+std::string checkPoints(const std::array<StringSpec, kNumStrings>& strings,
+                        const GeometryLimits& limits) {
+  for (int i = 0; i < kNumStrings; ++i) {
+    for (int j = 0; j < i; ++j) {
+      const auto si = static_cast<std::size_t>(i);
+      const auto sj = static_cast<std::size_t>(j);
+      if ((strings[si].b_ring_mm - strings[sj].b_ring_mm).norm() < limits.min_point_separation_mm) {
+        return "ring exit points of strings " + std::to_string(j + 1) + " and " +
+               std::to_string(i + 1) + " coincide (closer than " +
+               number(limits.min_point_separation_mm) + " mm)";
+      }
+      if ((strings[si].p_helmet_mm - strings[sj].p_helmet_mm).norm() <
+          limits.min_point_separation_mm) {
+        return "helmet attachment points of strings " + std::to_string(j + 1) + " and " +
+               std::to_string(i + 1) + " coincide (closer than " +
+               number(limits.min_point_separation_mm) + " mm)";
+      }
+    }
+  }
+  // All twelve points in one plane: the strings cannot hold the helmet out of that plane.
+  Eigen::Matrix<double, 3, 2 * kNumStrings> points;
+  for (int i = 0; i < kNumStrings; ++i) {
+    points.col(i) = strings[static_cast<std::size_t>(i)].b_ring_mm;
+    points.col(kNumStrings + i) = strings[static_cast<std::size_t>(i)].p_helmet_mm;
+  }
+  const Eigen::Vector3d centre = points.rowwise().mean();
+  const Eigen::Matrix<double, 3, 2 * kNumStrings> centred = points.colwise() - centre;
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2 * kNumStrings>> svd(centred);
+  const Eigen::Vector3d sv = svd.singularValues();
+  if (!(sv(2) > 1e-6 * sv(0))) {
+    return "all ring and helmet points lie in one plane (the strings cannot hold the helmet out "
+           "of it)";
   }
   return {};
 }
@@ -76,10 +138,14 @@ bool parseFinite(const std::string& token, double& value) {
 
 }  // namespace
 
-StringPlatform::StringPlatform(const std::array<StringSpec, kNumStrings>& strings, std::string name)
+StringPlatform::StringPlatform(const std::array<StringSpec, kNumStrings>& strings, std::string name,
+                               const GeometryLimits& limits)
     : name_(std::move(name)) {
+  const auto fail_geometry = [this](const std::string& reason) {
+    throw ConfigError("geometry '" + name_ + "': " + reason);
+  };
   for (int i = 0; i < kNumStrings; ++i) {
-    const std::string reason = checkString(strings[i]);
+    const std::string reason = checkString(strings[i], limits);
     if (!reason.empty()) {
       throw ConfigError("geometry '" + name_ + "': string " + std::to_string(i + 1) + ": " +
                         reason);
@@ -94,6 +160,72 @@ StringPlatform::StringPlatform(const std::array<StringSpec, kNumStrings>& string
     p_helmet_mm_.col(i) = strings[i].p_helmet_mm;
     offset_mm_(i) = strings[i].offset_mm;
     counts_per_mm_(i) = strings[i].counts_per_mm;
+  }
+  if (const std::string reason = checkPoints(strings, limits); !reason.empty()) {
+    fail_geometry(reason);
+  }
+  checkEnvelope(limits);
+}
+
+void StringPlatform::checkEnvelope(const GeometryLimits& limits) {
+  // Every pose of the 3^6 grid: lengths, direction of each string, counts and conditioning.
+  const std::array<double, 3> steps = {-1.0, 0.0, 1.0};
+  const double a = limits.envelope_translation_mm;
+  const double r = limits.envelope_rotation_deg;
+  const double lowest_exit_z = b_ring_mm_.row(2).minCoeff();
+  envelope_min_mm_.setConstant(std::numeric_limits<double>::infinity());
+  envelope_max_mm_.setConstant(0.0);
+  envelope_max_condition_ = 0.0;
+  Vector6 pose_values;
+  for (int k = 0; k < 729; ++k) {
+    int code = k;
+    for (int d = 0; d < 6; ++d) {
+      const double scale = d < 3 ? a : r;
+      pose_values(d) = steps[static_cast<std::size_t>(code % 3)] * scale;
+      code /= 3;
+    }
+    const Pose pose = Pose::fromXyzRpyDeg(pose_values);
+    Vector6 l;
+    Matrix6 j;
+    lengthsAndJacobian(pose, l, j);
+    const auto where = [&] {
+      std::ostringstream out;
+      out << "at the envelope pose (" << pose_values(0) << ", " << pose_values(1) << ", "
+          << pose_values(2) << " mm, " << pose_values(3) << ", " << pose_values(4) << ", "
+          << pose_values(5) << " deg)";
+      return out.str();
+    };
+    for (int i = 0; i < kNumStrings; ++i) {
+      if (!(l(i) >= limits.min_string_length_mm)) {
+        throw ConfigError("geometry '" + name_ + "': string " + std::to_string(i + 1) + " is " +
+                          number(l(i)) + " mm long " + where() + " (minimum " +
+                          number(limits.min_string_length_mm) + " mm)");
+      }
+      if (!(j(i, 2) < 0.0)) {
+        throw ConfigError("geometry '" + name_ + "': string " + std::to_string(i + 1) +
+                          " does not descend from its ring exit to the helmet " + where() +
+                          " (forward kinematics would reject every solution there)");
+      }
+      const double counts = std::fabs((l(i) - offset_mm_(i)) * counts_per_mm_(i));
+      if (!(counts <= limits.max_abs_counts)) {
+        throw ConfigError("geometry '" + name_ + "': string " + std::to_string(i + 1) + " reads " +
+                          number(counts) + " counts " + where() +
+                          ", beyond the 24-bit counter (offset_mm or counts_per_mm wrong)");
+      }
+      envelope_min_mm_(i) = std::min(envelope_min_mm_(i), l(i));
+      envelope_max_mm_(i) = std::max(envelope_max_mm_(i), l(i));
+    }
+    if (!(pose.translation_mm.z() < lowest_exit_z)) {
+      throw ConfigError("geometry '" + name_ + "': the helmet origin is not below the ring exits " +
+                        where());
+    }
+    const double condition = scaledCondition(j);
+    if (!(condition <= limits.max_condition)) {
+      throw ConfigError("geometry '" + name_ + "': the Jacobian is ill-conditioned " + where() +
+                        " (cond " + number(condition) + ", limit " + number(limits.max_condition) +
+                        ")");
+    }
+    envelope_max_condition_ = std::max(envelope_max_condition_, condition);
   }
 }
 
@@ -165,7 +297,7 @@ StringPlatform StringPlatform::parse(std::string_view text, const std::string& s
     s.p_helmet_mm = Eigen::Vector3d(v[3], v[4], v[5]);
     s.offset_mm = v[6];
     s.counts_per_mm = v[7];
-    if (const std::string reason = checkString(s); !reason.empty()) {
+    if (const std::string reason = checkString(s, GeometryLimits{}); !reason.empty()) {
       fail(source, line_no, "string " + f[1] + ": " + reason);
     }
     strings[i] = s;
@@ -184,7 +316,14 @@ StringPlatform StringPlatform::parse(std::string_view text, const std::string& s
       }
     }
   }
-  return StringPlatform(strings, name);
+  if (const std::string reason = checkPoints(strings, GeometryLimits{}); !reason.empty()) {
+    fail(source, 0, reason);
+  }
+  try {
+    return StringPlatform(strings, name);
+  } catch (const ConfigError& e) {
+    fail(source, 0, e.what());
+  }
 }
 
 StringPlatform StringPlatform::load(const std::string& path) {

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -24,11 +25,16 @@
 
 #include "petmoco/error.hpp"
 #include "petmoco/motion/markers.hpp"
+#include "petmoco/numeric.hpp"
 
 namespace petmoco::motion {
 namespace {
 
 constexpr std::size_t kBlock = 512;
+/// Largest frame count accepted (a day at 1 kHz); the file size bounds it further.
+constexpr std::size_t kMaxFrames = 100'000'000;
+/// Largest marker coordinate accepted (mm), as for the text readers.
+constexpr double kMaxCoordinateMm = 1e7;
 
 enum class Processor { kIntel = 84, kDec = 85, kMips = 86 };
 
@@ -287,7 +293,11 @@ MarkerData readC3d(const std::string& path) {
   double v = 0.0;
   int points = header_points;
   if (f.number("POINT:USED", v)) {
-    points = static_cast<int>(static_cast<std::uint16_t>(static_cast<int>(v)));
+    // Stored as a signed int16 by some writers: -1 is 65535.
+    const double used = v < 0 ? v + 65536.0 : v;
+    if (!toIntegral(used, 0, 65535, points)) {
+      f.fail("POINT:USED", "is " + std::to_string(v) + ", not a point count 0..65535");
+    }
     if (points != header_points) {
       f.fail("POINT:USED", "is " + std::to_string(points) + " but header word 2 says " +
                                std::to_string(header_points));
@@ -299,8 +309,11 @@ MarkerData readC3d(const std::string& path) {
   if (f.number("POINT:RATE", v)) {
     rate = v;
   }
-  if (f.number("POINT:DATA_START", v) && v > 0) {
-    data_block = static_cast<std::size_t>(static_cast<std::uint16_t>(static_cast<int>(v)));
+  if (f.number("POINT:DATA_START", v) && v != 0) {
+    const double start = v < 0 ? v + 65536.0 : v;
+    if (!toIntegral(start, std::size_t{1}, std::size_t{65535}, data_block)) {
+      f.fail("POINT:DATA_START", "is " + std::to_string(v) + ", not a block number 1..65535");
+    }
   }
   if (!std::isfinite(scale) || scale == 0.0) {
     f.fail("POINT:SCALE", "is " + std::to_string(scale) +
@@ -320,7 +333,10 @@ MarkerData readC3d(const std::string& path) {
     // Files with more than 65535 frames keep the count in POINT:FRAMES (as float or unsigned).
     const double pf = v < 0 ? v + 65536.0 : v;
     if (pf > 65535.0 || (pf > static_cast<double>(frames) && last_frame == 65535)) {
-      frames = static_cast<std::size_t>(pf);
+      if (!toIntegral(pf, std::size_t{0}, kMaxFrames, frames)) {
+        f.fail("POINT:FRAMES",
+               "is " + std::to_string(v) + ", not a frame count 0.." + std::to_string(kMaxFrames));
+      }
     }
   }
 
@@ -365,11 +381,17 @@ MarkerData readC3d(const std::string& path) {
     f.fail("POINT:DATA_START / header word 9",
            "data block " + std::to_string(data_block) + " is inside the parameter section");
   }
-  const std::size_t need = data_start + frames * frame_bytes;
+  // In floating point first: frames * frame_bytes may not fit a size_t.
+  const double need_bytes = static_cast<double>(data_start) +
+                            static_cast<double>(frames) * static_cast<double>(frame_bytes);
+  const std::size_t need = need_bytes > static_cast<double>(f.size())
+                               ? std::numeric_limits<std::size_t>::max()
+                               : data_start + frames * frame_bytes;
   if (need > f.size()) {
     f.fail("data section", "truncated: " + std::to_string(frames) + " frames of " +
                                std::to_string(frame_bytes) + " bytes from block " +
-                               std::to_string(data_block) + " need " + std::to_string(need) +
+                               std::to_string(data_block) + " need " +
+                               std::to_string(static_cast<long double>(need_bytes)) +
                                " bytes, the file has " + std::to_string(f.size()));
   }
 
@@ -397,6 +419,11 @@ MarkerData readC3d(const std::string& path) {
         residual = f.i16(at + 6);
       }
       const bool ok = residual >= 0.0 && p.allFinite();
+      if (ok && !((p * coord_scale).cwiseAbs().maxCoeff() <= kMaxCoordinateMm)) {
+        f.fail("data frame " + std::to_string(first_frame + static_cast<long long>(fr)) +
+                   " point " + out.labels[m],
+               "a coordinate is beyond +-1e7 mm (no capture volume is that large)");
+      }
       if (ok) {
         out.xyz[fr * n + m] = p * coord_scale;
         out.valid[fr * n + m] = 1;

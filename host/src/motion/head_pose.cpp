@@ -418,6 +418,15 @@ Trajectory computeHeadTrajectory(const MarkerData& d, const HeadPoseOptions& o,
   }
   for (std::size_t f = 0; f < n; ++f) {
     out.samples[f].t = static_cast<double>(f) / d.rate_hz;
+    const TrajectorySample& s = out.samples[f];
+    for (std::size_t a = 0; a < 6; ++a) {
+      if (!std::isfinite(s.pose[a]) || !std::isfinite(s.velocity[a]) ||
+          !std::isfinite(s.acceleration[a])) {
+        throw ConfigError(where + "the head trajectory is not finite at frame " +
+                          std::to_string(d.first_frame + static_cast<long long>(f)) + " (" +
+                          kAxisNames[a] + "): marker coordinates out of range or degenerate");
+      }
+    }
   }
   if (report != nullptr) {
     *report = rep;

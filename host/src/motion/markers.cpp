@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "petmoco/error.hpp"
+#include "petmoco/numeric.hpp"
 #include "text_util.hpp"
 
 namespace petmoco::motion {
@@ -89,10 +90,17 @@ MarkerData readTrc(const std::string& path) {
   if (rate <= 0.0) {
     fail(3, "DataRate", "must be > 0");
   }
-  const double num_frames = metaNumber("NumFrames");
-  const double num_markers = metaNumber("NumMarkers");
-  if (num_markers < 1 || num_markers != std::floor(num_markers)) {
-    fail(3, "NumMarkers", "must be a positive integer");
+  std::size_t num_frames = 0;
+  if (!toIntegral(metaNumber("NumFrames"), std::size_t{0}, detail::kMaxFrames, num_frames)) {
+    fail(3, "NumFrames",
+         "'" + meta["NumFrames"] + "' is not a whole number 0.." +
+             std::to_string(detail::kMaxFrames));
+  }
+  std::size_t m = 0;
+  if (!toIntegral(metaNumber("NumMarkers"), std::size_t{1}, detail::kMaxMarkers, m)) {
+    fail(3, "NumMarkers",
+         "'" + meta["NumMarkers"] + "' is not a whole number 1.." +
+             std::to_string(detail::kMaxMarkers));
   }
   const double scale =
       unitScale(path, "TRC line 3, Units", meta.count("Units") ? meta["Units"] : "");
@@ -105,7 +113,6 @@ MarkerData readTrc(const std::string& path) {
       labels.push_back(l);
     }
   }
-  const std::size_t m = static_cast<std::size_t>(num_markers);
   if (labels.size() != m) {
     fail(4, "marker labels",
          std::to_string(labels.size()) + " labels but NumMarkers is " + std::to_string(m));
@@ -116,7 +123,7 @@ MarkerData readTrc(const std::string& path) {
   out.rate_hz = rate;
   std::string line;
   int line_no = 5;
-  bool first = true;
+  detail::UniformFrames uniform(rate);
   while (std::getline(in, line)) {
     ++line_no;
     if (trim(line).empty()) {
@@ -124,12 +131,19 @@ MarkerData readTrc(const std::string& path) {
     }
     const std::vector<std::string> f = split(line, '\t');
     double frame = 0.0;
-    if (!parseNumber(f[0], frame) || std::isnan(frame)) {
+    int frame_number = 0;
+    if (!parseNumber(f[0], frame) || !toIntegral(frame, frame_number)) {
       fail(line_no, "Frame#", "'" + f[0] + "' is not a frame number");
     }
-    if (first) {
-      out.first_frame = static_cast<int>(frame);
-      first = false;
+    double t = std::nan("");
+    if (f.size() > 1 && !parseNumber(f[1], t)) {
+      fail(line_no, "Time", "'" + f[1] + "' is not a number");
+    }
+    if (const std::string gap = uniform.add(frame_number, t); !gap.empty()) {
+      fail(line_no, "Frame#/Time", gap);
+    }
+    if (out.frames == 0) {
+      out.first_frame = frame_number;
     }
     for (std::size_t k = 0; k < m; ++k) {
       Eigen::Vector3d p;
@@ -143,13 +157,19 @@ MarkerData readTrc(const std::string& path) {
         }
         ok = ok && !std::isnan(v);
         p[static_cast<Eigen::Index>(a)] = v * scale;
+        if (ok && !(std::abs(v * scale) <= detail::kMaxCoordinateMm)) {
+          fail(line_no, labels[k] + " column " + std::to_string(col + 1),
+               "'" + f[col] + "' is beyond +-" +
+                   std::to_string(static_cast<int>(detail::kMaxCoordinateMm)) +
+                   " mm (no capture volume is that large)");
+        }
       }
       out.xyz.push_back(ok ? p : Eigen::Vector3d::Constant(std::nan("")));
       out.valid.push_back(ok ? 1 : 0);
     }
     ++out.frames;
   }
-  if (static_cast<double>(out.frames) != num_frames) {
+  if (out.frames != num_frames) {
     fail(3, "NumFrames",
          "says " + meta["NumFrames"] + " but the file has " + std::to_string(out.frames) +
              " data rows");
@@ -202,6 +222,8 @@ MarkerData readMarkerCsv(const std::string& path) {
   }
   const std::size_t m = out.labels.size();
   std::vector<double> times;
+  std::vector<int> frame_numbers;
+  std::vector<int> frame_lines;
   while (std::getline(in, line)) {
     ++line_no;
     if (trim(line).empty() || trim(line)[0] == '#') {
@@ -214,8 +236,9 @@ MarkerData readMarkerCsv(const std::string& path) {
     }
     double frame = 0.0;
     double t = 0.0;
-    if (!parseNumber(f[0], frame) || std::isnan(frame)) {
-      fail(line_no, "frame", "'" + f[0] + "' is not a number");
+    int frame_number = 0;
+    if (!parseNumber(f[0], frame) || !toIntegral(frame, frame_number)) {
+      fail(line_no, "frame", "'" + f[0] + "' is not a frame number");
     }
     if (!parseNumber(f[1], t) || std::isnan(t)) {
       fail(line_no, "time_s", "'" + f[1] + "' is not a number");
@@ -223,16 +246,27 @@ MarkerData readMarkerCsv(const std::string& path) {
     if (!times.empty() && t <= times.back()) {
       fail(line_no, "time_s", "does not increase");
     }
+    if (!frame_numbers.empty() && frame_number != frame_numbers.back() + 1) {
+      fail(line_no, "frame", detail::frameGapMessage(frame_numbers.back(), frame_number));
+    }
     if (times.empty()) {
-      out.first_frame = static_cast<int>(frame);
+      out.first_frame = frame_number;
     }
     times.push_back(t);
+    frame_numbers.push_back(frame_number);
+    frame_lines.push_back(line_no);
     for (std::size_t k = 0; k < m; ++k) {
       Eigen::Vector3d p;
       for (std::size_t a = 0; a < 3; ++a) {
         double v = 0.0;
         if (!parseNumber(f[2 + 3 * k + a], v)) {
           fail(line_no, trim(header[2 + 3 * k + a]), "'" + f[2 + 3 * k + a] + "' is not a number");
+        }
+        if (!std::isnan(v) && !(std::abs(v) <= detail::kMaxCoordinateMm)) {
+          fail(line_no, trim(header[2 + 3 * k + a]),
+               "'" + f[2 + 3 * k + a] + "' is beyond +-" +
+                   std::to_string(static_cast<int>(detail::kMaxCoordinateMm)) +
+                   " mm (no capture volume is that large)");
         }
         p[static_cast<Eigen::Index>(a)] = v;
       }
@@ -246,6 +280,12 @@ MarkerData readMarkerCsv(const std::string& path) {
     fail(line_no, "data", "needs at least 2 rows to know the rate");
   }
   out.rate_hz = detail::snapRate(static_cast<double>(out.frames - 1) / (times.back() - times[0]));
+  detail::UniformFrames uniform(out.rate_hz);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (const std::string gap = uniform.add(frame_numbers[i], times[i]); !gap.empty()) {
+      fail(frame_lines[i], "time_s", gap);
+    }
+  }
   return out;
 }
 

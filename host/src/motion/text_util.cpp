@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace petmoco::motion::detail {
@@ -52,6 +53,47 @@ bool parseNumber(const std::string& text, double& out) {
   }
   out = v;
   return true;
+}
+
+std::string frameGapMessage(int previous, int frame) {
+  const long long expected = static_cast<long long>(previous) + 1;
+  if (frame > expected) {
+    return "frame number jumps from " + std::to_string(previous) + " to " + std::to_string(frame) +
+           " (" + std::to_string(static_cast<long long>(frame) - expected) +
+           " frames missing; fill the gap in the capture software or cut the file)";
+  }
+  return "frame number " + std::to_string(frame) + " follows " + std::to_string(previous) +
+         " (frames must be consecutive)";
+}
+
+std::string UniformFrames::add(int frame, double t_s) {
+  const std::size_t k = count_++;
+  if (k == 0) {
+    first_frame_ = previous_frame_ = frame;
+  } else {
+    if (static_cast<long long>(frame) != static_cast<long long>(previous_frame_) + 1) {
+      return frameGapMessage(previous_frame_, frame);
+    }
+    previous_frame_ = frame;
+  }
+  if (std::isnan(t_s)) return {};
+  if (!have_time_) {
+    // The first timed frame fixes the time origin of the grid.
+    first_t_ = t_s - static_cast<double>(k) / rate_hz_;
+    have_time_ = true;
+    return {};
+  }
+  const double period = 1.0 / rate_hz_;
+  const double expected = first_t_ + static_cast<double>(k) * period;
+  if (!(std::abs(t_s - expected) <= 0.1 * period)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "time %.6f s of frame %d is not on the uniform %.6g Hz grid (expected %.6f s): "
+                  "a gap or non-uniform sampling; resample the file first",
+                  t_s, frame, rate_hz_, expected);
+    return buf;
+  }
+  return {};
 }
 
 double snapRate(double rate_hz) {

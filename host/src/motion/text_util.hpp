@@ -2,6 +2,7 @@
 // Small text helpers shared by the motion readers (internal).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,5 +16,33 @@ std::string trim(const std::string& s);
 bool parseNumber(const std::string& s, double& out);
 /// Snaps a rate to the nearest integer Hz when within 0.1 %.
 double snapRate(double rate_hz);
+
+/// Largest frame and marker counts a file may declare (a day at 1 kHz; far more markers than any
+/// capture uses), so that a count read from a file is checked before it sizes anything.
+inline constexpr std::size_t kMaxFrames = 100'000'000;
+inline constexpr std::size_t kMaxMarkers = 100'000;
+/// Largest marker coordinate accepted (mm): 10 km, beyond every capture volume.
+inline constexpr double kMaxCoordinateMm = 1e7;
+
+/// "frame number jumps from A to B (...)" for a non-consecutive frame number.
+std::string frameGapMessage(int previous, int frame);
+
+/// Checks that frames are consecutive and their times uniform: frame k (counted from the first)
+/// must be first + k and, when its time is known (not NaN), lie within 10 % of a period of
+/// t_first + k / rate (the times in files are rounded, e.g. to 1 ms at 60 Hz).
+class UniformFrames {
+ public:
+  explicit UniformFrames(double rate_hz) : rate_hz_(rate_hz) {}
+  /// Empty if the frame fits, else why not.
+  std::string add(int frame, double t_s);
+
+ private:
+  double rate_hz_;
+  std::size_t count_ = 0;
+  int first_frame_ = 0;
+  int previous_frame_ = 0;
+  double first_t_ = 0.0;
+  bool have_time_ = false;
+};
 
 }  // namespace petmoco::motion::detail

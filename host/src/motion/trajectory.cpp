@@ -24,6 +24,19 @@ const std::array<const char*, 19> kColumns = {
 
 void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
                         const std::vector<std::string>& comments) {
+  // Refuse before touching the file: a non-finite value is a defect upstream, never output.
+  for (std::size_t i = 0; i < trajectory.samples.size(); ++i) {
+    const TrajectorySample& s = trajectory.samples[i];
+    bool finite = std::isfinite(s.t);
+    for (std::size_t a = 0; a < 6; ++a) {
+      finite = finite && std::isfinite(s.pose[a]) && std::isfinite(s.velocity[a]) &&
+               std::isfinite(s.acceleration[a]);
+    }
+    if (!finite) {
+      throw ConfigError(path + ": refusing to write a non-finite value (sample " +
+                        std::to_string(i + 1) + ")");
+    }
+  }
   std::ofstream out(path);
   if (!out) {
     throw ConfigError(path + ": cannot open the trajectory file for writing");
@@ -47,7 +60,7 @@ void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
     }
     out << '\n';
   }
-  out.flush();
+  out.close();
   if (!out) {
     throw ConfigError(path + ": writing the trajectory file failed");
   }

@@ -98,6 +98,8 @@ bool RtClient::waitForState(std::chrono::microseconds timeout) noexcept {
         f.commit(static_cast<std::size_t>(n));
         stats_.bytes_received += static_cast<std::uint64_t>(n);
         decoded += stream_.drain(stats_);
+        // A peer that never stops sending (junk or a flood) must not hold us past the deadline.
+        if (std::chrono::steady_clock::now() >= deadline) return decoded > 0;
         continue;
       }
       if (n == 0) {

@@ -97,13 +97,34 @@ void UrController::logLine(std::string message) {
   os << "[t=" << time_ << "] " << message;
   log_.push_back(os.str());
   if (log_.size() > 256) log_.pop_front();
-  if (sink_) sink_(log_.back());
+  if (!sink_) return;
+  // Rate limit: a client sending thousands of bad lines must not flood the log.
+  if (time_ - sink_window_start_ >= 1.0) {
+    if (sink_suppressed_ > 0) {
+      std::ostringstream note;
+      note.setf(std::ios::fixed);
+      note.precision(3);
+      note << "[t=" << time_ << "] (" << sink_suppressed_ << " log lines suppressed in the last "
+           << "second: more than " << kSinkLinesPerSecond << " per second)";
+      sink_(note.str());
+    }
+    sink_window_start_ = time_;
+    sink_lines_in_window_ = 0;
+    sink_suppressed_ = 0;
+  }
+  if (sink_lines_in_window_ < kSinkLinesPerSecond) {
+    ++sink_lines_in_window_;
+    sink_(log_.back());
+  } else {
+    ++sink_suppressed_;
+  }
 }
 
 void UrController::reject(std::string_view line, std::string_view why) {
   ++rejected_;
-  std::string shown(line);
+  std::string shown(line.substr(0, kShownLineBytes));
   while (!shown.empty() && (shown.back() == '\n' || shown.back() == '\r')) shown.pop_back();
+  if (line.size() > kShownLineBytes) shown += "... (" + std::to_string(line.size()) + " bytes)";
   logLine("error: rejected script '" + shown + "': " + std::string(why));
 }
 
@@ -604,8 +625,10 @@ std::string UrController::dashboard(std::string_view raw) {
   }
   if (line == "programState") return program_ == Program::kNone ? "STOPPED" : "PLAYING";
   if (line == "quit") return "Disconnected";
-  logLine("dashboard: could not understand '" + std::string(line) + "'");
-  return "could not understand: '" + std::string(line) + "'";
+  std::string shown(line.substr(0, kShownLineBytes));
+  if (line.size() > kShownLineBytes) shown += "...";
+  logLine("dashboard: could not understand '" + shown + "'");
+  return "could not understand: '" + shown + "'";
 }
 
 }  // namespace petmoco::ursim

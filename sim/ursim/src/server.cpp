@@ -7,8 +7,10 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -16,11 +18,19 @@
 #include <vector>
 
 #include "petmoco/error.hpp"
+#include "petmoco/rt/periodic_task.hpp"
 
 namespace petmoco::ursim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// CPU time of the calling thread (ns).
+std::int64_t threadCpuNs() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
 
 int listenOn(const std::string& address, std::uint16_t port, std::uint16_t& bound) {
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
@@ -34,7 +44,8 @@ int listenOn(const std::string& address, std::uint16_t port, std::uint16_t& boun
     ::close(fd);
     throw NetworkError("ursim: not an IPv4 address: '" + address + "'");
   }
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 8) != 0) {
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
+      ::listen(fd, SOMAXCONN) != 0) {
     const int e = errno;
     ::close(fd);
     throw NetworkError("ursim: cannot listen on " + address + ":" + std::to_string(port) + ": " +
@@ -51,8 +62,13 @@ int listenOn(const std::string& address, std::uint16_t port, std::uint16_t& boun
 struct UrSimServer::Client {
   int fd = -1;
   bool dashboard = false;
-  std::string in;                 // partial input line
-  std::vector<std::uint8_t> out;  // bytes not yet written
+  std::vector<char> in;  // received and not yet handled: [in_head, in.size())
+  std::size_t in_head = 0;
+  std::string line;               // the line being assembled (at most max_line_bytes)
+  bool discarding = false;        // inside an over-long line: drop up to its newline
+  std::vector<std::uint8_t> out;  // bytes not yet written: [out_head, out.size())
+  std::size_t out_head = 0;
+  std::size_t max_out = 1u << 20;
   Clock::time_point hold_until{};
   std::uint64_t sent = 0;          // packets handed to this client
   std::vector<std::uint8_t> pair;  // coalesce: the packet waiting for its partner
@@ -66,19 +82,27 @@ struct UrSimServer::Client {
     flush();
   }
   void flush() {
-    while (!out.empty() && !closed) {
-      const ssize_t k = ::send(fd, out.data(), out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    while (out_head < out.size() && !closed) {
+      const ssize_t k =
+          ::send(fd, out.data() + out_head, out.size() - out_head, MSG_NOSIGNAL | MSG_DONTWAIT);
       if (k > 0) {
-        out.erase(out.begin(), out.begin() + k);
+        out_head += static_cast<std::size_t>(k);
         continue;
       }
       if (k < 0 && errno == EINTR) continue;
-      if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        if (out.size() > (1u << 20)) closed = true;  // a client that stopped reading
-        return;
-      }
+      if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
       closed = true;
     }
+    // Drop what was written: all of it, or (rarely) the front once it is the larger half, so
+    // that the cost stays linear in the bytes sent.
+    if (out_head == out.size()) {
+      out.clear();
+      out_head = 0;
+    } else if (out_head * 2 > out.size()) {
+      out.erase(out.begin(), out.begin() + static_cast<long>(out_head));
+      out_head = 0;
+    }
+    if (out.size() - out_head > max_out) closed = true;  // a client that stopped reading
   }
 };
 
@@ -114,7 +138,114 @@ void UrSimServer::withController(const std::function<void(UrController&)>& fn) {
   fn(controller_);
 }
 
+void UrSimServer::acceptClients(int listen_fd, bool dashboard,
+                                std::vector<std::unique_ptr<Client>>& clients) {
+  const ServerLimits& lim = config_.limits;
+  std::size_t count = 0;
+  for (const auto& cl : clients) count += cl->dashboard == dashboard ? 1 : 0;
+  const std::size_t limit = dashboard ? lim.max_dashboard_clients : lim.max_rt_clients;
+  for (std::size_t i = 0; i < lim.max_accepts_per_cycle; ++i) {
+    const int c = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (c < 0) break;
+    if (count >= limit) {
+      ::close(c);  // over the limit: the client sees the connection closed
+      ++clients_refused_;
+      continue;
+    }
+    const int one = 1;
+    ::setsockopt(c, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    auto cl = std::make_unique<Client>();
+    cl->fd = c;
+    cl->dashboard = dashboard;
+    cl->max_out = lim.max_output_buffer;
+    if (dashboard) {
+      const char* hello = "Connected: Universal Robots Dashboard Server\n";
+      cl->write(reinterpret_cast<const std::uint8_t*>(hello), std::strlen(hello));
+    }
+    clients.push_back(std::move(cl));
+    ++count;
+    ++clients_accepted_;
+  }
+}
+
+void UrSimServer::readInput(Client& cl) {
+  const ServerLimits& lim = config_.limits;
+  char buf[4096];
+  std::size_t budget = lim.max_read_bytes_per_cycle;
+  while (budget > 0 && !cl.closed) {
+    if (cl.in_head == cl.in.size()) {
+      cl.in.clear();
+      cl.in_head = 0;
+    }
+    const std::size_t held = cl.in.size() - cl.in_head;
+    if (held >= lim.max_input_buffer) break;  // the kernel holds the rest (TCP flow control)
+    const std::size_t want = std::min({budget, lim.max_input_buffer - held, sizeof buf});
+    const ssize_t k = ::recv(cl.fd, buf, want, MSG_DONTWAIT);
+    if (k > 0) {
+      if (cl.in_head > 0 && cl.in_head * 2 > cl.in.size()) {
+        cl.in.erase(cl.in.begin(), cl.in.begin() + static_cast<long>(cl.in_head));
+        cl.in_head = 0;
+      }
+      cl.in.insert(cl.in.end(), buf, buf + k);
+      budget -= static_cast<std::size_t>(k);
+      continue;
+    }
+    if (k < 0 && errno == EINTR) continue;
+    if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) cl.closed = true;
+    break;
+  }
+}
+
+void UrSimServer::handleLines(Client& cl) {
+  const ServerLimits& lim = config_.limits;
+  std::size_t lines = 0;
+  while (lines < lim.max_lines_per_cycle && cl.in_head < cl.in.size() && !cl.closed) {
+    const char* begin = cl.in.data() + cl.in_head;
+    const std::size_t avail = cl.in.size() - cl.in_head;
+    const auto* nl = static_cast<const char*>(std::memchr(begin, '\n', avail));
+    const std::size_t seg = nl != nullptr ? static_cast<std::size_t>(nl - begin) : avail;
+    if (!cl.discarding) {
+      if (cl.line.size() + seg > lim.max_line_bytes) {
+        // Report once, with the start of the line, then drop the rest up to its newline.
+        cl.line.append(begin, std::min(seg, std::size_t{64}));
+        cl.discarding = true;
+        ++lines_too_long_;
+        const std::string why =
+            "line longer than " + std::to_string(lim.max_line_bytes) + " bytes, dropped";
+        if (cl.dashboard) {
+          const std::string reply = "error: " + why + "\n";
+          cl.write(reinterpret_cast<const std::uint8_t*>(reply.data()), reply.size());
+        } else {
+          controller_.rejectLine(cl.line, why);
+        }
+        cl.line.clear();
+      } else {
+        cl.line.append(begin, seg);
+      }
+    }
+    cl.in_head += seg;
+    if (nl == nullptr) break;  // a partial line: wait for the rest
+    ++cl.in_head;              // the newline
+    ++lines;
+    if (cl.discarding) {
+      cl.discarding = false;
+      continue;
+    }
+    if (cl.dashboard) {
+      const std::string reply = controller_.dashboard(cl.line) + "\n";
+      cl.write(reinterpret_cast<const std::uint8_t*>(reply.data()), reply.size());
+      if (cl.line == "quit") cl.closed = true;
+    } else {
+      controller_.submitScript(cl.line);
+    }
+    cl.line.clear();
+  }
+}
+
 void UrSimServer::loop() {
+  if (config_.realtime_priority > 0) {
+    realtime_ = rt::tryRealtimePriority(config_.realtime_priority);
+  }
   std::vector<std::unique_ptr<Client>> clients;
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(config_.controller.period_s));
@@ -127,60 +258,23 @@ void UrSimServer::loop() {
     std::this_thread::sleep_until(next);
     const auto now = Clock::now();
     if (now - next > 50 * period) next = now;  // we were suspended: do not burst
+    const std::int64_t cpu0 = threadCpuNs();
 
-    // New clients.
-    for (int lfd : {rt_listen_, dash_listen_}) {
-      for (;;) {
-        const int c = ::accept4(lfd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-        if (c < 0) break;
-        const int one = 1;
-        ::setsockopt(c, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-        auto cl = std::make_unique<Client>();
-        cl->fd = c;
-        cl->dashboard = lfd == dash_listen_;
-        if (cl->dashboard) {
-          const char* hello = "Connected: Universal Robots Dashboard Server\n";
-          cl->write(reinterpret_cast<const std::uint8_t*>(hello), std::strlen(hello));
-        }
-        clients.push_back(std::move(cl));
-        ++clients_accepted_;
-      }
-    }
+    // New clients, within the limits. Every step below is bounded per client and cycle.
+    acceptClients(rt_listen_, false, clients);
+    acceptClients(dash_listen_, true, clients);
 
     std::lock_guard<std::mutex> lock(mutex_);
     // Input lines: scripts on the real-time port, commands on the dashboard.
     for (auto& cl : clients) {
-      char buf[4096];
-      for (;;) {
-        const ssize_t k = ::recv(cl->fd, buf, sizeof buf, MSG_DONTWAIT);
-        if (k > 0) {
-          cl->in.append(buf, static_cast<std::size_t>(k));
-          continue;
-        }
-        if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR))
-          cl->closed = true;
-        break;
-      }
-      std::size_t pos;
-      while ((pos = cl->in.find('\n')) != std::string::npos) {
-        const std::string line = cl->in.substr(0, pos);
-        cl->in.erase(0, pos + 1);
-        if (cl->dashboard) {
-          const std::string reply = controller_.dashboard(line) + "\n";
-          cl->write(reinterpret_cast<const std::uint8_t*>(reply.data()), reply.size());
-          if (line == "quit") cl->closed = true;
-        } else {
-          controller_.submitScript(line);
-        }
-      }
-      if (cl->in.size() > 65536) cl->in.clear();  // no newline in 64 KiB: not URScript
+      readInput(*cl);
+      handleLines(*cl);
     }
 
     for (CycleService* s : services_) s->beforeStep(controller_);
     controller_.step();
     for (CycleService* s : services_) s->afterStep(controller_);
     const std::size_t n = controller_.packet(packet.data(), packet.size());
-
     for (auto& cl : clients) {
       if (cl->dashboard || cl->closed) continue;
       const std::uint64_t k = ++cl->sent;
@@ -225,13 +319,12 @@ void UrSimServer::loop() {
       if (cl->dashboard && !cl->closed) cl->flush();
       if (!cl->dashboard && !cl->closed && Clock::now() >= cl->hold_until) cl->flush();
     }
-    for (std::size_t i = 0; i < clients.size();) {
-      if (clients[i]->closed) {
-        clients.erase(clients.begin() + static_cast<long>(i));
-      } else {
-        ++i;
-      }
-    }
+    clients.erase(std::remove_if(clients.begin(), clients.end(),
+                                 [](const std::unique_ptr<Client>& c) { return c->closed; }),
+                  clients.end());
+    if (Clock::now() - next > period) ++overruns_;
+    const std::int64_t cpu = threadCpuNs() - cpu0;
+    if (cpu > max_cycle_cpu_ns_.load()) max_cycle_cpu_ns_ = cpu;
   }
 }
 

@@ -264,7 +264,9 @@ TEST(RegsTool, UsageErrorsExit2AndAMissingBoardExits1) {
   EXPECT_EQ(run({}), 2);
   std::string err;
   EXPECT_EQ(run({"read", "4"}, &err), 1);
-  EXPECT_NE(err.find("no reply within 20 ms"), std::string::npos) << err;
+  EXPECT_NE(err.find("no reply from node 63 in 100 ms after 3 attempts"), std::string::npos) << err;
+  EXPECT_EQ(run({"--discovery-timeout", "20", "--discovery-attempts", "1", "read", "4"}, &err), 1);
+  EXPECT_NE(err.find("no reply from node 63 in 20 ms after 1 attempt "), std::string::npos) << err;
   test::ChildProcess version({PETMOCO_REGS_EXE, "--version"});
   EXPECT_EQ(version.finish(0, 10.0), 0);
   EXPECT_NE(version.out().find("petmoco-regs"), std::string::npos);

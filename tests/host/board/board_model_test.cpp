@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -94,8 +95,73 @@ TEST(BoardOverModel, DiscoveryOfAnAbsentBoardIdTimesOutNamingIt) {
     Board board(transport, kLoopback, options);
     FAIL() << "no exception";
   } catch (const TimeoutError& e) {
-    EXPECT_NE(std::string(e.what()).find("board 5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no reply from node 5"), std::string::npos) << e.what();
+    // The broadcast came from board 1, so the rotary switch is the likely cause.
+    EXPECT_NE(std::string(e.what()).find("rotary-switch"), std::string::npos) << e.what();
   }
+}
+
+// A board whose replies take 40 ms (a loaded host) is found with the default options; the stock
+// 20 ms timeout failed about one start in three under load.
+TEST(BoardOverFake, SlowBoardIsDiscoveredWithTheDefaultTimeout) {
+  test::FakeBoard fake;
+  net::InProcessTransport inner(fake);
+  net::FaultConfig faults;
+  faults.delay_reply = 1.0;
+  faults.delay = std::chrono::microseconds(40000);
+  net::FaultInjectingTransport slow(inner, faults);
+  Board board(slow, kLoopback);
+  EXPECT_EQ(board.info().hardware_name, "DQLA");
+}
+
+// Lost replies are retried: with 30 % of the replies dropped every discovery read still succeeds
+// within its attempts (the seed is fixed; one attempt each failed for this seed).
+TEST(BoardOverFake, DiscoveryRetriesLostReplies) {
+  test::FakeBoard fake;
+  net::InProcessTransport inner(fake);
+  net::FaultConfig faults;
+  faults.drop_reply = 0.3;
+  faults.seed = 7;
+  net::FaultInjectingTransport lossy(inner, faults);
+  BoardOptions options;
+  options.discovery_timeout = std::chrono::microseconds(5000);
+  options.discovery_attempts = 6;
+  Board board(lossy, kLoopback, options);
+  EXPECT_EQ(board.info().firmware, 7u);
+  EXPECT_GT(lossy.counters().replies_dropped, 0u);
+  // The same seed with a single attempt per read fails.
+  test::FakeBoard fake1;
+  net::InProcessTransport inner1(fake1);
+  net::FaultInjectingTransport lossy1(inner1, faults);
+  options.discovery_attempts = 1;
+  EXPECT_THROW(Board(lossy1, kLoopback, options), TimeoutError);
+}
+
+// A board that answers the broadcasts but not its unicast reads is slow, not misnumbered: the
+// message names the node, the timeout and the attempts, without the rotary-switch hint.
+TEST(BoardOverFake, SlowUnicastMessageNamesNodeTimeoutAndAttempts) {
+  test::FakeBoard fake(2);
+  fake.setSilentUnicast(true);
+  net::InProcessTransport transport(fake);
+  BoardOptions options;
+  options.discovery_timeout = std::chrono::microseconds(5000);
+  options.discovery_attempts = 2;
+  try {
+    Board board(transport, kLoopback, options);
+    FAIL() << "no exception";
+  } catch (const TimeoutError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no reply from node 2 in 5 ms after 2 attempts"), std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("rotary"), std::string::npos) << what;
+  }
+  EXPECT_THROW(
+      {
+        BoardOptions bad;
+        bad.discovery_attempts = 0;
+        Board board(transport, kLoopback, bad);
+      },
+      ConfigError);
 }
 
 TEST(BoardOverFake, SilentBoardFailsDiscoveryWithTimeoutNamingTheBroadcastRead) {
@@ -108,6 +174,8 @@ TEST(BoardOverFake, SilentBoardFailsDiscoveryWithTimeoutNamingTheBroadcastRead) 
   } catch (const TimeoutError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("broadcast read of VERSION"), std::string::npos) << what;
+    EXPECT_NE(what.find("no reply from node 63 in 100 ms after 3 attempts"), std::string::npos)
+        << what;
     EXPECT_NE(what.find("127.0.0.1"), std::string::npos) << what;
   }
 }

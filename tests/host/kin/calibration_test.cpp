@@ -106,7 +106,8 @@ TEST(Calibration, RecoversPerturbedGeometryFromSimulatedRobotPoses) {
 }
 
 TEST(Calibration, ExactCountsGiveAnExactFitWhenCountsPerMmIsFine) {
-  // With 1e6 counts/mm the rounding is negligible and the fit must reproduce the truth closely.
+  // With 5e4 counts/mm (near the finest the 24-bit counter allows over the envelope) the rounding
+  // is 2e-5 mm and the fit must reproduce the truth closely.
   std::mt19937_64 rng(8);
   const StringPlatform nominal = StringPlatform::proposedGeometry();
   std::array<StringSpec, kNumStrings> specs{};
@@ -114,17 +115,15 @@ TEST(Calibration, ExactCountsGiveAnExactFitWhenCountsPerMmIsFine) {
   std::array<StringSpec, kNumStrings> nominal_specs{};
   for (int i = 0; i < kNumStrings; ++i) {
     specs[i] = perturbed.spec(i);
-    specs[i].counts_per_mm = 1e6;
-    specs[i].offset_mm -= 60.0;  // keep counts within int32 (|l - offset| < 2000 mm)
+    specs[i].counts_per_mm = 5e4;
     nominal_specs[i] = nominal.spec(i);
-    nominal_specs[i].counts_per_mm = 1e6;
-    nominal_specs[i].offset_mm -= 60.0;
+    nominal_specs[i].counts_per_mm = 5e4;
   }
   const StringPlatform truth(specs, "truth");
   const std::vector<CalibrationSample> samples = simulate(truth, 100, rng);
   const CalibrationResult result = calibrate(StringPlatform(nominal_specs, "start"), samples);
   ASSERT_TRUE(result.converged);
-  EXPECT_LT(result.rms_residual_mm, 1e-6);
+  EXPECT_LT(result.rms_residual_mm, 2e-5 / std::sqrt(12.0));  // the rounding's RMS
   EXPECT_LT((result.platform.ringPoints() - truth.ringPoints()).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT((result.platform.helmetPoints() - truth.helmetPoints()).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT((result.platform.offsets() - truth.offsets()).cwiseAbs().maxCoeff(), 1e-3);

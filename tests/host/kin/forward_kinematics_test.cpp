@@ -9,6 +9,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "test_util.hpp"
@@ -229,7 +230,12 @@ TEST(ForwardKinematics, NearSingularGeometryUsesDampedLeastSquaresAndSaysSo) {
     specs[i] = base.spec(i);
     specs[i].p_helmet_mm *= 0.01;
   }
-  const StringPlatform platform(specs, "tiny helmet");
+  // Load-time validation rejects such a geometry (coincident points, ill-conditioned envelope);
+  // this test switches those checks off to exercise the solver's own near-singular path.
+  GeometryLimits relaxed;
+  relaxed.min_point_separation_mm = 0.0;
+  relaxed.max_condition = std::numeric_limits<double>::infinity();
+  const StringPlatform platform(specs, "tiny helmet", relaxed);
   EXPECT_GT(scaledCondition(platform.jacobian(Pose::identity())), 100.0);
   const Pose truth = Pose::fromXyzRpyDeg(3, -2, 1, 0.5, 0.3, -0.2);
   FkOptions options;

@@ -6,7 +6,7 @@ if(TARGET petmoco-headmotion)
   set(headmotion_tool $<TARGET_FILE:petmoco-headmotion>)
 endif()
 petmoco_add_test(petmoco_test_host_motion
-  SOURCES readers_test.cpp head_pose_test.cpp trajectory_test.cpp
+  SOURCES readers_test.cpp head_pose_test.cpp trajectory_test.cpp reader_checks_test.cpp
   LIBS petmoco::host
   DEFINITIONS PETMOCO_SHARED_DATA_DIR="${PETMOCO_SHARED_DATA_DIR}"
               PETMOCO_TEST_DATA_DIR="${PETMOCO_TEST_DATA_DIR}"

@@ -24,6 +24,8 @@ struct C3dSpec {
   int label_count = -1;  // POINT:LABELS entries written (-1: all labels)
   int analog_words = 0;  // analog words per frame (written as zeros)
   std::string units = "mm";
+  /// If finite, POINT:FRAMES is written as this float instead of the int16 frame count.
+  double point_frames_float = std::nan("");
   // frames x markers x (x, y, z, residual); residual < 0 marks a gap.
   std::vector<std::vector<std::array<double, 4>>> frames;
 };
@@ -138,7 +140,11 @@ inline std::vector<std::uint8_t> parameterEntries(const C3dSpec& s, int data_blo
   param("SCALE", 1, 4, {}, f32payload(s.float_data ? -s.scale : s.scale));
   param("RATE", 1, 4, {}, f32payload(s.rate));
   param("DATA_START", 1, 2, {}, i16payload(data_block));
-  param("FRAMES", 1, 2, {}, i16payload(static_cast<int>(s.frames.size())));
+  if (std::isfinite(s.point_frames_float)) {
+    param("FRAMES", 1, 4, {}, f32payload(s.point_frames_float));
+  } else {
+    param("FRAMES", 1, 2, {}, i16payload(static_cast<int>(s.frames.size())));
+  }
   const int n_labels = s.label_count < 0 ? static_cast<int>(s.labels.size()) : s.label_count;
   std::vector<std::uint8_t> lab;
   for (int i = 0; i < n_labels; ++i) {

@@ -255,4 +255,83 @@ TEST(HeadmotionTool, PlotWritesPng) {
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
 }
 
+std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+// A copy of the shared TRC in the output folder (so that tests may overwrite or edit it).
+std::string copyOfTrc(const std::string& name) {
+  const std::string path = kOut + "/" + name;
+  std::ofstream(path, std::ios::binary) << fileText(kTrc);
+  return path;
+}
+
+TEST(HeadmotionTool, RefusesAnOutputThatIsTheInput) {
+  if (!haveTool()) {
+    GTEST_SKIP() << "petmoco-headmotion not built";
+  }
+  if (!std::ifstream(kTrc)) {
+    GTEST_SKIP() << "shared data absent: " << kTrc;
+  }
+  const std::string in = copyOfTrc("self.trc");
+  const std::string before = fileText(in);
+  for (const std::string& out : {in, kOut + "/../output/self.trc"}) {
+    const ToolRun r = runTool(in + " -o " + out);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find("is the input"), std::string::npos) << r.out;
+    EXPECT_EQ(fileText(in), before) << "the input was changed";
+  }
+  const ToolRun plot = runTool(in + " -o " + kOut + "/self_out.csv --plot " + in);
+  EXPECT_EQ(plot.status, 2) << plot.out;
+  EXPECT_EQ(fileText(in), before) << "the input was changed";
+}
+
+TEST(HeadmotionTool, OutOfRangeMarkerCoordinateIsAnErrorNotNanOutput) {
+  if (!haveTool()) {
+    GTEST_SKIP() << "petmoco-headmotion not built";
+  }
+  if (!std::ifstream(kTrc)) {
+    GTEST_SKIP() << "shared data absent: " << kTrc;
+  }
+  // Replace the first coordinate of data row 10 (frame 10) by 1e308.
+  std::string text = fileText(kTrc);
+  std::size_t at = text.find("\n10\t");
+  ASSERT_NE(at, std::string::npos);
+  at = text.find('\t', text.find('\t', at + 1) + 1) + 1;  // after Frame# and Time
+  const std::size_t end = text.find('\t', at);
+  text.replace(at, end - at, "1e308");
+  const std::string in = kOut + "/far_marker.trc";
+  std::ofstream(in, std::ios::binary) << text;
+  const std::string out = kOut + "/far_marker.csv";
+  std::remove(out.c_str());
+  const ToolRun r = runTool(in + " -o " + out);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("beyond"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::ifstream(out).good()) << "an output was written";
+}
+
+TEST(HeadmotionTool, StdoutWriteErrorExitsOne) {
+  if (!haveTool()) {
+    GTEST_SKIP() << "petmoco-headmotion not built";
+  }
+  if (!std::ifstream(kTrc) || !std::ofstream("/dev/full")) {
+    GTEST_SKIP() << "shared data or /dev/full absent";
+  }
+  const std::string cmd = std::string(PETMOCO_HEADMOTION_TOOL) + " " + kTrc + " -o " + kOut +
+                          "/full_stdout.csv > /dev/full 2>" + kOut + "/full_stdout.err";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 1);
+  EXPECT_NE(fileText(kOut + "/full_stdout.err").find("writing standard output failed"),
+            std::string::npos);
+  const std::string cmd_out =
+      std::string(PETMOCO_HEADMOTION_TOOL) + " " + kTrc + " -o /dev/full > /dev/null 2>&1";
+  const int st_out = std::system(cmd_out.c_str());
+  ASSERT_TRUE(WIFEXITED(st_out));
+  EXPECT_EQ(WEXITSTATUS(st_out), 1);
+}
+
 }  // namespace

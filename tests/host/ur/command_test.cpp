@@ -105,7 +105,9 @@ TEST(UrCommand, ClampsTwistByOneFactorKeepingItsDirection) {
   EXPECT_NEAR(t[5], 0.04, 1e-15);
   // Angular bound binding: |w| = 2 -> factor 0.25.
   s.twist = {0.02, 0.0, 0.0, 0.0, 2.0, 0.0};
-  const auto& t2 = std::get<SpeedL>(petmoco::ur::limitCommand(s, lim, &clamped, &stop)).twist;
+  // Keep the command alive: a reference into the temporary would dangle (use after scope).
+  const Command c2 = petmoco::ur::limitCommand(s, lim, &clamped, &stop);
+  const auto& t2 = std::get<SpeedL>(c2).twist;
   EXPECT_NEAR(t2[0], 0.005, 1e-15);
   EXPECT_NEAR(t2[4], 0.5, 1e-15);
 }

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "petmoco/error.hpp"
 #include "reference_packets.hpp"
@@ -120,6 +121,50 @@ TEST(RtClient, RefusedConnectionThrowsNetworkError) {
   cfg.host = "no-such-host.invalid";
   petmoco::ur::RtClient unresolved(cfg);
   EXPECT_THROW(unresolved.connect(), petmoco::NetworkError);
+}
+
+// A peer that streams bytes without pause, junk or valid packets, cannot hold waitForState past
+// its deadline (it used to return only when the bytes stopped).
+TEST(RtClient, WaitForStateHonoursItsDeadlineUnderAnEndlessStream) {
+  for (const bool valid : {false, true}) {
+    std::uint16_t port = 0;
+    const int lfd = listenLoopback(port);
+    std::atomic<bool> stop{false};
+    std::thread server([&] {
+      const int c = ::accept(lfd, nullptr, nullptr);
+      if (c < 0) return;
+      std::vector<std::uint8_t> chunk(64 * 1024, 0x5a);  // never a packet header
+      if (valid) {
+        chunk.clear();
+        for (int i = 0; i < 50; ++i) {
+          const auto p = urtest::build(1116, 1.0 + 0.008 * i);
+          chunk.insert(chunk.end(), p.begin(), p.end());
+        }
+      }
+      const auto end = std::chrono::steady_clock::now() + 8s;
+      while (!stop.load() && std::chrono::steady_clock::now() < end) {
+        sendAll(c, chunk.data(), chunk.size());
+      }
+      ::close(c);
+    });
+    petmoco::ur::RtClientConfig cfg;
+    cfg.port = port;
+    petmoco::ur::RtClient client(cfg);
+    client.connect();
+    std::this_thread::sleep_for(50ms);  // let the stream fill the socket buffers
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool got = client.waitForState(200ms);
+    const auto elapsed = std::chrono::steady_clock::now() - t0;
+    stop = true;
+    client.close();
+    server.join();
+    ::close(lfd);
+    EXPECT_EQ(got, valid);
+    // 200 ms plus scheduling slack on a loaded machine; the stream itself lasts 8 s.
+    const double elapsed_s = std::chrono::duration<double>(elapsed).count();
+    EXPECT_LT(elapsed_s, 1.5) << (valid ? "valid" : "junk") << " stream held waitForState for "
+                              << elapsed_s << " s";
+  }
 }
 
 }  // namespace

@@ -9,7 +9,7 @@ if(TARGET petmoco-ursim AND TARGET petmoco-ur)
 endif()
 petmoco_add_test(petmoco_test_sim_ursim
   SOURCES kinematics_test.cpp controller_test.cpp controller_multi_axis_test.cpp lockstep_test.cpp
-          server_test.cpp rtde_test.cpp
+          server_test.cpp rtde_test.cpp attack_test.cpp
   LIBS petmoco::sim_ursim petmoco::host
   DEFINITIONS ${definitions} SERIAL)
 if(TARGET petmoco-ursim AND TARGET petmoco-ur)

@@ -12,6 +12,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -271,6 +273,56 @@ TEST(PetmocoUrsim, StatusToolPrintsTheDecodedStateAsJson) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   run(std::string(PETMOCO_URSIM_EXE) + " --robot ur7 2>/dev/null", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+// SIGINT is honoured while a client floods the real-time port (it used to freeze the process).
+TEST(PetmocoUrsim, SigintIsHonouredDuringAFlood) {
+  std::string line;
+  int out_fd = -1;
+  const pid_t pid =
+      spawnUrsim({"--rt-port", "0", "--dashboard-port", "0", "--duration-s", "30"}, line, out_fd);
+  ASSERT_GT(pid, 0);
+  const auto at = line.find("rt 127.0.0.1:");
+  ASSERT_NE(at, std::string::npos) << line;
+  const int port = std::stoi(line.substr(at + 13));
+  std::atomic<bool> stop{false};
+  std::thread flood([&] {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return;
+    const std::string junk(1 << 16, 'z');
+    while (!stop.load()) {
+      if (::send(fd, junk.data(), junk.size(), MSG_NOSIGNAL | MSG_DONTWAIT) < 0 &&
+          errno != EAGAIN) {
+        break;
+      }
+    }
+    ::close(fd);
+  });
+  std::this_thread::sleep_for(500ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  int wstatus = 0;
+  pid_t done = 0;
+  while (done == 0 && std::chrono::steady_clock::now() - t0 < 5s) {
+    done = ::waitpid(pid, &wstatus, WNOHANG);
+    if (done == 0) std::this_thread::sleep_for(10ms);
+  }
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stop = true;
+  flood.join();
+  if (done == 0) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &wstatus, 0);
+  }
+  ::close(out_fd);
+  ASSERT_EQ(done, pid) << "petmoco-ursim ignored SIGINT during the flood";
+  EXPECT_LT(took, 1.0);
+  EXPECT_TRUE(WIFEXITED(wstatus));
+  EXPECT_EQ(WEXITSTATUS(wstatus), 0);
 }
 
 #endif

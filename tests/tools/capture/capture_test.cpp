@@ -67,9 +67,23 @@ struct Expected {
 
 class PcapWriter {
  public:
-  explicit PcapWriter(const std::string& path) {
-    dead_ = pcap_open_dead(DLT_EN10MB, 65535);
+  /// `linktype` DLT_EN10MB writes the frames as built; any other drops their Ethernet header
+  /// (raw IP, IPv4). `nano`: a nanosecond-precision file.
+  explicit PcapWriter(const std::string& path, int linktype = DLT_EN10MB, bool nano = false)
+      : linktype_(linktype) {
+    dead_ = pcap_open_dead_with_tstamp_precision(
+        linktype, 65535, nano ? PCAP_TSTAMP_PRECISION_NANO : PCAP_TSTAMP_PRECISION_MICRO);
     dumper_ = pcap_dump_open(dead_, path.c_str());
+  }
+  /// One frame at `t_ns` after the session start (nanosecond file: exact).
+  void writeNs(long long t_ns, const std::vector<std::uint8_t>& f) {
+    pcap_pkthdr h{};
+    h.ts.tv_sec = static_cast<time_t>(1700000000 + t_ns / 1000000000);
+    h.ts.tv_usec = static_cast<suseconds_t>(t_ns % 1000000000);
+    const std::size_t skip = linktype_ == DLT_EN10MB ? 0 : 14;
+    h.caplen = static_cast<bpf_u_int32>(f.size() - skip);
+    h.len = h.caplen;
+    pcap_dump(reinterpret_cast<unsigned char*>(dumper_), &h, f.data() + skip);
   }
   ~PcapWriter() {
     if (dumper_ != nullptr) pcap_dump_close(dumper_);
@@ -81,12 +95,14 @@ class PcapWriter {
     const long long us = static_cast<long long>(t_us + 0.5);
     h.ts.tv_sec = static_cast<time_t>(1700000000 + us / 1000000);
     h.ts.tv_usec = static_cast<suseconds_t>(us % 1000000);
-    h.caplen = static_cast<bpf_u_int32>(f.size());
+    const std::size_t skip = linktype_ == DLT_EN10MB ? 0 : 14;
+    h.caplen = static_cast<bpf_u_int32>(f.size() - skip);
     h.len = h.caplen;
-    pcap_dump(reinterpret_cast<unsigned char*>(dumper_), &h, f.data());
+    pcap_dump(reinterpret_cast<unsigned char*>(dumper_), &h, f.data() + skip);
   }
 
  private:
+  int linktype_;
   pcap_t* dead_ = nullptr;
   pcap_dumper_t* dumper_ = nullptr;
 };
@@ -95,9 +111,9 @@ class PcapWriter {
 // extra data only), 6 block reads of the 60-quadlet block, 10 quadlet writes, a block write, one
 // malformed request, one malformed reply, one reply nobody asked for and a DNS packet the filter
 // drops.
-Expected writeSession(const std::string& path) {
+Expected writeSession(const std::string& path, int linktype = DLT_EN10MB) {
   Expected e;
-  PcapWriter w(path);
+  PcapWriter w(path, linktype);
   EXPECT_TRUE(w.ok());
   std::uint8_t buf[proto::kMaxDatagramSize];
   std::uint8_t tl = 0;
@@ -321,6 +337,107 @@ TEST(Capture, WriteOptionSavesTheFramesItRead) {
       run(std::string(PETMOCO_CAPTURE_EXE) + " -q -r " + copy + " --format jsonl");
   EXPECT_EQ(jsonNumber(out, "frames"), e.frames);
   EXPECT_EQ(jsonNumber(out, "lost"), e.lost);
+}
+
+// Raw-IP and IPv4 (link type 228) captures, which have no Ethernet header, decode like Ethernet.
+TEST(Capture, ReadsRawIpAndIpv4LinkTypes) {
+  for (const int linktype : {DLT_RAW, 228 /* DLT_IPV4 */}) {
+    const std::string path = outputDir() + "/capture_link" + std::to_string(linktype) + ".pcap";
+    const Expected e = writeSession(path, linktype);
+    int status = -1;
+    const std::string out =
+        run(std::string(PETMOCO_CAPTURE_EXE) + " -q -r " + path + " --format jsonl", &status);
+    ASSERT_EQ(status, 0) << out;
+    EXPECT_EQ(jsonNumber(out, "requests"), e.requests) << linktype << ": " << out;
+    EXPECT_EQ(jsonNumber(out, "answered"), e.answered) << linktype;
+    EXPECT_EQ(jsonNumber(out, "malformed"), e.malformed) << linktype;
+    EXPECT_EQ(jsonNumber(out, "not_protocol"), 0) << linktype;
+  }
+}
+
+// A reply time-stamped before its request is capture reordering: counted, never a negative RTT.
+TEST(Capture, BackwardsTimestampsAreReportedAsReorderingNotRoundTrips) {
+  const std::string path = outputDir() + "/capture_backwards.pcap";
+  {
+    PcapWriter w(path);
+    std::uint8_t buf[proto::kMaxDatagramSize];
+    for (int i = 0; i < 3; ++i) {
+      const auto tl = static_cast<std::uint8_t>(i + 1);
+      proto::RequestHeader h;
+      h.tl = tl;
+      const proto::EncodeResult q = proto::encodeQuadRead(buf, sizeof buf, h);
+      const double t = 1000.0 * (i + 1);
+      w.write(t, frame(kHostIp, kHostPort, kBoardIp, proto::kUdpPort, buf, q.size));
+      proto::Request req;
+      ASSERT_EQ(proto::decodeRequest(buf, q.size, req), proto::CodecError::kOk);
+      const proto::EncodeResult r = proto::encodeQuadResponse(
+          buf, sizeof buf, proto::replyHeaderFor(req, 0), 0x1234, {}, proto::CrcFill::kZero);
+      // The second reply is stamped 200 us before its request.
+      w.write(i == 1 ? t - 200.0 : t + 50.0,
+              frame(kBoardIp, proto::kUdpPort, kHostIp, kHostPort, buf, r.size));
+    }
+  }
+  int status = -1;
+  const std::string out =
+      run(std::string(PETMOCO_CAPTURE_EXE) + " -r " + path + " --format jsonl", &status);
+  ASSERT_EQ(status, 0) << out;
+  const std::string s = out.substr(out.find("{\"type\":\"summary\""));
+  EXPECT_EQ(jsonNumber(s, "reordered"), 1) << s;
+  EXPECT_EQ(jsonNumber(s, "backwards"), 1) << s;
+  EXPECT_EQ(jsonNumber(s, "answered"), 2) << s;
+  EXPECT_EQ(jsonNumber(s, "lost"), 0) << s;
+  EXPECT_NEAR(jsonNumber(s, "rtt_min_us"), 50.0, 1e-9) << s;
+  EXPECT_NE(out.find("\"status\":\"reordered\""), std::string::npos) << out;
+}
+
+// Time stamps are integer nanoseconds end to end: a nanosecond pcap gives exact round trips and
+// times (a double in seconds holds only about 0.2 us at today's epoch).
+TEST(Capture, KeepsNanosecondTimestampsExactly) {
+  const std::string path = outputDir() + "/capture_nano.pcap";
+  {
+    PcapWriter w(path, DLT_EN10MB, true);
+    std::uint8_t buf[proto::kMaxDatagramSize];
+    proto::RequestHeader h;
+    h.tl = 5;
+    const proto::EncodeResult q = proto::encodeQuadRead(buf, sizeof buf, h);
+    w.writeNs(1, frame(kHostIp, kHostPort, kBoardIp, proto::kUdpPort, buf, q.size));
+    proto::Request req;
+    ASSERT_EQ(proto::decodeRequest(buf, q.size, req), proto::CodecError::kOk);
+    const proto::EncodeResult r = proto::encodeQuadResponse(
+        buf, sizeof buf, proto::replyHeaderFor(req, 0), 7, {}, proto::CrcFill::kZero);
+    w.writeNs(1 + 1234, frame(kBoardIp, proto::kUdpPort, kHostIp, kHostPort, buf, r.size));
+  }
+  int status = -1;
+  const std::string out = run(std::string(PETMOCO_CAPTURE_EXE) + " -r " + path, &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find(" 1700000000.000000001 req "), std::string::npos) << out;
+  EXPECT_NE(out.find(" 1700000000.000001235 rsp "), std::string::npos) << out;
+  EXPECT_NE(out.find("rtt_us=1.234 "), std::string::npos) << out;
+}
+
+// Every write is checked: -o, -w and standard output on a full device exit 1 with a message.
+TEST(Capture, WriteErrorsExitOne) {
+  if (!std::ofstream("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string path = outputDir() + "/capture_full.pcap";
+  writeSession(path);
+  const std::string exe = PETMOCO_CAPTURE_EXE;
+  int status = -1;
+  std::string err = run(exe + " -r " + path + " -o /dev/full 2>&1", &status);
+  EXPECT_EQ(status, 1) << err;
+  EXPECT_NE(err.find("/dev/full"), std::string::npos) << err;
+  err = run(exe + " -q -r " + path + " -w /dev/full 2>&1 >/dev/null", &status);
+  EXPECT_EQ(status, 1) << err;
+  EXPECT_NE(err.find("/dev/full"), std::string::npos) << err;
+  err = run(exe + " -r " + path + " 2>&1 >/dev/full", &status);
+  EXPECT_EQ(status, 1) << err;
+  EXPECT_NE(err.find("standard output"), std::string::npos) << err;
+  // Reading a file and writing it back onto itself is refused.
+  const std::string self = outputDir() + "/capture_self.pcap";
+  writeSession(self);
+  run(exe + " -q -r " + self + " -w " + self + " 2>/dev/null", &status);
+  EXPECT_EQ(status, 2);
+  run(exe + " -q -r " + self + " >/dev/null", &status);
+  EXPECT_EQ(status, 0) << "the refused run must leave the input intact";
 }
 
 TEST(Dissector, TsharkDecodesTheFieldsOfEveryRequest) {

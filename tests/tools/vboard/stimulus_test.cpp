@@ -12,6 +12,7 @@
 
 #include "petmoco/error.hpp"
 #include "petmoco/plant/string_encoder.hpp"
+#include "vboard.hpp"
 
 namespace petmoco::test {
 namespace {
@@ -29,7 +30,7 @@ TEST(VboardTrajectory, InterpolatesLinearlyAndHoldsTheEnds) {
                               "0.0,100,101,102,103,104,105,106,107\n"
                               "\n"
                               "0.5,110,101,92,103,104,105,106,107\n"
-                              "1.5, 110 ,121,92,103,104,105,106,-7\n");
+                              "1.5, 110 ,121,92,103,104,105,106,7\n");
   vboard::TrajectoryStimulus s(path);
   EXPECT_EQ(s.rows(), 3u);
   vboard::Lengths l{};
@@ -40,11 +41,11 @@ TEST(VboardTrajectory, InterpolatesLinearlyAndHoldsTheEnds) {
   EXPECT_DOUBLE_EQ(l[2], 97.0);
   s.lengthsAt(1.0, l);  // halfway through the second
   EXPECT_DOUBLE_EQ(l[1], 111.0);
-  EXPECT_DOUBLE_EQ(l[7], 50.0);
+  EXPECT_DOUBLE_EQ(l[7], 57.0);
   s.lengthsAt(0.1, l);  // going back in time still works
   EXPECT_DOUBLE_EQ(l[0], 102.0);
   s.lengthsAt(9.0, l);
-  EXPECT_DOUBLE_EQ(l[7], -7.0);
+  EXPECT_DOUBLE_EQ(l[7], 7.0);
 }
 
 TEST(VboardTrajectory, RejectsMalformedRowsNamingTheLine) {
@@ -61,6 +62,52 @@ TEST(VboardTrajectory, RejectsMalformedRowsNamingTheLine) {
   EXPECT_THROW(vboard::TrajectoryStimulus{text}, ConfigError);
   EXPECT_THROW(vboard::TrajectoryStimulus{std::string(PETMOCO_VBOARD_TEST_OUT) + "/none.csv"},
                ConfigError);
+}
+
+// Lengths are physical string lengths: negative, absurd (1e300) or beyond the encoders' range are
+// refused at load, naming the line and channel (they used to reach an unchecked float cast).
+TEST(VboardTrajectory, RejectsLengthsOutsideTheStringRange) {
+  const std::pair<const char*, const char*> bad[] = {
+      {"-5", "L3 = -5"}, {"1e300", "L3 = "}, {"200.5", "L3 = 200.5"}};
+  for (const auto& [value, why] : bad) {
+    const auto path = writeFile("traj_range.csv",
+                                std::string("0,1,2,3,4,5,6,7,8\n1,1,2,") + value + ",4,5,6,7,8\n");
+    try {
+      vboard::TrajectoryStimulus s(path);
+      FAIL() << "accepted " << value;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(":2: "), std::string::npos) << what;
+      EXPECT_NE(what.find(why), std::string::npos) << what;
+      EXPECT_NE(what.find("outside the string range 0 .. 200"), std::string::npos) << what;
+    }
+  }
+  // A longer encoder range accepts it.
+  const auto path = writeFile("traj_long.csv", "0,1,2,3,4,5,6,7,8\n1,1,2,250,4,5,6,7,8\n");
+  EXPECT_EQ(vboard::TrajectoryStimulus(path, 300.0).rows(), 2u);
+}
+
+TEST(VboardSine, RejectsASwingOutsideTheStringRange) {
+  EXPECT_THROW(vboard::SineStimulus({30}, {1}, 20.0), ConfigError);   // down to -10 mm
+  EXPECT_THROW(vboard::SineStimulus({30}, {1}, 190.0), ConfigError);  // up to 220 mm
+  EXPECT_NO_THROW(vboard::SineStimulus({30}, {1}, 190.0, 250.0));
+}
+
+TEST(VboardSummary, SaturatedCountersAreShownAsLowerBounds) {
+  vboard::VboardStats s;
+  s.core_counters_valid = true;
+  s.core_counters[0] = 0xFFFF;
+  s.core_counters[1] = 12;
+  s.core_counters[5] = 0xFFFF;
+  s.core_counters[6] = 3;
+  const std::string line = vboard::coreCounterSummary(s);
+  EXPECT_NE(line.find("frames received \u226565535,"), std::string::npos) << line;
+  EXPECT_NE(line.find("frames sent 12,"), std::string::npos) << line;
+  EXPECT_NE(line.find("dropped \u226565538"), std::string::npos) << line;
+  EXPECT_NE(line.find(std::string(vboard::coreCounterName(5)) + " \u226565535"), std::string::npos)
+      << line;
+  EXPECT_NE(line.find(std::string(vboard::coreCounterName(6)) + " 3"), std::string::npos) << line;
+  EXPECT_EQ(vboard::formatSaturating16(65534), "65534");
 }
 
 TEST(VboardSine, SpreadsShortListsOverTheChannels) {

@@ -73,8 +73,13 @@ IndexStatus decodeIndexStatus(std::uint32_t value) noexcept;
 struct BoardOptions {
   /// The board to talk to (rotary switch = node). -1: the id the broadcast STATUS read reports.
   int board_id = -1;
-  /// Reply timeout of discovery and of register access (the stock host: 20 ms).
+  /// Reply timeout of register access after discovery (the stock host: 20 ms).
   std::chrono::microseconds timeout{20000};
+  /// Reply timeout of each discovery read. The stock host's 20 ms failed about one start in three
+  /// on a loaded host; docs/safety.md gives the measured round trips behind this default.
+  std::chrono::microseconds discovery_timeout{100000};
+  /// Attempts per discovery read (a timeout is retried; a wrong answer is not).
+  int discovery_attempts = 3;
   /// Reply timeout of readFeedback().
   std::chrono::microseconds feedback_timeout{1000};
   /// Assign the board's IP by a broadcast write of IPADDR, as the stock host does, before the
@@ -92,8 +97,10 @@ struct BoardOptions {
 /// FVERSION and ETHRES with NOFORWARD, then unicast reads of VERSION, FVERSION, ETHRES, STATUS,
 /// DEBUG and IPADDR of the board. Checks the hardware string (QLA1, dRA1, DQLA, BCFG, TEST), that
 /// the firmware is 7 (the layout this library decodes) and that the board reports 8 channels.
-/// @throws TimeoutError if a read is not answered; ProtocolError if the board is not one this
-///         library can decode, or answers with extra data only; NetworkError if sending fails.
+/// Each read waits options.discovery_timeout and is tried options.discovery_attempts times.
+/// @throws TimeoutError ("no reply from node N in X ms after K attempts") if a read is never
+///         answered; ProtocolError if the board is not one this library can decode, or answers
+///         with extra data only; NetworkError if sending fails; ConfigError for bad options.
 BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const BoardOptions& options);
 
 class Board {

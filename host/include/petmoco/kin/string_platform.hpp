@@ -26,6 +26,27 @@ struct StringSpec {
   double counts_per_mm = 60.0;  ///< Encoder resolution (quadrature counts per mm of string).
 };
 
+/// Physical limits every geometry must meet when a StringPlatform is built (docs/kinematics.md,
+/// "Geometry validation"). The envelope is the grid of poses {-a, 0, +a} in each of x, y, z and
+/// roll, pitch, yaw (3^6 poses) about the nominal pose.
+struct GeometryLimits {
+  /// Coarser than 1 mm per count cannot meet the system's 0.5 mm budget.
+  double min_counts_per_mm = 1.0;
+  /// 10 nm per count, finer than any string encoder; the 24-bit counter then spans +-84 mm.
+  double max_counts_per_mm = 1e5;
+  double max_coordinate_mm = 5000.0;      ///< |b|, |p| components and offsets (a ring is < 1 m).
+  double min_point_separation_mm = 1.0;   ///< Between two ring exits or two helmet attachments.
+  double envelope_translation_mm = 20.0;  ///< Half-width of the working envelope (translation).
+  double envelope_rotation_deg = 10.0;    ///< Half-width of the working envelope (each angle).
+  /// Largest cond(J scaled) accepted anywhere on the envelope grid (FkOptions::max_condition;
+  /// the proposed geometry stays below 6.7).
+  double max_condition = 30.0;
+  double min_string_length_mm = 1.0;  ///< Shortest string length anywhere on the envelope grid.
+  /// Counts relative to the offset must stay within the board's 24-bit counter (+-2^23) over the
+  /// envelope.
+  double max_abs_counts = 8388607.0;
+};
+
 /// The string platform between the PET ring {R} and the helmet {H}.
 ///
 /// Frames (docs/kinematics.md): {R} has z along the ring axis (up), x anterior, y to the subject's
@@ -39,10 +60,13 @@ struct StringSpec {
 /// Every member function after construction is allocation-free, lock-free and never throws.
 class StringPlatform {
  public:
-  /// Validates the geometry. @throws petmoco::ConfigError (non-finite value, non-positive
-  /// counts/mm, a string of zero length at the nominal pose, or coincident strings).
+  /// Validates the geometry against `limits`. @throws petmoco::ConfigError (non-finite value,
+  /// counts/mm or a coordinate outside its physical range, a string of zero length at the nominal
+  /// pose, coincident strings or attachment points, all points in one plane, and over the working
+  /// envelope: an ill-conditioned Jacobian, a string too short or not descending from the ring,
+  /// or counts outside the 24-bit counter).
   explicit StringPlatform(const std::array<StringSpec, kNumStrings>& strings,
-                          std::string name = "unnamed");
+                          std::string name = "unnamed", const GeometryLimits& limits = {});
 
   /// Reads a geometry file (format in docs/kinematics.md and data/geometry/proposed_6_6.cfg).
   /// @throws petmoco::ConfigError naming the file, the line and the reason.
@@ -71,6 +95,11 @@ class StringPlatform {
   }
   const Vector6& offsets() const noexcept { return offset_mm_; }
   const Vector6& countsPerMm() const noexcept { return counts_per_mm_; }
+  /// Shortest and longest length (mm) of each string over the working-envelope grid.
+  const Vector6& envelopeMinLengths() const noexcept { return envelope_min_mm_; }
+  const Vector6& envelopeMaxLengths() const noexcept { return envelope_max_mm_; }
+  /// Largest cond(J scaled) over the working-envelope grid.
+  double envelopeMaxCondition() const noexcept { return envelope_max_condition_; }
 
   /// Inverse kinematics: the six string lengths (mm) at a helmet pose.
   Vector6 lengths(const Pose& T_ring_helmet) const noexcept;
@@ -94,11 +123,16 @@ class StringPlatform {
   Vector6 stringRatesFromCountRates(const Vector6& counts_per_s) const noexcept;
 
  private:
+  void checkEnvelope(const GeometryLimits& limits);
+
   std::string name_;
   Eigen::Matrix<double, 3, kNumStrings> b_ring_mm_;
   Eigen::Matrix<double, 3, kNumStrings> p_helmet_mm_;
   Vector6 offset_mm_;
   Vector6 counts_per_mm_;
+  Vector6 envelope_min_mm_;
+  Vector6 envelope_max_mm_;
+  double envelope_max_condition_ = 0.0;
 };
 
 }  // namespace petmoco::kin

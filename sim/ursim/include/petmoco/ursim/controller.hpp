@@ -88,6 +88,8 @@ class UrController {
   /// Queues RTDE input-register writes received at controller time `arrival_s` (NaN: now); they
   /// take effect like a line received then (the first cycle starting after arrival + latency).
   void submitRegisterWrites(const RegisterWrite* writes, std::size_t n, double arrival_s);
+  /// Counts and logs a line the transport refused (too long, ...) as a rejected script.
+  void rejectLine(std::string_view line, std::string_view why) { reject(line, why); }
   /// Advances one period: applies due lines, runs the program, integrates.
   void step();
   /// Steps until time() has advanced by `seconds` (rounded to whole periods).
@@ -123,8 +125,12 @@ class UrController {
   std::uint64_t scriptsRejected() const noexcept { return rejected_; }
   /// Every rejection and safety event, as logged (oldest first, last 256 kept).
   const std::deque<std::string>& log() const noexcept { return log_; }
-  /// Also send log lines here (e.g. stderr in the tool).
+  /// Also send log lines here (e.g. stderr in the tool), at most kSinkLinesPerSecond per second
+  /// of controller time; the lines held back are counted in one "suppressed" line.
   void setLogSink(std::function<void(std::string_view)> sink) { sink_ = std::move(sink); }
+  static constexpr int kSinkLinesPerSecond = 20;
+  /// Longest part of a rejected line that a log line shows.
+  static constexpr std::size_t kShownLineBytes = 120;
 
   /// The registers RTDE and the control program share.
   const RtdeRegisters& registers() const noexcept { return registers_; }
@@ -219,6 +225,9 @@ class UrController {
   std::uint64_t rejected_ = 0;
   std::deque<std::string> log_;
   std::function<void(std::string_view)> sink_;
+  double sink_window_start_ = 0.0;  // controller time the current one-second window began
+  int sink_lines_in_window_ = 0;
+  std::uint64_t sink_suppressed_ = 0;
   ur::RobotState state_{};
   ServoStep last_step_;
 };

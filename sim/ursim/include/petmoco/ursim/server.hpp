@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -25,12 +26,30 @@ struct Faults {
   std::uint64_t disconnect_after = 0;  ///< Close the client after this many packets.
 };
 
+/// Bounds on what one client can make the server do, so that no client (a 10 MiB line, a flood,
+/// thousands of connections or bad lines) delays the 125 Hz stream to the others
+/// (docs/safety.md, "ursim under attack").
+struct ServerLimits {
+  std::size_t max_rt_clients = 16;        ///< Further real-time connections are closed at once.
+  std::size_t max_dashboard_clients = 8;  ///< Further dashboard connections are closed at once.
+  std::size_t max_line_bytes = 4096;      ///< Longer lines are dropped (and reported once).
+  std::size_t max_lines_per_cycle = 16;   ///< Lines handled per client per cycle.
+  std::size_t max_read_bytes_per_cycle = 65536;  ///< Bytes read per client per cycle.
+  std::size_t max_input_buffer = 65536;      ///< Unhandled input kept per client (TCP holds more).
+  std::size_t max_accepts_per_cycle = 64;    ///< Connections taken from each listen queue a cycle.
+  std::size_t max_output_buffer = 1u << 20;  ///< A client that stops reading is closed.
+};
+
 struct ServerConfig {
   std::string bind_address = "127.0.0.1";  ///< Loopback by default.
   std::uint16_t rt_port = 30003;           ///< 0 = an ephemeral port (see rtPort()).
   std::uint16_t dashboard_port = 29999;    ///< 0 = ephemeral.
   ControllerConfig controller{};
   Faults faults{};
+  ServerLimits limits{};
+  /// SCHED_FIFO priority of the server thread (0: normal scheduling). A real controller runs its
+  /// 125 Hz loop in real time; on a loaded host this keeps the stream's period (if permitted).
+  int realtime_priority = 0;
 };
 
 /// Work the server does every cycle under its lock, beside the real-time port (e.g. RTDE).
@@ -61,6 +80,18 @@ class UrSimServer {
   std::uint16_t dashboardPort() const noexcept { return dashboard_port_; }
   std::uint64_t packetsSent() const noexcept { return packets_sent_.load(); }
   std::uint64_t clientsAccepted() const noexcept { return clients_accepted_.load(); }
+  /// Largest CPU time (ns, the server thread's own clock: preemption by other processes is not
+  /// counted) that one cycle's work took since the last resetCycleStats().
+  std::int64_t maxCycleCpuNs() const noexcept { return max_cycle_cpu_ns_.load(); }
+  void resetCycleStats() noexcept { max_cycle_cpu_ns_ = 0; }
+  /// Connections closed at once because the client limit was reached.
+  std::uint64_t clientsRefused() const noexcept { return clients_refused_.load(); }
+  /// Input lines dropped for exceeding ServerLimits::max_line_bytes.
+  std::uint64_t linesTooLong() const noexcept { return lines_too_long_.load(); }
+  /// True once the server thread runs SCHED_FIFO (realtime_priority > 0 and permitted).
+  bool realtime() const noexcept { return realtime_.load(); }
+  /// Cycles whose work (I/O, step, packets) took longer than the period.
+  std::uint64_t overruns() const noexcept { return overruns_.load(); }
 
   /// Adds a service run every cycle (before start(); it must outlive the server's thread).
   void addService(CycleService* service) { services_.push_back(service); }
@@ -71,6 +102,9 @@ class UrSimServer {
  private:
   struct Client;
   void loop();
+  void acceptClients(int listen_fd, bool dashboard, std::vector<std::unique_ptr<Client>>& clients);
+  void readInput(Client& client);
+  void handleLines(Client& client);
 
   ServerConfig config_;
   UrController controller_;
@@ -82,6 +116,11 @@ class UrSimServer {
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> packets_sent_{0};
   std::atomic<std::uint64_t> clients_accepted_{0};
+  std::atomic<std::int64_t> max_cycle_cpu_ns_{0};
+  std::atomic<std::uint64_t> clients_refused_{0};
+  std::atomic<std::uint64_t> lines_too_long_{0};
+  std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<bool> realtime_{false};
   std::thread thread_;
   std::vector<CycleService*> services_;
 };

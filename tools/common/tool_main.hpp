@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// What every petmoco-* main shares: every exception caught with a clear message, stdout's writes
+// checked at the end, and the exit codes (0 ok, 1 runtime failure, 2 usage error).
+#pragma once
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+namespace petmoco::tools {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+/// Flushes std::cout and stdout. False if the flush or any earlier write to stdout failed (a full
+/// disk, a closed pipe, /dev/full).
+bool flushStdout() noexcept;
+
+/// Runs `body` (returning an exit code). Any exception becomes "<tool>: <what>" on stderr and exit
+/// 1; a body that returned 0 but whose stdout could not be written becomes exit 1 with
+/// "<tool>: writing standard output failed: <reason>".
+template <typename Body>
+int guardedMain(const char* tool, Body&& body) noexcept {
+  int rc = kExitFailure;
+  try {
+    rc = body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", tool, e.what());
+    rc = kExitFailure;
+  } catch (...) {
+    std::fprintf(stderr, "%s: unknown exception\n", tool);
+    rc = kExitFailure;
+  }
+  if (!flushStdout()) {
+    std::fprintf(stderr, "%s: writing standard output failed\n", tool);
+    if (rc == kExitOk) rc = kExitFailure;
+  }
+  return rc;
+}
+
+/// True if both paths name the same existing file (same device and inode; hard links and
+/// symlinks included). False if either does not exist.
+bool sameFile(const std::string& a, const std::string& b) noexcept;
+
+}  // namespace petmoco::tools
