@@ -8,3 +8,12 @@ target_compile_options(petmoco_options INTERFACE
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# A sanitizer build (tools/sanitize.sh): -DPETMOCO_SANITIZE=address,undefined,float-cast-overflow
+# instruments every target that links petmoco::options, and any report ends the process.
+set(PETMOCO_SANITIZE "" CACHE STRING
+    "Comma-separated -fsanitize= list for every petmoco target (empty: none)")
+if(PETMOCO_SANITIZE)
+  target_compile_options(petmoco_options INTERFACE -fsanitize=${PETMOCO_SANITIZE}
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  target_link_options(petmoco_options INTERFACE -fsanitize=${PETMOCO_SANITIZE})
+endif()

@@ -9,6 +9,7 @@ packages=(
   python3-matplotlib python3-numpy
   tshark
   clang-format clang-tidy
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

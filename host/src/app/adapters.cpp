@@ -44,6 +44,7 @@ bool BoardMeasurementSource::read(EncoderSample& out) noexcept {
     out.count_accel_cps2[i] = ch.velocity.acceleration_cps2;
     out.predicted_rates_cps[i] = ch.velocity.predicted_cps;
     out.timing[static_cast<std::size_t>(i)] = edgeTimingOf(ch, board::kSysclkPeriodS);
+    out.count_run_s[i] = ch.velocity.run_s;
   }
   out.board_time_s = feedback_.time_s;
   out.rates_valid = true;
@@ -65,6 +66,7 @@ void UrRobotIo::convert(const ur::RobotState& in, RobotState& out) noexcept {
   const bool playing =
       !in.has_runtime_state || in.runtime_state == ur::rtde::runtime_state::kPlaying;
   out.ready = running && normal && playing;
+  out.controller_time_s = in.time_s;
 }
 
 bool UrRobotIo::waitForState(RobotState& out, std::int64_t timeout_ns) noexcept {

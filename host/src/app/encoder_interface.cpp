@@ -25,7 +25,8 @@ EncoderInterface::EncoderInterface(const kin::StringPlatform& platform,
               filter::EdgeTimingKalman(config.kalman), filter::EdgeTimingKalman(config.kalman),
               filter::EdgeTimingKalman(config.kalman), filter::EdgeTimingKalman(config.kalman)},
       estimator_(config.estimator),
-      rate_source_(config.rate_source) {}
+      rate_source_(config.rate_source),
+      rate_check_(config.count_rate) {}
 
 const char* toString(RateSource source) noexcept {
   switch (source) {
@@ -54,6 +55,7 @@ void EncoderInterface::reset(const kin::Pose& pose) noexcept {
   for (auto& f : pose_filters_) f.reset();
   for (auto& f : twist_filters_) f.reset();
   kalman_reset_ = true;
+  rate_check_.reset();
   have_previous_ = false;
 }
 
@@ -63,6 +65,8 @@ control::HeadMeasurement EncoderInterface::process(const control::EncoderSample&
   m.t_ns = sample.t_ns;
   m.sequence = ++sequence_;
   m.lengths_mm = platform_->lengthsFromCounts(sample.counts);
+  m.fault = rate_check_.update(sample);
+  if (m.fault.reason != control::SafetyReason::kNone) ++counters_.rate_mismatches;
   if (estimator_ == Estimator::kEdgeTimingKalman) return processKalman(sample, m);
 
   const kin::FkResult fk = tracker_.update(m.lengths_mm);

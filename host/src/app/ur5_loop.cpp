@@ -3,11 +3,13 @@
 #include "petmoco/app/ur5_loop.hpp"
 
 #include <limits>
+#include <cmath>
 
 namespace petmoco::app {
 namespace {
 
 constexpr double kSPerNs = 1e-9;
+constexpr double kMsPerNs = 1e-6;
 
 }  // namespace
 
@@ -26,7 +28,20 @@ control::PredictiveConfig predictiveOf(const Ur5LoopConfig& c) noexcept {
 }  // namespace
 
 Ur5Loop::Ur5Loop(const Ur5LoopConfig& config) noexcept
-    : config_(config), safety_(config.safety), predictor_(predictiveOf(config)) {}
+    : config_(config),
+      safety_(config.safety),
+      predictor_(predictiveOf(config)),
+      plausibility_(config.plausibility) {}
+
+bool Ur5Loop::operatorClear(std::int64_t now_ns) noexcept {
+  if (!safety_.clear(now_ns)) return false;
+  plausibility_.reset();
+  predictor_.reset();
+  previous_command_ = RobotCommand{};
+  previous_t_ns_ = -1;
+  have_robot_time_ = false;
+  return true;
+}
 
 void Ur5Loop::requestStop(std::int64_t now_ns) noexcept {
   safety_.report(control::SafetyEvent{now_ns, SafetyReason::kOperatorStop, 0.0, 0.0});
@@ -46,9 +61,37 @@ const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
   const double dt_s = previous_t_ns_ >= 0 && now_ns > previous_t_ns_
                           ? static_cast<double>(now_ns - previous_t_ns_) * kSPerNs
                           : config_.nominal_period_s;
-  previous_t_ns_ = now_ns;
-
+  const std::int64_t stale_ns = config_.safety.max_measurement_age_ns;
   SafetyReason reason = SafetyReason::kNone;
+  // A stall of this loop (the process was stopped, starved or swapped): whatever it missed,
+  // it must not resume as if nothing happened.
+  if (previous_t_ns_ >= 0 && now_ns - previous_t_ns_ > stale_ns && !safety_.stopped()) {
+    safety_.report(control::SafetyEvent{now_ns, SafetyReason::kLoopStall,
+                                        static_cast<double>(now_ns - previous_t_ns_) * kMsPerNs,
+                                        static_cast<double>(stale_ns) * kMsPerNs});
+    reason = SafetyReason::kLoopStall;
+  }
+  previous_t_ns_ = now_ns;
+  // The robot's own clock: packets between the previous cycle's state and this one's.
+  c.robot_missed = 0;
+  if (std::isfinite(robot.controller_time_s)) {
+    if (have_robot_time_) {
+      const double step_s = robot.controller_time_s - previous_robot_time_s_;
+      const double periods = std::round(step_s / config_.nominal_period_s);
+      if (periods > 1.0 && periods < 1e9) {
+        c.robot_missed = static_cast<std::uint64_t>(periods) - 1;
+        missed_packets_ += c.robot_missed;
+      }
+      if (step_s * 1e9 > static_cast<double>(stale_ns) && !safety_.stopped()) {
+        safety_.report(control::SafetyEvent{now_ns, SafetyReason::kRobotTimeJump, step_s * 1e3,
+                                            static_cast<double>(stale_ns) * kMsPerNs});
+        reason = SafetyReason::kRobotTimeJump;
+      }
+    }
+    previous_robot_time_s_ = robot.controller_time_s;
+    have_robot_time_ = true;
+  }
+
   if (!safety_.stopped()) reason = safety_.checkRobot(robot, now_ns);
   if (!safety_.stopped()) reason = safety_.checkMeasurement(measurement, now_ns, c.clearance_mm);
   c.predicted_clearance_mm = std::numeric_limits<double>::quiet_NaN();
@@ -71,6 +114,14 @@ const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
     }
   }
   if (!safety_.stopped()) {
+    const control::MeasurementFault f =
+        plausibility_.check(*measurement, robot, c.terms, previous_command_);
+    if (f.reason != SafetyReason::kNone) {
+      safety_.report(control::SafetyEvent{now_ns, f.reason, f.value, f.limit});
+      reason = f.reason;
+    }
+  }
+  if (!safety_.stopped()) {
     kin::Vector6 twist = c.terms.tcp_twist;
     reason = safety_.limitCommand(twist, dt_s, now_ns);
     if (!safety_.stopped()) {
@@ -79,6 +130,7 @@ const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
       c.command.acceleration_m_s2 = config_.speedl_acceleration_m_s2;
       c.command.time_s = config_.speedl_time_s;
       if (predictive) predictor_.commandSent(twist);
+      previous_command_ = c.command;
       return c;
     }
   }
@@ -88,6 +140,7 @@ const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
   c.command.twist.setZero();
   c.command.acceleration_m_s2 = config_.stop_acceleration_m_s2;
   c.command.time_s = 0.0;
+  previous_command_ = c.command;
   return c;
 }
 
@@ -99,10 +152,20 @@ bool Ur5Loop::runOnce(control::RobotIo& robot,
     safety_.report(control::SafetyEvent{now, SafetyReason::kRobotStateStale,
                                         static_cast<double>(timeout_ns) * 1e-6,
                                         static_cast<double>(timeout_ns) * 1e-6});
-    RobotCommand stop;
-    stop.kind = RobotCommand::Kind::kStop;
-    stop.acceleration_m_s2 = config_.stop_acceleration_m_s2;
-    robot.send(stop);
+    // This cycle is a stop row of its own (time, reason, the stop command), not a copy of the
+    // last speedl.
+    Ur5Cycle& c = cycle_;
+    c.t_ns = now;
+    c.measurement_age_ns = have_measurement_ ? now - measurement_.t_ns : 0;
+    c.terms = control::CompensationTerms{};
+    c.robot_missed = 0;
+    c.reason = SafetyReason::kRobotStateStale;
+    c.command = RobotCommand{};
+    c.command.kind = RobotCommand::Kind::kStop;
+    c.command.acceleration_m_s2 = config_.stop_acceleration_m_s2;
+    previous_command_ = c.command;
+    previous_t_ns_ = now;
+    robot.send(c.command);
     return false;
   }
   const std::int64_t now = clock.nowNs();

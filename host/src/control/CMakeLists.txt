@@ -4,4 +4,5 @@ target_sources(petmoco_host PRIVATE
   compensation.cpp
   predictive.cpp
   head_replay.cpp
-  safety.cpp)
+  safety.cpp
+  plausibility.cpp)

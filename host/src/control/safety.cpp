@@ -52,6 +52,24 @@ const char* toString(SafetyReason reason) noexcept {
       return "non-finite command";
     case SafetyReason::kSendFailed:
       return "command send failed";
+    case SafetyReason::kLoopStall:
+      return "loop stalled";
+    case SafetyReason::kRobotTimeJump:
+      return "robot packets skipped";
+    case SafetyReason::kStringLengthOutOfRange:
+      return "string length out of range";
+    case SafetyReason::kStringRateOutOfRange:
+      return "string rate out of range";
+    case SafetyReason::kCountRateMismatch:
+      return "encoder velocity disagrees with counts";
+    case SafetyReason::kImplausibleHeadMotion:
+      return "implausible head motion";
+    case SafetyReason::kMeasurementFrozen:
+      return "measurement frozen while the ring moved";
+    case SafetyReason::kRobotNotFollowing:
+      return "robot not following the commands";
+    case SafetyReason::kOperatorClear:
+      return "operator cleared the stop";
     case SafetyReason::kClearanceWarning:
       return "clearance below warning threshold";
     case SafetyReason::kSpeedLimited:
@@ -68,6 +86,7 @@ bool isStop(SafetyReason reason) noexcept {
     case SafetyReason::kClearanceWarning:
     case SafetyReason::kSpeedLimited:
     case SafetyReason::kAccelerationLimited:
+    case SafetyReason::kOperatorClear:
       return false;
     default:
       return true;
@@ -128,6 +147,14 @@ SafetyReason SafetyMonitor::stop(std::int64_t t_ns, SafetyReason reason, double 
   return reason;
 }
 
+bool SafetyMonitor::clear(std::int64_t now_ns) noexcept {
+  if (!stopped()) return false;
+  const SafetyReason cleared = first_stop_.reason;
+  reset();
+  log_.push(SafetyEvent{now_ns, SafetyReason::kOperatorClear, static_cast<double>(cleared), 0.0});
+  return true;
+}
+
 void SafetyMonitor::reset() noexcept {
   first_stop_ = SafetyEvent{};
   previous_command_.setZero();
@@ -163,6 +190,9 @@ SafetyReason SafetyMonitor::checkMeasurement(const HeadMeasurement* m, std::int6
   }
   if (!(angle_deg <= config_.max_offset_deg)) {
     return stop(now_ns, SafetyReason::kPoseOutOfRange, angle_deg, config_.max_offset_deg);
+  }
+  if (m->fault.reason != SafetyReason::kNone) {
+    return stop(now_ns, m->fault.reason, m->fault.value, m->fault.limit);
   }
   if (!allFinite(m->e_x) || !allFinite(m->e_xdot)) {
     return stop(now_ns, SafetyReason::kNonFiniteMeasurement,

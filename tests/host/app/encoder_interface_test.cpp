@@ -111,5 +111,34 @@ TEST_F(EncoderInterfaceTest, RunOncePublishesOnlyWhatWasRead) {
   EXPECT_EQ(ei.counters().published, 1u);
 }
 
+// The board's edge-timing velocity is checked against its own counts: consistent rates pass,
+// counts frozen under a moving velocity publish a fault (which the safety monitor latches).
+TEST_F(EncoderInterfaceTest, CountsThatDisagreeWithTheBoardVelocityArePublishedAsAFault) {
+  EncoderInterface ei(platform_);
+  kin::Vector6 twist;
+  twist << 30.0, 0.0, 0.0, 0.0, 0.0, 0.0;  // mm/s along x
+  control::HeadMeasurement m;
+  for (int k = 0; k < 60; ++k) {
+    const kin::Pose p = kin::Pose::fromXyzRpyDeg(0.03 * k, 0.0, 0.0, 0.0, 0.0, 0.0);
+    control::EncoderSample s = sampleAt(platform_, p, k * kMs);
+    s.count_rates_cps = platform_.stringRates(p, twist) * 60.0;
+    s.rates_valid = true;
+    m = ei.process(s);
+    ASSERT_EQ(m.fault.reason, control::SafetyReason::kNone) << k;
+  }
+  // The counts freeze; the board still reports the velocity.
+  const kin::Pose frozen = kin::Pose::fromXyzRpyDeg(0.03 * 59, 0.0, 0.0, 0.0, 0.0, 0.0);
+  int k = 60;
+  for (; k < 120 && m.fault.reason == control::SafetyReason::kNone; ++k) {
+    control::EncoderSample s = sampleAt(platform_, frozen, k * kMs);
+    s.count_rates_cps = platform_.stringRates(frozen, twist) * 60.0;
+    s.rates_valid = true;
+    m = ei.process(s);
+  }
+  EXPECT_EQ(m.fault.reason, control::SafetyReason::kCountRateMismatch);
+  EXPECT_LT(k, 100);
+  EXPECT_GT(ei.counters().rate_mismatches, 0u);
+}
+
 }  // namespace
 }  // namespace petmoco::app

@@ -88,7 +88,7 @@ TEST(Ur5Loop, EveryFaultEndsInALatchedLoggedStop) {
     const control::HeadMeasurement* mp = &m;
     switch (sc.expected) {
       case SafetyReason::kStaleMeasurement:
-        m.t_ns = now - 21 * kMs;
+        m.t_ns = now - 41 * kMs;  // past the 40 ms stale limit
         break;
       case SafetyReason::kNoMeasurement:
         mp = nullptr;
@@ -185,6 +185,111 @@ TEST(Ur5Loop, FailedSendLatchesAStop) {
   robot.states.push_back(readyRobot(0));
   EXPECT_FALSE(loop.runOnce(robot, box, clock, kMs));
   EXPECT_EQ(loop.safety().firstStop().reason, SafetyReason::kSendFailed);
+}
+
+// The host process stalls (SIGSTOP, swap, starvation) for longer than the stale limit: the
+// first cycle afterwards stops, every later one stays stopped, and only the operator's clear lets
+// the robot move again, from rest within the acceleration limit.
+TEST(Ur5Loop, StallLongerThanTheStaleLimitLatchesUntilTheOperatorClears) {
+  Ur5Loop loop;
+  std::int64_t t = 100 * kMs;
+  control::HeadMeasurement m = measurement(t);
+  for (int k = 0; k < 5; ++k, t += 8 * kMs) {
+    m.t_ns = t;
+    ASSERT_EQ(loop.step(readyRobot(t), &m, t).command.kind, RobotCommand::Kind::kSpeedl);
+  }
+  t += 2000 * kMs;  // two seconds without a cycle; the measurement is fresh again afterwards
+  m.t_ns = t;
+  const Ur5Cycle& c = loop.step(readyRobot(t), &m, t);
+  EXPECT_EQ(c.command.kind, RobotCommand::Kind::kStop);
+  EXPECT_EQ(c.reason, SafetyReason::kLoopStall);
+  EXPECT_EQ(loop.safety().firstStop().reason, SafetyReason::kLoopStall);
+  EXPECT_NEAR(loop.safety().firstStop().value, 2008.0, 1e-9);  // ms
+  // Healthy cycles do not release it by themselves.
+  for (int k = 0; k < 100; ++k) {
+    t += 8 * kMs;
+    m.t_ns = t;
+    ASSERT_EQ(loop.step(readyRobot(t), &m, t).command.kind, RobotCommand::Kind::kStop) << k;
+  }
+  EXPECT_TRUE(loop.operatorClear(t + kMs));
+  t += 8 * kMs;
+  m.t_ns = t;
+  const Ur5Cycle& after = loop.step(readyRobot(t), &m, t);
+  EXPECT_EQ(after.command.kind, RobotCommand::Kind::kSpeedl);
+  // From rest: no more than a dt of the 5 m/s^2 limit at the nominal 8 ms.
+  EXPECT_LE(after.command.twist.head<3>().norm(), 5.0 * 0.008 + 1e-12);
+  EXPECT_FALSE(loop.operatorClear(t)) << "nothing latched any more";
+}
+
+// Packets are counted from the robot's own clock: one lost packet is counted and tolerated; a
+// jump beyond the stale limit (a burst read after a stall, packets skipped) stops.
+TEST(Ur5Loop, RobotClockCountsMissedPacketsAndAJumpBeyondTheStaleLimitStops) {
+  Ur5Loop loop;
+  std::int64_t t = 0;
+  double robot_time = 10.0;
+  control::HeadMeasurement m = measurement(t);
+  auto cycle = [&](double robot_step_s) {
+    robot_time += robot_step_s;
+    t += 8 * kMs;
+    m.t_ns = t;
+    control::RobotState r = readyRobot(t);
+    r.controller_time_s = robot_time;
+    return loop.step(r, &m, t);
+  };
+  cycle(0.008);
+  EXPECT_EQ(cycle(0.008).robot_missed, 0u);
+  EXPECT_EQ(cycle(0.016).robot_missed, 1u);  // one packet lost: 16 ms < the 40 ms stale limit
+  EXPECT_FALSE(loop.stopped());
+  EXPECT_EQ(loop.missedPackets(), 1u);
+  const Ur5Cycle& c = cycle(0.008 * 255);  // 254 packets skipped by the host
+  EXPECT_EQ(c.robot_missed, 254u);
+  EXPECT_EQ(loop.missedPackets(), 255u);
+  EXPECT_EQ(c.command.kind, RobotCommand::Kind::kStop);
+  EXPECT_EQ(loop.safety().firstStop().reason, SafetyReason::kRobotTimeJump);
+}
+
+// A robot stream that stops: the timed-out cycle is a stop row of its own.
+TEST(Ur5Loop, RobotTimeoutCycleIsAStopRow) {
+  SimulatedClock clock(50 * kMs);
+  Ur5Loop loop;
+  test::FakeRobot robot;
+  LatestValue<control::HeadMeasurement> box;
+  box.publish(measurement(49 * kMs));
+  robot.states.push_back(readyRobot(50 * kMs));
+  ASSERT_TRUE(loop.runOnce(robot, box, clock, 10 * kMs));
+  ASSERT_EQ(loop.last().command.kind, RobotCommand::Kind::kSpeedl);
+  clock.advanceNs(30 * kMs);
+  EXPECT_FALSE(loop.runOnce(robot, box, clock, 10 * kMs));
+  const Ur5Cycle& c = loop.last();
+  EXPECT_EQ(c.t_ns, 80 * kMs);
+  EXPECT_EQ(c.command.kind, RobotCommand::Kind::kStop);
+  EXPECT_EQ(c.reason, SafetyReason::kRobotStateStale);
+  EXPECT_EQ(robot.sent.back().kind, RobotCommand::Kind::kStop);
+}
+
+// The plausibility monitor's stops reach the loop: a measurement fault (the board's velocity
+// against its counts) and an implausible implied head motion.
+TEST(Ur5Loop, PlausibilityFaultsLatchAStop) {
+  {
+    Ur5Loop loop;
+    control::HeadMeasurement m = measurement(0);
+    m.fault.reason = SafetyReason::kCountRateMismatch;
+    m.fault.value = 90.0;
+    m.fault.limit = 6.0;
+    EXPECT_EQ(loop.step(readyRobot(0), &m, kMs).reason, SafetyReason::kCountRateMismatch);
+    EXPECT_TRUE(loop.stopped());
+  }
+  {
+    Ur5Loop loop;
+    control::HeadMeasurement m = measurement(0);
+    m.e_xdot[1] = 2000.0;  // mm/s relative to a still ring: 2 m/s of head motion
+    std::int64_t t = 0;
+    for (int k = 0; k < 3; ++k, t += 8 * kMs) {
+      m.t_ns = t;
+      loop.step(readyRobot(t), &m, t);
+    }
+    EXPECT_EQ(loop.safety().firstStop().reason, SafetyReason::kImplausibleHeadMotion);
+  }
 }
 
 }  // namespace

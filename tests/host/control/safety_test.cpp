@@ -63,17 +63,17 @@ TEST(Safety, NoMeasurementStops) {
 }
 
 TEST(Safety, StaleMeasurementStopsWithAgeAndLimitInMs) {
-  SafetyMonitor monitor;  // limit 20 ms
+  SafetyMonitor monitor;  // limit 40 ms
   const HeadMeasurement m = goodMeasurement(100 * kMs);
   double clearance = 0.0;
-  EXPECT_EQ(monitor.checkMeasurement(&m, 120 * kMs, clearance), SafetyReason::kNone);
+  EXPECT_EQ(monitor.checkMeasurement(&m, 140 * kMs, clearance), SafetyReason::kNone);
   EXPECT_FALSE(monitor.stopped());
-  EXPECT_EQ(monitor.checkMeasurement(&m, 125 * kMs, clearance), SafetyReason::kStaleMeasurement);
+  EXPECT_EQ(monitor.checkMeasurement(&m, 145 * kMs, clearance), SafetyReason::kStaleMeasurement);
   const SafetyEvent e = onlyEvent(monitor);
   EXPECT_EQ(e.reason, SafetyReason::kStaleMeasurement);
-  EXPECT_DOUBLE_EQ(e.value, 25.0);
-  EXPECT_DOUBLE_EQ(e.limit, 20.0);
-  EXPECT_EQ(e.t_ns, 125 * kMs);
+  EXPECT_DOUBLE_EQ(e.value, 45.0);
+  EXPECT_DOUBLE_EQ(e.limit, 40.0);
+  EXPECT_EQ(e.t_ns, 145 * kMs);
   EXPECT_STREQ(toString(e.reason), "stale measurement");
 }
 

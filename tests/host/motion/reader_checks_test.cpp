@@ -20,10 +20,10 @@ using petmoco::motion::MarkerData;
 using petmoco::motion::readC3d;
 using petmoco::motion::readMarkerCsv;
 using petmoco::motion::readTrc;
-using petmoco::motion::test::buildC3d;
-using petmoco::motion::test::C3dSpec;
-using petmoco::motion::test::Proc;
-using petmoco::motion::test::writeFile;
+using petmoco::test::buildC3d;
+using petmoco::test::C3dSpec;
+using petmoco::test::Proc;
+using petmoco::test::writeFile;
 
 const std::string kOut = PETMOCO_TEST_OUTPUT_DIR;
 

@@ -137,7 +137,7 @@ TEST(RtClient, WaitForStateHonoursItsDeadlineUnderAnEndlessStream) {
       if (valid) {
         chunk.clear();
         for (int i = 0; i < 50; ++i) {
-          const auto p = urtest::build(1116, 1.0 + 0.008 * i);
+          const auto p = petmoco::test::build(1116, 1.0 + 0.008 * i);
           chunk.insert(chunk.end(), p.begin(), p.end());
         }
       }

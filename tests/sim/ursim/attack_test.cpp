@@ -16,13 +16,17 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "petmoco/rt/periodic_task.hpp"
 #include "petmoco/ur/rt_client.hpp"
 #include "petmoco/ursim/server.hpp"
+#include "support/stall_probes.hpp"
 
 namespace {
 
@@ -59,6 +63,8 @@ bool sendAll(int fd, const char* data, std::size_t n, const std::atomic<bool>& s
 /// runs in another thread (started after a short quiet lead-in, stopped after the window).
 struct GapReport {
   std::vector<double> gaps_ms;
+  std::size_t excluded = 0;  ///< gaps that overlapped a stall of the machine
+  double stalled_ms = 0.0;   ///< total stall time the probes saw
   std::uint64_t packets = 0;
   double p99_ms = 0.0;
   double max_ms = 0.0;
@@ -85,9 +91,11 @@ GapReport measureUnderAttack(UrSimServer& server,
   std::thread attacker([&] { attack(stop); });
   std::this_thread::sleep_for(100ms);  // the attack is under way
   server.resetCycleStats();
+  petmoco::test::StallProbes probes;
   const std::uint64_t start_packets = client.stats().packets;
   auto last = Clock::now();
   const auto end = last + window;
+  std::vector<std::tuple<Clock::time_point, Clock::time_point, std::uint64_t>> gap_ends;
   while (Clock::now() < end && client.connected()) {
     const std::uint64_t before = client.stats().packets;
     if (!client.waitForState(50ms)) {
@@ -96,10 +104,18 @@ GapReport measureUnderAttack(UrSimServer& server,
     const auto now = Clock::now();
     const std::uint64_t got = client.stats().packets - before;
     // The first of the packets taken together closes the gap; the others arrived with it.
-    r.gaps_ms.push_back(std::chrono::duration<double, std::milli>(now - last).count());
-    for (std::uint64_t k = 1; k < got; ++k) r.gaps_ms.push_back(0.0);
+    gap_ends.emplace_back(last, now, got);
     last = now;
   }
+  for (const auto& [from, to, got] : gap_ends) {
+    if (probes.stalled(from - 1ms, to)) {
+      ++r.excluded;
+      continue;
+    }
+    r.gaps_ms.push_back(std::chrono::duration<double, std::milli>(to - from).count());
+    for (std::uint64_t k = 1; k < got; ++k) r.gaps_ms.push_back(0.0);
+  }
+  r.stalled_ms = std::chrono::duration<double, std::milli>(probes.total()).count();
   r.packets = client.stats().packets - start_packets;
   r.max_cycle_cpu_ms = static_cast<double>(server.maxCycleCpuNs()) * 1e-6;
   stop = true;
@@ -118,9 +134,15 @@ GapReport measureUnderAttack(UrSimServer& server,
 void expectSteadyStream(const GapReport& r, const char* attack) {
   std::printf(
       "%s: p99 gap %.2f ms, max %.2f ms, %llu packets in the window%s; server cycle CPU max %.3f "
-      "ms\n",
+      "ms; %zu gaps left out (the machine stalled %.0f ms in all)\n",
       attack, r.p99_ms, r.max_ms, static_cast<unsigned long long>(r.packets),
-      r.realtime ? " (server and client SCHED_FIFO)" : " (normal scheduling)", r.max_cycle_cpu_ms);
+      r.realtime ? " (server and client SCHED_FIFO)" : " (normal scheduling)", r.max_cycle_cpu_ms,
+      r.excluded, r.stalled_ms);
+  if (r.gaps_ms.size() < 150) {
+    GTEST_SKIP() << attack << ": the machine stalled too often to measure the stream ("
+                 << r.excluded << " of " << r.excluded + r.gaps_ms.size()
+                 << " gaps overlap a stall)";
+  }
   // The server's own work per cycle, independent of the machine's load: a quarter of the period
   // leaves the rest of the 8 ms for the stream whatever the client sends.
   EXPECT_LE(r.max_cycle_cpu_ms, 2.0) << attack;

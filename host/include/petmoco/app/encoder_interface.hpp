@@ -9,6 +9,7 @@
 
 #include "petmoco/control/io.hpp"
 #include "petmoco/filter/edge_timing_kalman.hpp"
+#include "petmoco/control/plausibility.hpp"
 #include "petmoco/filter/moving_average.hpp"
 #include "petmoco/kin/forward_kinematics.hpp"
 #include "petmoco/rt/latest_value.hpp"
@@ -45,13 +46,16 @@ struct EncoderInterfaceConfig {
   RateSource rate_source = RateSource::kBoardVelocity;
   Estimator estimator = Estimator::kMovingAverage;
   filter::EdgeTimingKalmanConfig kalman;  ///< In counts (the string encoders' 60 counts/mm).
+  /// The board's edge-timing velocity against its counts (HeadMeasurement::fault).
+  control::CountRateConfig count_rate;
 };
 
 /// Counters of the encoder interface.
 struct EncoderInterfaceCounters {
   std::uint64_t cycles = 0;
   std::uint64_t read_failures = 0;
-  std::uint64_t fk_failures = 0;  ///< Samples whose FK status was not kConverged.
+  std::uint64_t fk_failures = 0;      ///< Samples whose FK status was not kConverged.
+  std::uint64_t rate_mismatches = 0;  ///< Samples whose count-rate check failed.
   std::uint64_t published = 0;
 };
 
@@ -59,8 +63,10 @@ struct EncoderInterfaceCounters {
 /// publishes a HeadMeasurement. String rates come from the board's count rates when valid, else
 /// from the difference of consecutive lengths over their timestamps. FK warm-starts from the last
 /// accepted pose; a sample whose FK is not kConverged is published with its status (so the safety
-/// check stops the loop) and is not fed to the filters. The rotation part of e_x is the rotation
-/// vector log(R_ring_helmet), averaged component-wise.
+/// check stops the loop) and is not fed to the filters. Every sample with board rates also goes
+/// through the count-versus-velocity check (control::CountRateMonitor); a disagreement is
+/// published in HeadMeasurement::fault, which the safety monitor turns into a latched stop. The
+/// rotation part of e_x is the rotation vector log(R_ring_helmet), averaged component-wise.
 class EncoderInterface {
  public:
   /// `platform` must outlive the component. @throws petmoco::ConfigError (filter window < 1).
@@ -102,6 +108,7 @@ class EncoderInterface {
   std::uint64_t sequence_ = 0;
   EncoderInterfaceCounters counters_;
   RateSource rate_source_;
+  control::CountRateMonitor rate_check_;
 };
 
 }  // namespace petmoco::app

@@ -7,6 +7,7 @@
 
 #include "petmoco/control/compensation.hpp"
 #include "petmoco/control/predictive.hpp"
+#include "petmoco/control/plausibility.hpp"
 #include "petmoco/control/safety.hpp"
 #include "petmoco/rt/clock.hpp"
 #include "petmoco/rt/latest_value.hpp"
@@ -27,10 +28,13 @@ struct Ur5LoopConfig {
   /// and the robot's (Ur5Loop copies speedl_acceleration_m_s2 and nominal_period_s into it).
   control::PredictiveConfig predictive;
   control::SafetyConfig safety;
+  control::PlausibilityConfig plausibility;
   double speedl_acceleration_m_s2 = 5.0;  ///< speedl a (matches the acceleration clamp).
   double speedl_time_s = 0.032;           ///< speedl t: 4 cycles, so one lost packet is bridged.
   double stop_acceleration_m_s2 = 2.0;    ///< stopl a.
-  double nominal_period_s = 0.008;        ///< 125 Hz; used for the first cycle's dt.
+  /// The robot's period (125 Hz): the first cycle's dt and the step of the robot's clock that
+  /// counts one packet.
+  double nominal_period_s = 0.008;
 };
 
 /// Everything one cycle decided (for the CSV log and the tests).
@@ -46,6 +50,8 @@ struct Ur5Cycle {
   control::CompensationTerms terms;
   control::RobotCommand command;
   control::SafetyReason reason = control::SafetyReason::kNone;  ///< This cycle's stop, if any.
+  /// Robot packets between the previous cycle's and this one's, by the robot's own clock.
+  std::uint64_t robot_missed = 0;
 };
 
 /// The UR5 control component (paper section 2: it shares the UR5 interface's thread and runs when a
@@ -55,21 +61,32 @@ class Ur5Loop {
   explicit Ur5Loop(const Ur5LoopConfig& config = {}) noexcept;
 
   /// One cycle at time now_ns from the robot state and the newest measurement (nullptr: none).
-  /// Order: robot checks, measurement checks, the law (equation 1, or the predictive compensator
-  /// whose predicted pose then goes through the same measurement checks: clearance, range,
-  /// finiteness), finite/speed/acceleration limits.
-  /// Once any stop has latched the command is kStop every cycle. Allocation-free, never throws.
+  /// Order: a stall of the loop (now - previous cycle > the stale limit), a jump of the robot's
+  /// clock (packets skipped: the gap must stay within the stale limit too; every skipped packet
+  /// is counted in missedPackets()), robot checks, measurement checks, the law (equation 1, or the
+  /// predictive compensator whose predicted pose then goes through the same measurement checks:
+  /// clearance, range, finiteness), plausibility, finite/speed/acceleration limits. Once any stop
+  /// has latched the command is kStop every cycle until operatorClear(). Allocation-free, never
+  /// throws.
   const Ur5Cycle& step(const control::RobotState& robot,
                        const control::HeadMeasurement* measurement, std::int64_t now_ns) noexcept;
 
   /// Waits for a robot packet (timeout_ns), reads the latest measurement, steps at clock.nowNs()
-  /// and sends. A timeout or a failed send latches a stop (a stop command is still attempted).
-  /// Returns false on timeout or a failed send.
+  /// and sends. A timeout or a failed send latches a stop (a stop command is still attempted);
+  /// after a timeout last() is that cycle's stop row (reason kRobotStateStale). Returns false on
+  /// timeout or a failed send.
   bool runOnce(control::RobotIo& robot, rt::LatestValue<control::HeadMeasurement>& measurements,
                rt::Clock& clock, std::int64_t timeout_ns) noexcept;
 
   /// Latches an operator stop (Ctrl-C).
   void requestStop(std::int64_t now_ns) noexcept;
+  /// The operator's explicit clear of a latched stop (never called by the library itself):
+  /// logs it, forgets the stop, the stall and plausibility history and the last command, so
+  /// that motion restarts from rest within the acceleration limit. If the cause persists the
+  /// next cycle stops again. Returns false if nothing was latched.
+  bool operatorClear(std::int64_t now_ns) noexcept;
+  /// Robot packets not seen by any cycle, counted from the robot's clock.
+  std::uint64_t missedPackets() const noexcept { return missed_packets_; }
 
   const Ur5Cycle& last() const noexcept { return cycle_; }
   /// The robot state of the last runOnce() (for the log).
@@ -87,7 +104,12 @@ class Ur5Loop {
   control::HeadMeasurement measurement_;
   bool have_measurement_ = false;
   control::RobotState robot_;
+  control::PlausibilityMonitor plausibility_;
+  control::RobotCommand previous_command_;
   std::int64_t previous_t_ns_ = -1;
+  double previous_robot_time_s_ = 0.0;
+  bool have_robot_time_ = false;
+  std::uint64_t missed_packets_ = 0;
 };
 
 }  // namespace petmoco::app

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "petmoco/filter/edge_timing_kalman.hpp"
 #include "petmoco/kin/forward_kinematics.hpp"
@@ -12,6 +13,18 @@
 namespace petmoco::control {
 
 using kin::Vector6;
+
+/// Why the loop stopped (defined in petmoco/control/safety.hpp).
+enum class SafetyReason : std::uint8_t;
+
+/// A fault found while a measurement was made (the board's edge-timing velocity against its
+/// counts); reason is SafetyReason::kNone (0) when there is none. Units as the reason's.
+struct MeasurementFault {
+  SafetyReason reason{};
+  double value = 0.0;
+  double limit = 0.0;
+  int string = 0;  ///< 1..6, 0 if not one string's
+};
 
 /// A robot-side pose in SI units: the pose of a frame (the TCP) in the robot base frame.
 struct RobotPose {
@@ -29,8 +42,14 @@ struct EncoderSample {
   /// (counts/s, the rate extrapolated over the time since the last edge, RUN), as on the board.
   Vector6 count_accel_cps2 = Vector6::Zero();
   Vector6 predicted_rates_cps = Vector6::Zero();
-  bool rates_valid = false;   ///< False: the encoder interface differentiates the lengths.
-  double board_time_s = 0.0;  ///< The board's time of the sample (its summed timestamps).
+  bool rates_valid = false;  ///< False: the encoder interface differentiates the lengths.
+  /// Time since each channel's last edge (s; the board's RUN field), 0 if unknown. No string
+  /// moving at v counts/s goes 1/v without an edge, so |rate| <= 1/run is what the rate can be
+  /// now: the plausibility check caps the held edge-timing velocity with it.
+  Vector6 count_run_s = Vector6::Zero();
+  /// The board's own clock at the snapshot (s; its summed timestamps), 0 if unknown. The
+  /// count-rate check integrates counts and rates on it, not on the host's read times.
+  double board_time_s = 0.0;
   /// Each string's edge timing (PERIOD, QTR1, QTR5, RUN as durations, and their flags): when and
   /// how precisely the rates above were measured, for the edge-timing estimator; used when
   /// timing_valid.
@@ -60,6 +79,7 @@ struct HeadMeasurement {
   /// zero with the paper's moving average.
   Vector6 e_xddot = Vector6::Zero();
   bool filter_ready = false;  ///< The moving averages hold a full window.
+  MeasurementFault fault;     ///< Set by the encoder interface's own checks.
 };
 
 /// The latest state reported by the robot controller (one 125 Hz real-time packet).
@@ -75,6 +95,9 @@ struct RobotState {
   Vector6 tcp_twist_target = Vector6::Zero();
   bool has_target = false;
   bool ready = false;  ///< Robot running, safety mode normal, program may move.
+  /// The controller's own clock (UR `time`, s); NaN if the packet has none. Missed and skipped
+  /// packets are counted from it, not from the host's clock.
+  double controller_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// A command for the robot. kSpeedl is UR's speedl(xd, a, t); kStop is stopl(a).

@@ -11,8 +11,8 @@
 
 namespace petmoco::control {
 
-/// Why the loop stopped (or warned). Stops latch until reset().
-enum class SafetyReason {
+/// Why the loop stopped (or warned). Stops latch until the operator's clear() (docs/safety.md).
+enum class SafetyReason : std::uint8_t {
   kNone,
   // Stops.
   kOperatorStop,          ///< Ctrl-C or an explicit stop request.
@@ -29,10 +29,21 @@ enum class SafetyReason {
   kTcpSpeed,              ///< Measured TCP speed beyond stop_speed_factor x the limit.
   kNonFiniteCommand,      ///< The controller produced NaN or infinity.
   kSendFailed,            ///< The command could not be sent.
-  // Warnings (logged on entry, do not stop).
+  kLoopStall,             ///< The loop did not run for longer than the stale limit (host stall).
+  kRobotTimeJump,         ///< The robot's own clock advanced more than the stale limit between
+                          ///< two cycles: packets were skipped.
+  // Plausibility (docs/safety.md): the measurement against physics and the robot's own motion.
+  kStringLengthOutOfRange,  ///< A string length outside its physical range.
+  kStringRateOutOfRange,    ///< A string rate beyond the physical limit.
+  kCountRateMismatch,       ///< The board's edge-timing velocity disagrees with the counts.
+  kImplausibleHeadMotion,   ///< Measurement + ring motion imply a head faster than a head moves.
+  kMeasurementFrozen,       ///< Every string length frozen while the ring moved.
+  kRobotNotFollowing,       ///< The robot's measured TCP speed does not follow the commands.
+  // Warnings and notes (logged on entry, do not stop).
   kClearanceWarning,     ///< Clearance below the warning threshold.
   kSpeedLimited,         ///< Commanded TCP speed clamped to the limit.
   kAccelerationLimited,  ///< Commanded TCP acceleration clamped to the limit.
+  kOperatorClear,        ///< The operator cleared a latched stop (value: the stop's reason).
 };
 
 /// Short name ("stale measurement", ...).
@@ -88,7 +99,12 @@ double boreClearanceMm(const kin::Pose& T_ring_helmet, const ClearanceConfig& co
 
 /// Limits of the safety monitor.
 struct SafetyConfig {
-  std::int64_t max_measurement_age_ns = 20'000'000;  ///< Stale after 20 ms (20 samples at 1 kHz).
+  /// The stale limit: the newest measurement older than this stops, and so does a stall of the
+  /// loop or a jump of the robot's clock longer than this. 40 ms: at the paper's fastest head
+  /// (0.35 m/s) 14 mm of unmeasured motion, inside the 15.5 mm between the nominal clearance and
+  /// its stop; 2.7 times the loop's 99.9th-percentile gap on a loaded host (docs/safety.md,
+  /// section 4, with the measurements).
+  std::int64_t max_measurement_age_ns = 40'000'000;
   std::int64_t max_robot_gap_ns = 50'000'000;        ///< About 6 missed 125 Hz packets.
   double max_offset_mm = 40.0;   ///< Plausible |t_ring_helmet| (strings reach about +-60 mm).
   double max_offset_deg = 25.0;  ///< Plausible rotation angle of the helmet in the ring.
@@ -102,7 +118,7 @@ struct SafetyConfig {
 };
 
 /// The safety checks of one 125 Hz cycle. Stops latch: after the first stop every later cycle
-/// also stops until reset(). All member functions are allocation-free and never throw.
+/// also stops until the operator's clear(). All member functions are allocation-free and never throw.
 class SafetyMonitor {
  public:
   explicit SafetyMonitor(const SafetyConfig& config = {}) noexcept : config_(config) {}
@@ -122,7 +138,13 @@ class SafetyMonitor {
   void report(const SafetyEvent& event) noexcept;
   bool stopped() const noexcept { return first_stop_.reason != SafetyReason::kNone; }
   const SafetyEvent& firstStop() const noexcept { return first_stop_; }
-  /// Clears the latched stop and the command history (an operator decision, never automatic).
+  /// The operator's clear of a latched stop: logs kOperatorClear (value = the cleared reason as
+  /// an integer) and forgets the stop and the command history, so that motion starts again from
+  /// rest within the acceleration limit. Nothing in the library calls it; an application calls it
+  /// only on an explicit operator action (petmoco-track: the documented `clear` command).
+  /// Returns false (and does nothing) if no stop is latched.
+  bool clear(std::int64_t now_ns) noexcept;
+  /// Clears without logging (a fresh start; tests).
   void reset() noexcept;
   /// Forget the previous command (the robot is known to be at rest).
   void setPreviousCommand(const Vector6& twist) noexcept { previous_command_ = twist; }
