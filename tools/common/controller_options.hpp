@@ -17,8 +17,8 @@ namespace petmoco::tools {
 
 /// Values the options write into (angles and times as the command line takes them).
 struct ControllerOptionValues {
-  double kp = NAN;  ///< --kp: both K_p (NaN: not given)
-  double stale_ms = 20.0;
+  double kp = NAN;         ///< --kp: both K_p (NaN: not given)
+  double stale_ms = 40.0;  ///< set from SafetyConfig by addCompensationOptions()
   double delta_r_max_deg = 14.0;
   std::string rate_source = "board-velocity";
   std::string estimator = "moving-average";

@@ -136,8 +136,15 @@ int main(int argc, char** argv) {
   } catch (const std::exception& err) {
     std::fprintf(stderr, "petmoco-experiment: %s\n", err.what());
     return 1;
+  } catch (...) {
+    std::fprintf(stderr, "petmoco-experiment: unknown exception\n");
+    return 1;
   }
   std::printf("%s\n", report.sideBySide().c_str());
   std::printf("report: %s/report.md\n", o.out_dir.c_str());
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    std::fprintf(stderr, "petmoco-experiment: writing standard output failed\n");
+    return 1;
+  }
   return rc;
 }

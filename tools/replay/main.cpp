@@ -165,5 +165,8 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "petmoco-replay: " << e.what() << "\n";
     return 1;
+  } catch (...) {
+    std::cerr << "petmoco-replay: unknown exception\n";
+    return 1;
   }
 }

@@ -2,8 +2,9 @@
 # petmoco-track: the compensation app (encoder interface 1 kHz + UR5 loop 125 Hz) against a real
 # board and UR5, or in a lock-step simulation (--simulate).
 include(GNUInstallDirs)
-add_executable(petmoco-track main.cpp simulation.cpp hardware.cpp)
-target_link_libraries(petmoco-track PRIVATE petmoco::sim_cosim petmoco::host CLI11::CLI11
+add_executable(petmoco-track main.cpp simulation.cpp hardware.cpp operator_console.cpp)
+target_link_libraries(petmoco-track PRIVATE petmoco::sim_cosim petmoco::host petmoco::tool_common
+                      CLI11::CLI11
                       petmoco::options)
 install(TARGETS petmoco-track RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(PETMOCO_BUILD_TESTS)
@@ -25,6 +26,18 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
                    ${CMAKE_CURRENT_BINARY_DIR}/e2e)
   # Alone (not next to other tests): three processes and real-time pacing.
   set_tests_properties(petmoco_track.e2e_vboard_ursim PROPERTIES LABELS "tools;tools/track" TIMEOUT 30 RUN_SERIAL TRUE)
+  # The stops of docs/safety.md end to end: a lost robot stream, a stall held until `clear`.
+  foreach(mode lost clear)
+    set(name petmoco_track.robot_stream_lost)
+    if(mode STREQUAL "clear")
+      set(name petmoco_track.stop_holds_until_clear)
+    endif()
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_test.sh $<TARGET_FILE:petmoco-track>
+                     $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
+                     ${CMAKE_CURRENT_BINARY_DIR}/stop_${mode} ${mode})
+    set_tests_properties(${name} PROPERTIES LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE)
+  endforeach()
 endif()
 if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TARGET petmoco-replay)
   # The closed virtual lab: two petmoco-ursim, petmoco-vboard --robots, petmoco-replay and

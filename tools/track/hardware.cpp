@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "operator_console.hpp"
 #include "petmoco/app/adapters.hpp"
 #include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/run_log.hpp"
@@ -134,7 +135,7 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
                                            ? kin::StringPlatform::proposedGeometry()
                                            : kin::StringPlatform::load(o.geometry_path);
 
-  std::unique_ptr<board::Board> b = board::Board::open(o.board_ip, o.board_port);
+  std::unique_ptr<board::Board> b = board::Board::open(o.board_ip, o.board_port, o.board);
   std::fprintf(stderr, "petmoco-track: board %u (%s, firmware %u) at %s\n", b->node(),
                b->info().hardware_name.c_str(), b->info().firmware, o.board_ip.c_str());
   if (o.preload_zero) {
@@ -242,35 +243,58 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   }
 
   app::Ur5Loop loop(o.ur5);
+  OperatorConsole console;
   std::uint64_t cycles = 0;
-  std::vector<control::SafetyEvent> events;
-  events.reserve(4096);
+  std::uint64_t safety_stops = 0;
   rt::DurationHistogram ur5_compute;
   const std::int64_t start = clock.nowNs();
   const auto end = static_cast<std::int64_t>(o.duration_s * 1e9);
-  int stop_cycles = 0;
+  int stop_cycles = 0;  // stop commands sent since the stop latched
   bool operator_stop = false;
-  while (stop_cycles < 25) {  // after a stop: 25 more stop commands (0.2 s) then leave
+  // After a stop: 25 more stop commands (0.2 s), then leave, unless an operator can clear it.
+  while (true) {
     const std::int64_t now = clock.nowNs();
-    if (!operator_stop && (stop.load() || (end > 0 && now - start >= end))) {
+    if (!operator_stop &&
+        (stop.load() || console.stopRequested() || (end > 0 && now - start >= end))) {
       loop.requestStop(now);
       operator_stop = true;
     }
+    if (!operator_stop && console.takeClear()) {
+      const control::SafetyReason cleared = loop.safety().firstStop().reason;
+      if (loop.operatorClear(now)) {
+        std::fprintf(stderr, "petmoco-track: operator cleared the stop (%s); resuming\n",
+                     control::toString(cleared));
+        stop_cycles = 0;
+      } else {
+        std::fprintf(stderr, "petmoco-track: clear: no stop is latched\n");
+      }
+    }
+    const bool was_stopped = loop.stopped();
     const std::int64_t t0 = clock.nowNs();
-    loop.runOnce(robot, box, clock, o.robot_timeout_ns);
+    const bool ok = loop.runOnce(robot, box, clock, o.robot_timeout_ns);
     ur5_compute.record(clock.nowNs() - t0);
     ++cycles;
     if (log) log->ur5().push(Ur5Row{loop.last(), loop.robot()});
     control::SafetyEvent e;
-    while (loop.safety().log().pop(e)) {
-      if (events.size() < events.capacity()) events.push_back(e);
+    while (loop.safety().log().pop(e)) printEvent(e, start);
+    if (!was_stopped && loop.stopped() &&
+        loop.safety().firstStop().reason != control::SafetyReason::kOperatorStop) {
+      ++safety_stops;
+      if (console.open()) {
+        std::fprintf(stderr, "petmoco-track: the robot is stopped and stays stopped: %s\n",
+                     OperatorConsole::help());
+      }
     }
-    if (loop.stopped()) ++stop_cycles;
-    if (!client.connected()) break;
+    // The robot stream stopped or a command could not be sent: nothing more to command.
+    if (!ok || !client.connected()) break;
+    if (loop.stopped()) {
+      ++stop_cycles;
+      const bool hold = !operator_stop && console.open();
+      if (!hold && stop_cycles >= 25) break;
+    }
   }
   stop_encoder();
 
-  for (const auto& e : events) printEvent(e, start);
   const auto enc = rt::summarize(encoder_task.stats().compute);
   const auto per = rt::summarize(encoder_task.stats().period);
   std::fprintf(stderr,
@@ -281,12 +305,17 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
                enc.p50_us, enc.p99_us,
                static_cast<unsigned long long>(encoder.counters().read_failures),
                static_cast<unsigned long long>(encoder_task.stats().overruns));
-  std::fprintf(stderr, "petmoco-track: UR5 loop %llu cycles, packets missed %llu\n",
+  std::fprintf(stderr,
+               "petmoco-track: UR5 loop %llu cycles, packets missed %llu (by the robot's clock), "
+               "%llu safety stop(s)\n",
                static_cast<unsigned long long>(cycles),
-               static_cast<unsigned long long>(client.stats().missed_cycles));
+               static_cast<unsigned long long>(loop.missedPackets()),
+               static_cast<unsigned long long>(safety_stops));
   if (log) log->finish();
-  const control::SafetyReason first = loop.safety().firstStop().reason;
-  return first == control::SafetyReason::kOperatorStop ? 0 : 1;
+  return safety_stops == 0 &&
+                 loop.safety().firstStop().reason == control::SafetyReason::kOperatorStop
+             ? 0
+             : 1;
 }
 
 }  // namespace petmoco::track

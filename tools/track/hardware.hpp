@@ -9,6 +9,7 @@
 
 #include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/ur5_loop.hpp"
+#include "petmoco/board/board.hpp"
 
 namespace petmoco::track {
 
@@ -33,12 +34,18 @@ struct HardwareOptions {
   std::int64_t robot_timeout_ns = 100'000'000;
   app::Ur5LoopConfig ur5;
   app::EncoderInterfaceConfig encoder;
+  /// Discovery and register access (--discovery-timeout-ms, --discovery-attempts).
+  board::BoardOptions board;
 };
 
 /// Connects to both, asks before moving (unless yes), runs the encoder interface at 1 kHz in its
 /// own thread and the UR5 loop paced by the robot's packets in this one until `stop`, the duration
-/// or a safety stop; then sends stops. Prints every safety event. Returns the exit code (0: ended
-/// by duration or Ctrl-C; 1: a safety stop or a failure; 2: refused to move).
+/// or the operator's `stop`. Prints every safety event when it happens. A safety stop latches:
+/// stopl every cycle until the operator types `clear` (OperatorConsole); with no operator input
+/// (standard input ended) the run ends 0.2 s after the stop. A robot stream that stops (no packet
+/// within robot_timeout_ns) or a failed send ends the run at once, after one stop row. Returns the
+/// exit code (0: ended by duration, Ctrl-C or `stop` with no safety stop in the run; 1: a safety
+/// stop or a failure; 2: refused to move).
 /// @throws petmoco::Error from the set-up (connection, discovery).
 int runHardware(const HardwareOptions& options, const std::atomic<bool>& stop);
 

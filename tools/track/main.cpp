@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
 #include "simulation.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -60,7 +62,9 @@ int main(int argc, char** argv) {
       "petmoco-track: robotic motion compensation (the paper's encoder interface at 1 kHz and UR5 "
       "compensation controller at 125 Hz, with safety stops). Runs against a board and a UR5 "
       "(--board, --robot: a real lab, or petmoco-vboard and petmoco-ursim) or in the lock-step "
-      "lab (--simulate: UR3 head replay, strings, firmware and UR5 in one process)."};
+      "lab (--simulate: UR3 head replay, strings, firmware and UR5 in one process). A safety stop "
+      "latches: against hardware type 'clear' and Enter to resume, 'stop' and Enter or Ctrl-C to "
+      "end (docs/safety.md)."};
   app.set_version_flag("--version", std::string("petmoco-track ") + petmoco::versionString());
   std::string board_ip, robot_ip, head_robot, log_dir, firmware = "model";
   bool simulate = false, yes = false, preload_zero = false, realtime = false, quiet = false;
@@ -85,6 +89,16 @@ int main(int argc, char** argv) {
   app.add_option("--robot-timeout-ms", robot_timeout_ms,
                  "Stop when no UR5 packet arrived for this long, ms")
       ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  double discovery_timeout_ms = 100.0;
+  int discovery_attempts = 3;
+  app.add_option("--discovery-timeout-ms", discovery_timeout_ms,
+                 "Board discovery: reply timeout of each read, ms (docs/safety.md, section 4)")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--discovery-attempts", discovery_attempts,
+                 "Board discovery: attempts per read before giving up")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   app.add_option("--log", log_dir,
                  "Log folder (created): encoder.csv, ur5.csv, ur3.csv (and replay.csv, "
@@ -123,60 +137,64 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
-  try {
-    if (simulate) {
-      if (!board_ip.empty() || !robot_ip.empty() || !head_robot.empty()) {
-        std::cerr << "petmoco-track: --simulate takes no --board, --robot or --head-robot\n";
-        return 2;
-      }
-      if (!geometry.empty()) sim.lab.platform = petmoco::kin::StringPlatform::load(geometry);
-      if (sim.trajectory_path.empty()) {
-        sim.trajectory_path = petmoco::tools::defaultTrajectoryPath(data_dir);
-      }
-      sim.duration_s = duration_s;
-      sim.log_dir = log_dir;
-      sim.progress = !quiet;
-      if (!log_dir.empty()) std::filesystem::create_directories(log_dir);
-      const petmoco::track::SimSummary s = petmoco::track::runSimulation(sim, g_stop);
-      printSummary(s, sim.skip_s);
-      return s.stopped && !g_stop.load() ? 1 : 0;
-    }
-    if (board_ip.empty() || robot_ip.empty()) {
-      std::cerr << "petmoco-track: give --board IP and --robot IP (or --simulate)\n" << app.help();
-      return 2;
-    }
-    petmoco::track::HardwareOptions hw;
-    hw.board_ip = board_ip;
-    hw.robot_ip = robot_ip;
-    hw.board_port = board_port;
-    hw.robot_port = robot_port;
-    if (!head_robot.empty()) {
-      const auto colon = head_robot.find(':');
-      hw.head_robot_ip = head_robot.substr(0, colon);
-      if (colon != std::string::npos) {
-        const int port = std::stoi(head_robot.substr(colon + 1));
-        if (port < 1 || port > 65535) {
-          std::cerr << "petmoco-track: --head-robot port must be 1..65535\n";
+  // Every exception is caught and named (exit 1); stdout's writes are checked at the end.
+  return petmoco::tools::guardedMain("petmoco-track", [&]() -> int {
+    try {
+      if (simulate) {
+        if (!board_ip.empty() || !robot_ip.empty() || !head_robot.empty()) {
+          std::cerr << "petmoco-track: --simulate takes no --board, --robot or --head-robot\n";
           return 2;
         }
-        hw.head_robot_port = static_cast<std::uint16_t>(port);
+        if (!geometry.empty()) sim.lab.platform = petmoco::kin::StringPlatform::load(geometry);
+        if (sim.trajectory_path.empty()) {
+          sim.trajectory_path = petmoco::tools::defaultTrajectoryPath(data_dir);
+        }
+        sim.duration_s = duration_s;
+        sim.log_dir = log_dir;
+        sim.progress = !quiet;
+        if (!log_dir.empty()) std::filesystem::create_directories(log_dir);
+        const petmoco::track::SimSummary s = petmoco::track::runSimulation(sim, g_stop);
+        printSummary(s, sim.skip_s);
+        return s.stopped && !g_stop.load() ? 1 : 0;
       }
+      if (board_ip.empty() || robot_ip.empty()) {
+        std::cerr << "petmoco-track: give --board IP and --robot IP (or --simulate)\n"
+                  << app.help();
+        return 2;
+      }
+      petmoco::track::HardwareOptions hw;
+      hw.board_ip = board_ip;
+      hw.robot_ip = robot_ip;
+      hw.board_port = board_port;
+      hw.robot_port = robot_port;
+      if (!head_robot.empty()) {
+        const auto colon = head_robot.find(':');
+        hw.head_robot_ip = head_robot.substr(0, colon);
+        if (colon != std::string::npos) {
+          const int port = std::stoi(head_robot.substr(colon + 1));
+          if (port < 1 || port > 65535) {
+            std::cerr << "petmoco-track: --head-robot port must be 1..65535\n";
+            return 2;
+          }
+          hw.head_robot_port = static_cast<std::uint16_t>(port);
+        }
+      }
+      hw.robot_timeout_ns = static_cast<std::int64_t>(std::llround(robot_timeout_ms * 1e6));
+      hw.yes = yes;
+      hw.preload_zero = preload_zero;
+      hw.realtime = realtime;
+      hw.duration_s = duration_s;
+      hw.log_dir = log_dir;
+      hw.geometry_path = geometry;
+      hw.board.discovery_timeout =
+          std::chrono::microseconds(std::llround(discovery_timeout_ms * 1000.0));
+      hw.board.discovery_attempts = discovery_attempts;
+      hw.ur5 = sim.lab.ur5;
+      hw.encoder = sim.lab.encoder;
+      return petmoco::track::runHardware(hw, g_stop);
+    } catch (const std::invalid_argument&) {
+      std::cerr << "petmoco-track: --head-robot must be IP[:PORT]\n";
+      return 2;
     }
-    hw.robot_timeout_ns = static_cast<std::int64_t>(std::llround(robot_timeout_ms * 1e6));
-    hw.yes = yes;
-    hw.preload_zero = preload_zero;
-    hw.realtime = realtime;
-    hw.duration_s = duration_s;
-    hw.log_dir = log_dir;
-    hw.geometry_path = geometry;
-    hw.ur5 = sim.lab.ur5;
-    hw.encoder = sim.lab.encoder;
-    return petmoco::track::runHardware(hw, g_stop);
-  } catch (const std::invalid_argument&) {
-    std::cerr << "petmoco-track: --head-robot must be IP[:PORT]\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "petmoco-track: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -52,8 +52,8 @@ RateRun runMotion(const std::function<double(double)>& length_mm, double seconds
       const plant::QuadratureLevels lv = encoder.levelsFor(length_mm(t));
       channel.step({false, lv.a, lv.b, lv.index});
     }
-    const board::EncoderVelocity v = board::decodeEncoderVelocity(
-        channel.period(), channel.qtr1(), channel.qtr5(), channel.run());
+    const board::EncoderVelocity v = board::decodeEncoderVelocity(channel.period(), channel.qtr1(),
+                                                                  channel.qtr5(), channel.run());
     control::EncoderSample s;
     s.t_ns = static_cast<std::int64_t>(k + 1) * 1'000'000;
     s.board_time_s = (k + 1) * 1e-3;
@@ -66,7 +66,8 @@ RateRun runMotion(const std::function<double(double)>& length_mm, double seconds
     }
     s.rates_valid = true;
     const control::MeasurementFault f = monitor.update(s);
-    if (f.reason != control::SafetyReason::kNone && run.fault.reason == control::SafetyReason::kNone) {
+    if (f.reason != control::SafetyReason::kNone &&
+        run.fault.reason == control::SafetyReason::kNone) {
       run.fault = f;
     }
     const control::MeasurementFault m = measure.update(s);

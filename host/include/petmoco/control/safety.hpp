@@ -105,7 +105,7 @@ struct SafetyConfig {
   /// its stop; 2.7 times the loop's 99.9th-percentile gap on a loaded host (docs/safety.md,
   /// section 4, with the measurements).
   std::int64_t max_measurement_age_ns = 40'000'000;
-  std::int64_t max_robot_gap_ns = 50'000'000;        ///< About 6 missed 125 Hz packets.
+  std::int64_t max_robot_gap_ns = 50'000'000;  ///< About 6 missed 125 Hz packets.
   double max_offset_mm = 40.0;   ///< Plausible |t_ring_helmet| (strings reach about +-60 mm).
   double max_offset_deg = 25.0;  ///< Plausible rotation angle of the helmet in the ring.
   bool stop_on_near_singular = true;
@@ -118,7 +118,8 @@ struct SafetyConfig {
 };
 
 /// The safety checks of one 125 Hz cycle. Stops latch: after the first stop every later cycle
-/// also stops until the operator's clear(). All member functions are allocation-free and never throw.
+/// also stops until the operator's clear(). All member functions are allocation-free and never
+/// throw.
 class SafetyMonitor {
  public:
   explicit SafetyMonitor(const SafetyConfig& config = {}) noexcept : config_(config) {}

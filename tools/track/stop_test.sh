@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# petmoco-track's stops against petmoco-vboard and petmoco-ursim on loopback (docs/safety.md).
+#   stop_test.sh TRACK VBOARD URSIM DIR lost   the robot stream stops (ursim SIGSTOP): one stop
+#                                              row, the last, and petmoco-track exits 1 at once.
+#   stop_test.sh TRACK VBOARD URSIM DIR clear  petmoco-track is stopped (SIGSTOP) for 1 s: the stall
+#                                              latches a stop that holds until `clear` is typed at
+#                                              its input; then it moves again; `stop` ends it (1).
+set -euo pipefail
+track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5
+rm -rf "$dir"
+mkdir -p "$dir"
+"$vboard" --model ref --port 0 --sine 1,1,1,1,1,1,0,0 --freq 0.5 --duration 30 >"$dir/vboard.out" 2>&1 &
+vb=$!
+"$ursim" --robot ur5 --rt-port 0 --dashboard-port 0 --duration-s 30 >"$dir/ursim.out" 2>&1 &
+us=$!
+tr=
+cleanup() {
+  kill -CONT $us 2>/dev/null || true
+  [ -n "$tr" ] && kill -CONT "$tr" 2>/dev/null && kill "$tr" 2>/dev/null
+  kill $vb $us 2>/dev/null || true
+}
+trap cleanup EXIT
+for _ in $(seq 50); do
+  grep -q "listening on" "$dir/vboard.out" && grep -q "^petmoco-ursim: rt" "$dir/ursim.out" && break
+  sleep 0.1
+done
+bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
+rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
+[ -n "$bport" ] && [ -n "$rport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
+# As e2e_test.sh: a shared CI machine allows a 200 ms measurement age.
+args=(--board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes
+      --preload-zero --stale-ms 200 --robot-timeout-ms 100 --log "$dir/log")
+speedl() { grep -c ",speedl," "$dir/log/ur5.csv" || true; }
+wait_for() {  # wait_for SECONDS COMMAND...: poll until the command succeeds
+  local n=$(( $1 * 10 )); shift
+  for _ in $(seq "$n"); do "$@" && return 0; sleep 0.1; done
+  return 1
+}
+moving() { [ "$(speedl)" -gt "$1" ]; }
+
+if [ "$mode" = lost ]; then
+  "$track" "${args[@]}" --duration 20 </dev/null >"$dir/track.out" 2>&1 &
+  tr=$!
+  wait_for 10 moving 50 || { cat "$dir/track.out"; exit 1; }
+  kill -STOP $us
+  t0=$(date +%s%N)
+  rc=0
+  wait "$tr" || rc=$?
+  tr=
+  ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+  cat "$dir/track.out"
+  echo "exit $rc after $ms ms"
+  [ "$rc" = 1 ]
+  # One stop for the lost stream, printed once, logged as the last row (a stop command).
+  [ "$(grep -c 'STOP robot state stale' "$dir/track.out")" = 1 ]
+  [ "$(grep -c ',robot state stale$' "$dir/log/ur5.csv")" = 1 ]
+  tail -1 "$dir/log/ur5.csv" | grep -q ',stop,.*,robot state stale$'
+  # Within one cycle of the 100 ms wait (and the writer's flush), not 25 more waits.
+  [ "$ms" -lt 1500 ]
+  exit 0
+fi
+
+[ "$mode" = clear ] || { echo "mode: lost or clear" >&2; exit 2; }
+mkfifo "$dir/console"
+"$track" "${args[@]}" --duration 25 <"$dir/console" >"$dir/track.out" 2>&1 &
+tr=$!
+exec 3>"$dir/console"
+wait_for 10 moving 50 || { cat "$dir/track.out"; exit 1; }
+kill -STOP "$tr"
+sleep 1
+kill -CONT "$tr"
+wait_for 5 grep -q 'STOP loop stalled' "$dir/track.out" || { cat "$dir/track.out"; exit 1; }
+grep -q "type 'clear'" "$dir/track.out"
+# Held: no speedl for a second after the stall, though everything is fresh again.
+sleep 0.3
+held=$(speedl)
+sleep 1
+[ "$(speedl)" = "$held" ] || { echo "moved without a clear"; exit 1; }
+echo clear >&3
+wait_for 5 grep -q 'operator cleared the stop (loop stalled)' "$dir/track.out" \
+  || { cat "$dir/track.out"; exit 1; }
+wait_for 5 moving $(( held + 50 )) || { cat "$dir/track.out"; exit 1; }
+echo stop >&3
+rc=0
+wait "$tr" || rc=$?
+tr=
+exec 3>&-
+cat "$dir/track.out"
+echo "exit $rc; speedl rows: $held before the clear, $(speedl) in all"
+[ "$rc" = 1 ]  # the run had a safety stop
