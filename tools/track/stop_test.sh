@@ -3,7 +3,7 @@
 # petmoco-track's stops against petmoco-vboard and petmoco-ursim on loopback (docs/safety.md).
 #   stop_test.sh TRACK VBOARD URSIM DIR lost   the robot stream stops (ursim SIGSTOP): one stop
 #                                              row, the last, and petmoco-track exits 1 at once.
-#   stop_test.sh TRACK VBOARD URSIM DIR clear  petmoco-track is stopped (SIGSTOP) for 1 s: the stall
+#   stop_test.sh TRACK VBOARD URSIM DIR clear  petmoco-track is stopped (SIGSTOP) for 0.5 s: the stall
 #                                              latches a stop that holds until `clear` is typed at
 #                                              its input; then it moves again; `stop` ends it (1).
 set -euo pipefail
@@ -29,8 +29,11 @@ bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.ou
 rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
 [ -n "$bport" ] && [ -n "$rport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
 # As e2e_test.sh: a shared CI machine allows a 200 ms measurement age.
+# The lost-stream case waits 250 ms for a packet; the stall case 1 s, so that only the stall stops.
+timeout_ms=250
+[ "$mode" = clear ] && timeout_ms=1000
 args=(--board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes
-      --preload-zero --stale-ms 200 --robot-timeout-ms 100 --log "$dir/log")
+      --preload-zero --stale-ms 200 --robot-timeout-ms "$timeout_ms" --log "$dir/log")
 speedl() { grep -c ",speedl," "$dir/log/ur5.csv" || true; }
 wait_for() {  # wait_for SECONDS COMMAND...: poll until the command succeeds
   local n=$(( $1 * 10 )); shift
@@ -56,8 +59,8 @@ if [ "$mode" = lost ]; then
   [ "$(grep -c 'STOP robot state stale' "$dir/track.out")" = 1 ]
   [ "$(grep -c ',robot state stale$' "$dir/log/ur5.csv")" = 1 ]
   tail -1 "$dir/log/ur5.csv" | grep -q ',stop,.*,robot state stale$'
-  # Within one cycle of the 100 ms wait (and the writer's flush), not 25 more waits.
-  [ "$ms" -lt 1500 ]
+  # Within one wait of 250 ms (and the writer's flush), not 25 more waits (6 s).
+  [ "$ms" -lt 2000 ]
   exit 0
 fi
 
@@ -67,8 +70,10 @@ mkfifo "$dir/console"
 tr=$!
 exec 3>"$dir/console"
 wait_for 10 moving 50 || { cat "$dir/track.out"; exit 1; }
+# 0.5 s: longer than the stale limit, short enough that petmoco-ursim keeps the client that did
+# not read (it closes one whose unread output passes its bound).
 kill -STOP "$tr"
-sleep 1
+sleep 0.5
 kill -CONT "$tr"
 wait_for 5 grep -q 'STOP loop stalled' "$dir/track.out" || { cat "$dir/track.out"; exit 1; }
 grep -q "type 'clear'" "$dir/track.out"
@@ -77,6 +82,7 @@ sleep 0.3
 held=$(speedl)
 sleep 1
 [ "$(speedl)" = "$held" ] || { echo "moved without a clear"; exit 1; }
+kill -0 "$tr" || { cat "$dir/track.out"; echo "petmoco-track ended while stopped"; exit 1; }
 echo clear >&3
 wait_for 5 grep -q 'operator cleared the stop (loop stalled)' "$dir/track.out" \
   || { cat "$dir/track.out"; exit 1; }
