@@ -158,19 +158,18 @@ int main(int argc, char** argv) {
 
   // capture: link type byte (1 = Ethernet), then length-prefixed frames: a read and its reply.
   const auto frameOf = [&](const proto::EncodeResult& e, bool to_board) {
-    const coremodel_test::Bytes payload(buf.begin(), buf.begin() + static_cast<long>(e.size));
+    const petmoco::test::Bytes payload(buf.begin(), buf.begin() + static_cast<long>(e.size));
     if (to_board)
-      return coremodel_test::udpFrame(payload, coremodel_test::boardMacOf(0),
-                                      coremodel_test::kBoardIp, 1394);
-    return coremodel_test::pad60(coremodel_test::ethernet(
-        coremodel_test::kHostMac, coremodel_test::boardMacOf(0), 0x0800,
-        coremodel_test::ipv4(
-            coremodel_test::kBoardIp, coremodel_test::kHostIp, 17,
-            coremodel_test::udp(coremodel_test::kBoardIp, coremodel_test::kHostIp, 1394,
-                                coremodel_test::kHostPort, payload, false))));
+      return petmoco::test::udpFrame(payload, petmoco::test::boardMacOf(0), petmoco::test::kBoardIp,
+                                     1394);
+    return petmoco::test::pad60(petmoco::test::ethernet(
+        petmoco::test::kHostMac, petmoco::test::boardMacOf(0), 0x0800,
+        petmoco::test::ipv4(petmoco::test::kBoardIp, petmoco::test::kHostIp, 17,
+                            petmoco::test::udp(petmoco::test::kBoardIp, petmoco::test::kHostIp,
+                                               1394, petmoco::test::kHostPort, payload, false))));
   };
   std::vector<std::uint8_t> capture = {1};
-  for (const coremodel_test::Bytes& f :
+  for (const petmoco::test::Bytes& f :
        {frameOf(proto::encodeQuadRead(buf.data(), buf.size(), h), true),
         frameOf(proto::encodeQuadResponse(buf.data(), buf.size(), rh, 7, {}, proto::CrcFill::kZero),
                 false)}) {
