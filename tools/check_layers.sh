@@ -74,10 +74,6 @@ report() {
   violations=$((violations + 1))
 }
 
-# The one folder not yet named after its namespace (docs/architecture.md): sim/verilator holds
-# petmoco/rtl and becomes sim/rtl once the RTL restructuring in progress has landed.
-folder_exceptions="sim/verilator:rtl"
-
 check_folder_namespace() {
   # Every sim folder is named after its include folder and namespace (sim/<x>: petmoco/<x>/).
   local dir inc
@@ -86,7 +82,6 @@ check_folder_namespace() {
     [ -d "$dir/include/petmoco" ] || continue
     for inc in "$dir"/include/petmoco/*/; do
       inc=$(basename "$inc")
-      [[ " $folder_exceptions " == *" $dir:$inc "* ]] && continue
       [ "$inc" = "$(basename "$dir")" ] ||
         report "$dir" 0 "folder $dir holds include/petmoco/$inc: folder and area must agree"
     done

@@ -8,7 +8,7 @@ target_include_directories(petmoco_sim_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_host petmoco::sim_model petmoco::sim_net
                       petmoco::sim_plant petmoco::sim_ursim PRIVATE petmoco_options)
 if(PETMOCO_BUILD_RTL_SIM)
-  # rtl_board.hpp: the Verilated board core (the target is defined in sim/verilator).
+  # rtl_board.hpp: the Verilated board core (the target is defined in sim/rtl).
   target_sources(petmoco_sim_cosim PRIVATE src/rtl_board.cpp)
   target_compile_definitions(petmoco_sim_cosim PRIVATE PETMOCO_HAVE_RTL_SIM)
   target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_rtl_board_core)

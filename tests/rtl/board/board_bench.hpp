@@ -24,7 +24,7 @@
 
 namespace petmoco::test {
 
-/// Chip reset/wait lengths the Verilated top was built with (sim/verilator/board/CMakeLists.txt):
+/// Chip reset/wait lengths the Verilated top was built with (sim/rtl/board/CMakeLists.txt):
 /// shortened, or the top's defaults (the reference's) for the reference-timing test.
 #ifdef PETMOCO_BOARD_REFERENCE_TIMING
 inline constexpr std::uint64_t kEthResetCycles = 491'520;
