@@ -12,6 +12,8 @@
 #include "petmoco/error.hpp"
 #include "petmoco/kin/pose.hpp"
 #include "petmoco/ur/command.hpp"
+#include "petmoco/ur/rtde_program.hpp"
+#include "petmoco/ur/rtde_protocol.hpp"
 
 namespace petmoco::cosim {
 namespace {
@@ -71,6 +73,30 @@ class RecordingSource final : public control::MeasurementSource {
 
 }  // namespace
 
+const char* robotInterfaceName(RobotInterface which) noexcept {
+  return which == RobotInterface::kRtde ? "rtde" : "rt";
+}
+
+bool parseRobotInterface(const std::string& text, RobotInterface& out) noexcept {
+  if (text == "rt") {
+    out = RobotInterface::kRealTime;
+    return true;
+  }
+  if (text == "rtde") {
+    out = RobotInterface::kRtde;
+    return true;
+  }
+  return false;
+}
+
+void useRtde(LabConfig& config, double period_s) {
+  config.ur5_interface = RobotInterface::kRtde;
+  config.ur5_robot.period_s = period_s;
+  config.ur5_robot.version = ur::RtVersion::kV5_10;
+  config.ur5.nominal_period_s = period_s;
+  config.ur5.predictive.robot.period_s = period_s;
+}
+
 SceneFrames solveScene(const Scene& scene) {
   SceneFrames f;
   // The ring: ring_offset along the UR5 flange's z axis, x at the heading, z up.
@@ -103,33 +129,91 @@ SceneFrames solveScene(const Scene& scene) {
 // ---------------------------------------------------------------------------------------------
 // Robot
 
-Lab::Robot::Robot(const ursim::ControllerConfig& c, std::uint64_t phase_cycles)
-    : controller(c), link(controller), phase(phase_cycles) {
+namespace {
+std::uint64_t periodCycles(double period_s) {
+  const double c = period_s * kSysclkHz;
+  if (!(c >= static_cast<double>(kCyclesPerMs)) || c > 8.0 * kUrPeriodCycles ||
+      std::fabs(c - std::round(c)) > 1e-6) {
+    throw ConfigError(
+        "lab: a robot period must be 1..64 ms and a whole number of 49.152 MHz "
+        "cycles (0.002 or 0.008 s)");
+  }
+  return static_cast<std::uint64_t>(std::llround(c));
+}
+}  // namespace
+
+Lab::Robot::Robot(const ursim::ControllerConfig& c, std::uint64_t phase_cycles,
+                  double rtde_watchdog_hz)
+    : controller(c), link(controller), period(periodCycles(c.period_s)), phase(phase_cycles) {
   link.setManualDelivery(true);
-  std::vector<std::uint8_t> p(ur::kMaxRtPacketSize);
-  p.resize(controller.packet(p.data(), p.size()));
-  packets.push_back(std::move(p));  // packet 0: the state at controller time 0
-  known = phase;                    // at rest before its clock starts
+  if (rtde_watchdog_hz > 0.0) {
+    // As a deployment starts it: the RTDE set-up (protocol, version, recipes, start), then the
+    // control program (sent as a script; it runs from the controller's next cycle).
+    rtde_stream = std::make_unique<ursim::InProcessRtdeStream>(controller);
+    rtde_stream->setManualDelivery(true);
+    ur::RtdeClientConfig rc;
+    rc.frequency_hz = 1.0 / c.period_s;
+    rtde = std::make_unique<ur::RtdeClient>(*rtde_stream, rc);
+    rtde->setup();
+    ursim::submitProgram(controller, ur::rtde::formatControlScript(rtde_watchdog_hz, c.period_s));
+    // A deployment waits for the program to play (runtime_state 2) before its loop starts: the
+    // lab's clock starts at that cycle (the robot has not moved: no command yet).
+    while (controller.runtimeState() != ur::rtde::runtime_state::kPlaying) {
+      if (controller.cycles() > 8) throw Error("lab: the RTDE control program did not start");
+      controller.step();
+    }
+    (void)rtde_stream->captureCycle();  // the packages of the start-up, never delivered
+    cycle0 = controller.cycles();
+    time0 = controller.time();
+  }
+  packets.push_back(capture());  // packet 0: the state at controller time 0
+  known = phase;                 // at rest before its clock starts
 }
 
-std::uint64_t Lab::Robot::packetCycle(std::uint64_t j) const { return phase + j * kUrPeriodCycles; }
+ur::RobotConnection& Lab::Robot::connection() noexcept {
+  if (rtde) return *rtde;
+  return link;
+}
+
+void Lab::Robot::setArrivalTime(double controller_time_s) noexcept {
+  if (rtde_stream) {
+    rtde_stream->setArrivalTime(controller_time_s);
+  } else {
+    link.setArrivalTime(controller_time_s);
+  }
+}
+
+std::vector<std::uint8_t> Lab::Robot::capture() {
+  if (rtde_stream) return rtde_stream->captureCycle();
+  std::vector<std::uint8_t> p(ur::kMaxRtPacketSize);
+  p.resize(controller.packet(p.data(), p.size()));
+  return p;
+}
+
+std::uint64_t Lab::Robot::packetCycle(std::uint64_t j) const { return phase + j * period; }
+
+double Lab::Robot::controllerTime(double c) const {
+  return time0 + (c - static_cast<double>(phase)) / kSysclkHz;
+}
 
 void Lab::Robot::stepAhead() {
   controller.step();
   Step s;
-  s.end = packetCycle(controller.cycles());
-  s.start = s.end - kUrPeriodCycles;
+  s.end = packetCycle(controller.cycles() - cycle0);
+  s.start = s.end - period;
   s.servo = controller.lastStep();
   steps.push_back(s);
-  std::vector<std::uint8_t> p(ur::kMaxRtPacketSize);
-  p.resize(controller.packet(p.data(), p.size()));
-  packets.push_back(std::move(p));
+  packets.push_back(capture());
   known = s.end;
 }
 
 void Lab::Robot::deliverNext() {
   if (packets.empty()) return;  // never: the schedule steps ahead of the deliveries
-  link.deliver(packets.front().data(), packets.front().size());
+  if (rtde_stream) {
+    rtde_stream->deliver(packets.front().data(), packets.front().size());
+  } else {
+    link.deliver(packets.front().data(), packets.front().size());
+  }
   packets.pop_front();
   ++next_packet;
 }
@@ -149,8 +233,7 @@ void Lab::Robot::tcpAt(double c, Eigen::Isometry3d& T, kin::Vector6& twist) cons
         break;
       }
     }
-    const double t_ctrl = (c - static_cast<double>(phase)) / kSysclkHz;
-    s->servo.at(t_ctrl, q, qd);
+    s->servo.at(controllerTime(c), q, qd);
   }
   const auto& kin = controller.kinematics();
   T = kin.forward(q);
@@ -200,12 +283,16 @@ Lab::Lab(LabConfig config)
            drawPhases(config_.seed).ur3),
       ur5_(robotConfig(config_.ur5_robot, ursim::RobotModel::kUr5, config_.scene.ur5_q,
                        frames_.ur5_tcp),
-           drawPhases(config_.seed).ur5) {
+           drawPhases(config_.seed).ur5,
+           config_.ur5_interface == RobotInterface::kRtde ? config_.rtde_watchdog_hz : 0.0) {
   if (config_.head.samples.size() < 2 || !(config_.head.rate_hz > 0.0)) {
     throw ConfigError("lab: the head trajectory needs at least two samples and a rate");
   }
-  if (config_.knot_cycles < 64 || config_.knot_cycles > kUrPeriodCycles) {
-    throw ConfigError("lab: knot_cycles must be 64..393216");
+  if (config_.knot_cycles < 64 || config_.knot_cycles > ur5_.period) {
+    throw ConfigError("lab: knot_cycles must be 64..(the UR5 period in cycles)");
+  }
+  if (config_.ur5_interface == RobotInterface::kRtde && !(config_.rtde_watchdog_hz > 0.0)) {
+    throw ConfigError("lab: the RTDE watchdog frequency must be > 0");
   }
   const Phases phases = drawPhases(config_.seed);
   replay_phase_ = phases.replay;
@@ -241,7 +328,7 @@ Lab::Lab(LabConfig config)
   replay_loop_ = std::make_unique<app::HeadReplayLoop>(*replay_, config_.replay_loop);
   encoder_ = std::make_unique<app::EncoderInterface>(config_.platform, config_.encoder);
   ur5_loop_ = std::make_unique<app::Ur5Loop>(config_.ur5);
-  ur5_io_ = std::make_unique<app::UrRobotIo>(ur5_.link, clock_);
+  ur5_io_ = std::make_unique<app::UrRobotIo>(ur5_.connection(), clock_);
   ur5_gate_ = std::make_unique<GatedRobotIo>(*ur5_io_, config_.compensate);
 
   // The firmware and the board client, discovered as on hardware.
@@ -337,8 +424,7 @@ void Lab::advanceUr3To(std::uint64_t cycle) {
 
 void Lab::replayEvent(std::uint64_t cycle, LabObserver* /*observer*/) {
   ur3_clock_.setNs(std::max(ur3_clock_.nowNs(), cyclesToNs(static_cast<double>(cycle))));
-  ur3_.link.setArrivalTime((static_cast<double>(cycle) - static_cast<double>(ur3_.phase)) /
-                           kSysclkHz);
+  ur3_.setArrivalTime(ur3_.controllerTime(static_cast<double>(cycle)));
   const std::size_t k = next_replay_++;
   const app::HeadReplayStep& step = replay_loop_->runOnce(*ur3_io_, k, ur3_clock_.nowNs());
   ++stats_.replay_steps;
@@ -366,8 +452,7 @@ void Lab::encoderEvent(std::uint64_t cycle, LabObserver* observer) {
 
 void Lab::ur5Event(std::uint64_t cycle, LabObserver* observer) {
   setClock(cycle);
-  ur5_.link.setArrivalTime((static_cast<double>(cycle) - static_cast<double>(ur5_.phase)) /
-                           kSysclkHz);
+  ur5_.setArrivalTime(ur5_.controllerTime(static_cast<double>(cycle)));
   ur5_.deliverNext();
   if (stop_requested_) {
     ur5_loop_->requestStop(clock_.nowNs());
@@ -378,7 +463,7 @@ void Lab::ur5Event(std::uint64_t cycle, LabObserver* observer) {
   if (observer != nullptr) {
     Ur5Record r;
     r.t_ns = clock_.nowNs();
-    r.state = &ur5_.link.latest();
+    r.state = &ur5_.connection().latest();
     r.cycle = &ur5_loop_->last();
     r.sent = config_.compensate;
     observer->onUr5(r);

@@ -8,6 +8,9 @@
 //   CoreDatagramHandler -> net::InProcessTransport -> board::Board::readFeedback ->
 //   BoardMeasurementSource -> EncoderInterface (1 kHz) -> LatestValue -> Ur5Loop (125 Hz, paced
 //   by the UR5's packets) -> UrRobotIo -> URScript -> UR5.
+// Or, with RobotInterface::kRtde, the UR5 side is ur::RtdeClient <-> ursim::RtdeSession (RTDE
+// packages through both codecs) and the register-driven control program, at the controller's
+// rate (500 Hz on an e-Series): Ur5Loop -> UrRobotIo -> RtdeClient -> input registers -> UR5.
 //
 // The host side is the library a real deployment links; only the transports are in-process.
 // docs/experiments.md ("The lab") describes the scene, the schedule and why it is causal.
@@ -35,10 +38,25 @@
 #include "petmoco/plant/string_lines.hpp"
 #include "petmoco/rt/clock.hpp"
 #include "petmoco/rt/latest_value.hpp"
+#include "petmoco/ur/rtde_client.hpp"
 #include "petmoco/ursim/controller.hpp"
 #include "petmoco/ursim/in_process.hpp"
+#include "petmoco/ursim/rtde_in_process.hpp"
 
 namespace petmoco::cosim {
+
+/// How the host's UR5 loop talks to the UR5.
+enum class RobotInterface : std::uint8_t {
+  /// The real-time interface (port 30003): a state packet every 8 ms, speedl/stopl as URScript
+  /// lines (the paper's CB3 path).
+  kRealTime,
+  /// RTDE (port 30004, protocol 2): data packages at the controller's rate and the commands in
+  /// the input registers of petmoco's control program (ur/rtde_program.hpp).
+  kRtde
+};
+const char* robotInterfaceName(RobotInterface which) noexcept;
+/// "rt" or "rtde"; false for anything else (`out` unchanged).
+bool parseRobotInterface(const std::string& text, RobotInterface& out) noexcept;
 
 /// Where the robots stand and how the ring and helmet sit on them. The world frame is the UR5's
 /// base frame. At the start both robots are at rest and the helmet frame {H} coincides with the
@@ -101,6 +119,12 @@ struct LabConfig {
   /// from the scene.
   ursim::ControllerConfig ur3_robot{};
   ursim::ControllerConfig ur5_robot{};
+  /// How the UR5 loop reaches the UR5. kRtde: the UR5 loop runs once per RTDE data package, at
+  /// the rate of ur5_robot.period_s (useRtde() sets the e-Series' 500 Hz).
+  RobotInterface ur5_interface = RobotInterface::kRealTime;
+  /// kRtde: the control program's watchdog on its sequence register (no command for
+  /// 1 / rtde_watchdog_hz stops the program, and with it the robot).
+  double rtde_watchdog_hz = 50.0;
   Scene scene;
   plant::StringEncoderConfig encoder_hw{};  ///< 60 counts/mm, 50 mm drum; zero set per string
   /// Period of the plant's knots (the strings are cubic Hermite curves between them), cycles.
@@ -108,6 +132,11 @@ struct LabConfig {
   /// Preload channels 1-6 to 0 after discovery (the helmet is at nominal), as on hardware.
   bool preload_zero = true;
 };
+
+/// Switches `config` to RTDE on an e-Series UR5 at `period_s` (0.002: 500 Hz): the UR5
+/// controller's period and version (5.10), and the UR5 loop's nominal period (which the
+/// predictive compensator's robot model takes). The UR3 keeps the real-time interface.
+void useRtde(LabConfig& config, double period_s = 0.002);
 
 /// One 1 kHz encoder cycle, with the truth at the read time (the plant's exact relative pose).
 struct EncoderRecord {
@@ -186,16 +215,38 @@ class Lab {
   const board::Board& board() const noexcept { return *board_; }
   const ursim::UrController& ur3() const noexcept { return ur3_.controller; }
   const ursim::UrController& ur5() const noexcept { return ur5_.controller; }
+  /// The UR5's RTDE client (kRtde; nullptr with the real-time interface).
+  const ur::RtdeClient* ur5Rtde() const noexcept { return ur5_.rtde.get(); }
+  /// The UR5's RTDE session in the simulator (kRtde; nullptr otherwise).
+  const ursim::RtdeSession* ur5RtdeSession() const noexcept {
+    return ur5_.rtde_stream ? &ur5_.rtde_stream->session() : nullptr;
+  }
   /// The plant's exact helmet pose in the ring frame at a time the robots' motion is known for.
   kin::Pose truthAt(std::int64_t t_ns) const;
 
  private:
-  /// A simulated robot with its in-process link and its motion history.
+  /// A simulated robot with its in-process link (real-time or RTDE) and its motion history.
   struct Robot {
-    Robot(const ursim::ControllerConfig& c, std::uint64_t phase_cycles);
+    /// `rtde_watchdog_hz` > 0: the RTDE link (client set up, control program started).
+    Robot(const ursim::ControllerConfig& c, std::uint64_t phase_cycles,
+          double rtde_watchdog_hz = 0.0);
     ursim::UrController controller;
-    ursim::InProcessConnection link;
-    std::uint64_t phase = 0;  ///< lab cycle of packet 0 (controller time 0)
+    ursim::InProcessConnection link;  // the real-time interface
+    std::unique_ptr<ursim::InProcessRtdeStream> rtde_stream;
+    std::unique_ptr<ur::RtdeClient> rtde;
+    std::uint64_t period = 0;  ///< lab cycles per controller cycle
+    std::uint64_t phase = 0;   ///< lab cycle of packet 0
+    /// Controller cycles and time at packet 0 (0, except after the RTDE program's start-up).
+    std::uint64_t cycle0 = 0;
+    double time0 = 0.0;
+    /// Controller time at lab cycle `c`.
+    double controllerTime(double c) const;
+    /// The client the host's loop uses (RtdeClient or the real-time link).
+    ur::RobotConnection& connection() noexcept;
+    /// Controller time of the commands that follow.
+    void setArrivalTime(double controller_time_s) noexcept;
+    /// Encodes the state after the last step as this link's packet (real-time or RTDE).
+    std::vector<std::uint8_t> capture();
     struct Step {
       std::uint64_t start = 0, end = 0;  ///< lab cycles
       ursim::ServoStep servo;
