@@ -17,6 +17,7 @@
 #include "petmoco/app/ur5_loop.hpp"
 #include "petmoco/control/head_replay.hpp"
 #include "petmoco/cosim/board_stepper.hpp"
+#include "petmoco/cosim/lab.hpp"
 #include "petmoco/ursim/controller.hpp"
 #include "report.hpp"
 
@@ -37,6 +38,8 @@ struct Options {
   control::HeadReplayConfig replay;
   app::HeadReplayLoopConfig replay_loop;
   ursim::ControllerConfig robot;  ///< latency and servo lag of both simulated controllers
+  /// How the UR5 loop reaches the UR5 (kRtde: cosim::useRtde, 500 Hz).
+  cosim::RobotInterface robot_interface = cosim::RobotInterface::kRealTime;
   // Test signals.
   double sine_amplitude_mm = 20.0;
   double sine_frequency_hz = 2.0;

@@ -118,6 +118,7 @@ cosim::LabConfig labConfig(const Options& o, const motion::Trajectory& head) {
   c.replay_loop = o.replay_loop;
   c.ur3_robot = o.robot;
   c.ur5_robot = o.robot;
+  if (o.robot_interface == cosim::RobotInterface::kRtde) cosim::useRtde(c);
   return c;
 }
 

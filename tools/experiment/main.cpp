@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
   petmoco::cosim::parseFirmware(firmware, o.firmware);
   petmoco::tools::applyCompensationOptions(ctl, o.ur5, o.encoder);
   petmoco::tools::applyRobotSimOptions(robots, o.robot);
+  petmoco::cosim::parseRobotInterface(robots.robot_interface, o.robot_interface);
   o.sine_axis = sine_axis[0];
   o.ramp_axis = ramp_axis[0];
   o.plots = !no_plots;

@@ -10,11 +10,20 @@ install(TARGETS petmoco-track RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(PETMOCO_BUILD_TESTS)
   # The whole system in lock step for 3 s: exits 0 only if no safety stop occurred.
   add_test(NAME petmoco_track.simulate COMMAND petmoco-track --simulate --duration 3)
+  # The same with the UR5 on RTDE at 500 Hz (client, session, control program).
+  add_test(NAME petmoco_track.simulate_rtde
+           COMMAND petmoco-track --simulate --duration 3 --robot-interface rtde)
+  # rtde is a simulation choice: against a robot the tool speaks the real-time interface.
+  add_test(NAME petmoco_track.rtde_needs_simulate
+           COMMAND petmoco-track --board 127.0.0.2 --robot 127.0.0.2 --robot-interface rtde)
   add_test(NAME petmoco_track.usage_error COMMAND petmoco-track --board 127.0.0.1)
   # Nothing answers on 127.0.0.2: discovery times out, a runtime failure (exit 1), no motion.
   add_test(NAME petmoco_track.hardware_mode_fails_cleanly_without_a_board
            COMMAND petmoco-track --board 127.0.0.2 --robot 127.0.0.2 --yes)
-  set_tests_properties(petmoco_track.simulate PROPERTIES LABELS "tools;tools/track")
+  set_tests_properties(petmoco_track.simulate petmoco_track.simulate_rtde PROPERTIES
+                       LABELS "tools;tools/track")
+  set_tests_properties(petmoco_track.rtde_needs_simulate PROPERTIES LABELS "tools;tools/track"
+                       WILL_FAIL TRUE)
   set_tests_properties(petmoco_track.usage_error PROPERTIES LABELS "tools;tools/track" WILL_FAIL TRUE)
   set_tests_properties(petmoco_track.hardware_mode_fails_cleanly_without_a_board PROPERTIES
                        LABELS "tools;tools/track" PASS_REGULAR_EXPRESSION "^petmoco-track: ")

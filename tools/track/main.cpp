@@ -30,15 +30,17 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void onSignal(int) { g_stop.store(true); }
 
-void printSummary(const petmoco::track::SimSummary& s, double skip_s) {
+void printSummary(const petmoco::track::SimSummary& s, const petmoco::cosim::LabConfig& lab,
+                  double skip_s) {
   std::printf(
       "simulated %.3f s in %.2f s wall (%.1fx real time): encoder %llu cycles (1 kHz, %llu "
-      "read failures), UR5 %llu (125 Hz), replay %llu steps\n",
+      "read failures), UR5 %llu (%.0f Hz, %s), replay %llu steps\n",
       s.stats.simulated_s, s.stats.wall_s,
       s.stats.wall_s > 0 ? s.stats.simulated_s / s.stats.wall_s : 0.0,
       static_cast<unsigned long long>(s.stats.encoder_cycles),
       static_cast<unsigned long long>(s.stats.read_failures),
-      static_cast<unsigned long long>(s.stats.ur5_cycles),
+      static_cast<unsigned long long>(s.stats.ur5_cycles), 1.0 / lab.ur5_robot.period_s,
+      petmoco::cosim::robotInterfaceName(lab.ur5_interface),
       static_cast<unsigned long long>(s.stats.replay_steps));
   std::printf(
       "helmet-ring residual (the strings' measurement) after %.1f s: x-y mean %.2f / max %.2f mm, "
@@ -132,6 +134,7 @@ int main(int argc, char** argv) {
   petmoco::tools::applyCompensationOptions(ctl, sim.lab.ur5, sim.lab.encoder);
   petmoco::tools::applyRobotSimOptions(robots, sim.lab.ur3_robot);
   petmoco::tools::applyRobotSimOptions(robots, sim.lab.ur5_robot);
+  petmoco::tools::applyRobotInterface(robots, sim.lab);
   petmoco::cosim::parseFirmware(firmware, sim.lab.firmware);
 
   std::signal(SIGINT, onSignal);
@@ -154,8 +157,13 @@ int main(int argc, char** argv) {
         sim.progress = !quiet;
         if (!log_dir.empty()) std::filesystem::create_directories(log_dir);
         const petmoco::track::SimSummary s = petmoco::track::runSimulation(sim, g_stop);
-        printSummary(s, sim.skip_s);
+        printSummary(s, sim.lab, sim.skip_s);
         return s.stopped && !g_stop.load() ? 1 : 0;
+      }
+      if (robots.robot_interface != "rt") {
+        std::cerr << "petmoco-track: --robot-interface rtde is for --simulate (against a robot "
+                     "this tool speaks the real-time interface)\n";
+        return 2;
       }
       if (board_ip.empty() || robot_ip.empty()) {
         std::cerr << "petmoco-track: give --board IP and --robot IP (or --simulate)\n"
