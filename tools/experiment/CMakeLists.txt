@@ -6,7 +6,7 @@ include(GNUInstallDirs)
 # An object library, so every experiment's registrar is linked (tests link it too).
 add_library(petmoco_experiments OBJECT
   experiment.cpp report.cpp lab_run.cpp analysis.cpp plot.cpp
-  sine.cpp ramp.cpp replay.cpp coarse.cpp estimator.cpp predictive.cpp
+  sine.cpp ramp.cpp replay.cpp coarse.cpp estimator.cpp predictive.cpp rtde.cpp
   imaging_run.cpp fine.cpp calibration.cpp pet.cpp)
 target_include_directories(petmoco_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(petmoco_experiments PUBLIC petmoco::sim_cosim petmoco::sim_pet

@@ -95,6 +95,13 @@ void useRtde(LabConfig& config, double period_s) {
   config.ur5_robot.version = ur::RtVersion::kV5_10;
   config.ur5.nominal_period_s = period_s;
   config.ur5.predictive.robot.period_s = period_s;
+  // The plausibility monitor counts UR5 loop cycles: the same times at the faster rate.
+  const double per_cycle = 0.008 / period_s;
+  auto& p = config.ur5.plausibility;
+  p.follow_cycles =
+      static_cast<int>(std::lround(std::clamp(p.follow_cycles * per_cycle, 1.0, 1e6)));
+  p.head_motion_cycles =
+      static_cast<int>(std::lround(std::clamp(p.head_motion_cycles * per_cycle, 1.0, 1e6)));
 }
 
 SceneFrames solveScene(const Scene& scene) {

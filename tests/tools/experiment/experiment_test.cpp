@@ -161,6 +161,33 @@ TEST(PredictiveExperiment, OursStaysInsideTheClearanceAndLagsLessThanTheFilterDe
   }
 }
 
+// The UR5 loop at 500 Hz over RTDE against 125 Hz over the real-time interface: four loop cycles
+// per 8 ms packet, no stop, the helmet inside the 18 mm design clearance; the 500 Hz path's delays
+// are a part of the 125 Hz path's (dead time 4 instead of 16 ms, a 2 instead of 8 ms hold), so its
+// lag is no longer, within the lag search's 1 ms step; the paper's controller still lags by at
+// least the moving average's 14.5 ms plus the servo's 4 ms, the predictive one by less.
+TEST(RtdeExperiment, At500HzTheLoopRunsFourTimesAsOftenAndLagsNoMore) {
+  const Report r = runVariants("rtde", 3.0);
+  for (const char* law : {"coarse", "predictive"}) {
+    const std::string slow = std::string(" (") + law + ", 125 Hz rt)";
+    const std::string fast = std::string(" (") + law + ", 500 Hz rtde)";
+    const double c125 = r.value("rtde", "UR5 loop cycles" + slow);
+    const double c500 = r.value("rtde", "UR5 loop cycles" + fast);
+    EXPECT_GT(c125, 300.0) << law;
+    EXPECT_NEAR(c500, 4.0 * c125, 4.0) << law;
+    for (const std::string& v : {slow, fast}) {
+      EXPECT_EQ(r.value("rtde", "safety stops" + v), 0.0) << v;
+      EXPECT_GT(r.value("rtde", "clearance, minimum" + v), 0.0) << v;
+      EXPECT_LT(r.value("rtde", "x-y tracking error, max" + v), 18.0) << v;
+    }
+    EXPECT_LE(r.value("rtde", "lag, typical (median)" + fast),
+              r.value("rtde", "lag, typical (median)" + slow) + 1.0)
+        << law;
+  }
+  EXPECT_GE(r.value("rtde", "lag, typical (median) (coarse, 500 Hz rtde)"), 14.5 + 4.0);
+  EXPECT_LT(r.value("rtde", "lag, typical (median) (predictive, 500 Hz rtde)"), 14.5 + 4.0);
+}
+
 TEST(ExperimentRegistry, HoldsThePapersExperimentsInOrder) {
   std::vector<std::string> names;
   for (const Experiment& e : registry()) names.push_back(e.name);

@@ -134,8 +134,10 @@ struct LabConfig {
 };
 
 /// Switches `config` to RTDE on an e-Series UR5 at `period_s` (0.002: 500 Hz): the UR5
-/// controller's period and version (5.10), and the UR5 loop's nominal period (which the
-/// predictive compensator's robot model takes). The UR3 keeps the real-time interface.
+/// controller's period and version (5.10), the UR5 loop's nominal period (which the predictive
+/// compensator's robot model takes), and the plausibility monitor's cycle counts scaled so they
+/// hold the same times as at 125 Hz (follow: 25 -> 100 cycles = 200 ms; head motion: 3 -> 12 =
+/// 24 ms). The UR3 keeps the real-time interface. Call it once, on a 125 Hz configuration.
 void useRtde(LabConfig& config, double period_s = 0.002);
 
 /// One 1 kHz encoder cycle, with the truth at the read time (the plant's exact relative pose).
