@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "petmoco/app/encoder_interface.hpp"
@@ -127,8 +128,15 @@ void BM_Ur5LoopStep(benchmark::State& state) {
     robot.t_ns = t;
     const app::Ur5Cycle& c = loop.step(robot, &m, t);
     benchmark::DoNotOptimize(c.command.twist.data());
+    // The robot follows the command (the plausibility monitor checks that it does).
+    robot.tcp_twist = c.command.twist;
+    robot.tcp_twist_target = c.command.twist;
   }
-  if (loop.stopped()) state.SkipWithError("the loop stopped");
+  if (loop.stopped()) {
+    const std::string why =
+        std::string("the loop stopped: ") + control::toString(loop.safety().firstStop().reason);
+    state.SkipWithError(why.c_str());
+  }
 }
 BENCHMARK(BM_Ur5LoopStep);
 
@@ -157,8 +165,15 @@ void BM_Ur5LoopStepPredictive(benchmark::State& state) {
     robot.t_ns = t;
     const app::Ur5Cycle& c = loop.step(robot, &m, t);
     benchmark::DoNotOptimize(c.command.twist.data());
+    // The robot follows the command (the plausibility monitor checks that it does).
+    robot.tcp_twist = c.command.twist;
+    robot.tcp_twist_target = c.command.twist;
   }
-  if (loop.stopped()) state.SkipWithError("the loop stopped");
+  if (loop.stopped()) {
+    const std::string why =
+        std::string("the loop stopped: ") + control::toString(loop.safety().firstStop().reason);
+    state.SkipWithError(why.c_str());
+  }
 }
 BENCHMARK(BM_Ur5LoopStepPredictive)->Arg(8)->Arg(2);
 
