@@ -33,11 +33,25 @@ using petmoco::bench::kSysclkHz;
 using petmoco::bench::report;
 using petmoco::bench::stimulus;
 
+/// Every input but the lines and the read address at its idle value: no register write, no
+/// snapshot (the host takes one per real-time block read, once a millisecond). Unset, the ports
+/// would keep their randomized power-up values, for instance a snapshot at every cycle.
+template <class Top>
+void idleInputs(Top& t) {
+  t.reg_wen_i = 0;
+  t.reg_waddr_i = 0;
+  t.reg_wdata_i = 0;
+  t.reg_raddr_i = 0;
+  t.snap_i = 0;
+  t.snap_raddr_i = 0;
+}
+
 /// The bank (restructured or frozen) on the moving stimulus, every cycle evaluated, a register
 /// read address that changes every cycle.
 template <class Top>
 void bank8Moving(benchmark::State& state, petmoco::rtl::RtlSim<Top>& sim) {
   const auto& lines = stimulus();
+  idleInputs(sim.top());
   sim.reset(2);
   std::uint64_t cycles = 0;
   std::size_t n = 0;
@@ -91,6 +105,7 @@ void BM_RtlBank8HeadMotionSkipping(benchmark::State& state) {
   const auto& st = headMotion();
   petmoco::rtl::RtlSim<Venc_bank> sim(1);
   sim.top().skip_i = 0;
+  idleInputs(sim.top());
   sim.top().reg_raddr_i = 0x15;
   sim.reset(2);
   std::uint64_t cycles = 0, evals = 0;
@@ -116,6 +131,7 @@ template <class Top>
 void bank8HeadEveryCycle(benchmark::State& state, petmoco::rtl::RtlSim<Top>& sim) {
   constexpr std::uint64_t kHeadCycles = 1u << 22;
   const auto& st = headMotion();
+  idleInputs(sim.top());
   sim.top().reg_raddr_i = 0x15;
   sim.reset(2);
   std::uint64_t cycles = 0;
@@ -172,6 +188,11 @@ BENCHMARK(BM_ModelBank8Moving);
 void BM_RtlChannelMoving(benchmark::State& state) {
   const auto& lines = stimulus();
   petmoco::rtl::RtlSim<Venc_channel> sim(1);
+  sim.top().load_i = 0;  // no register write (as idleInputs)
+  sim.top().load_value_i = 0;
+  sim.top().ctrl_we_i = 0;
+  sim.top().ctrl_arm_i = 0;
+  sim.top().ctrl_clear_i = 0;
   sim.reset(2);
   std::uint64_t cycles = 0;
   std::size_t n = 0;

@@ -62,25 +62,25 @@ module net_classify (
 
     if (valid_i) begin
       // ---- header fields ----
-      dst_mac   = hdr48(hdr_i, EthDst);
-      etype     = hdr16(hdr_i, EthType);
-      arp_htype = hdr16(hdr_i, ArpHtype);
-      arp_ptype = hdr16(hdr_i, ArpPtype);
-      arp_hlen  = hdr8(hdr_i, ArpHlen);
-      arp_plen  = hdr8(hdr_i, ArpPlen);
-      arp_oper  = hdr16(hdr_i, ArpOper);
-      arp_tpa   = hdr32(hdr_i, ArpTpa);
-      ip_vihl   = hdr8(hdr_i, IpVihl);
-      ip_total  = hdr16(hdr_i, IpTotal);
-      ip_frag   = hdr16(hdr_i, IpFrag) & 16'h3FFF;  // MF and fragment offset
-      ip_proto  = hdr8(hdr_i, IpProto);
-      ip_src    = hdr32(hdr_i, IpSrc);
-      ip_dst    = hdr32(hdr_i, IpDst);
-      udp_dport = hdr16(hdr_i, UdpDport);
-      udp_len   = hdr16(hdr_i, UdpLen);
-      udp_cksum = hdr16(hdr_i, UdpCksum);
-      icmp_type = hdr8(hdr_i, IcmpType);
-      icmp_code = hdr8(hdr_i, IcmpCode);
+      dst_mac   = `NET_HDR(hdr_i, EthDst, 48);
+      etype     = `NET_HDR(hdr_i, EthType, 16);
+      arp_htype = `NET_HDR(hdr_i, ArpHtype, 16);
+      arp_ptype = `NET_HDR(hdr_i, ArpPtype, 16);
+      arp_hlen  = `NET_HDR(hdr_i, ArpHlen, 8);
+      arp_plen  = `NET_HDR(hdr_i, ArpPlen, 8);
+      arp_oper  = `NET_HDR(hdr_i, ArpOper, 16);
+      arp_tpa   = `NET_HDR(hdr_i, ArpTpa, 32);
+      ip_vihl   = `NET_HDR(hdr_i, IpVihl, 8);
+      ip_total  = `NET_HDR(hdr_i, IpTotal, 16);
+      ip_frag   = `NET_HDR(hdr_i, IpFrag, 16) & 16'h3FFF;  // MF and fragment offset
+      ip_proto  = `NET_HDR(hdr_i, IpProto, 8);
+      ip_src    = `NET_HDR(hdr_i, IpSrc, 32);
+      ip_dst    = `NET_HDR(hdr_i, IpDst, 32);
+      udp_dport = `NET_HDR(hdr_i, UdpDport, 16);
+      udp_len   = `NET_HDR(hdr_i, UdpLen, 16);
+      udp_cksum = `NET_HDR(hdr_i, UdpCksum, 16);
+      icmp_type = `NET_HDR(hdr_i, IcmpType, 8);
+      icmp_code = `NET_HDR(hdr_i, IcmpCode, 8);
 
       our_ip_be  = swap32(our_ip_i);
       unassigned = (our_ip_i == 32'hFFFFFFFF);
@@ -95,10 +95,14 @@ module net_classify (
       // ---- the 1394 request, at either payload offset ----
       raw    = (etype[15:10] == 6'd0);
       base   = raw ? FwBaseRaw : FwBaseUdp;
-      dest   = raw ? hdr16(hdr_i, EthPayload + FwQ0) : hdr16(hdr_i, UdpPayload + FwQ0);
-      tcode  = raw ? hdr4(hdr_i, EthPayload + FwQ0 + 3) : hdr4(hdr_i, UdpPayload + FwQ0 + 3);
-      blen   = raw ? hdr16(hdr_i, EthPayload + FwQ3) : hdr16(hdr_i, UdpPayload + FwQ3);
-      fw_gen = raw ? hdr8(hdr_i, EthPayload + FwGen) : hdr8(hdr_i, UdpPayload + FwGen);
+      dest   = raw ? `NET_HDR(hdr_i, EthPayload + FwQ0, 16)
+                   : `NET_HDR(hdr_i, UdpPayload + FwQ0, 16);
+      tcode  = raw ? `NET_HDR(hdr_i, EthPayload + FwQ0 + 3, 4)
+                   : `NET_HDR(hdr_i, UdpPayload + FwQ0 + 3, 4);
+      blen   = raw ? `NET_HDR(hdr_i, EthPayload + FwQ3, 16)
+                   : `NET_HDR(hdr_i, UdpPayload + FwQ3, 16);
+      fw_gen = raw ? `NET_HDR(hdr_i, EthPayload + FwGen, 8)
+                   : `NET_HDR(hdr_i, UdpPayload + FwGen, 8);
       node   = dest[5:0];
       bcast  = (node == 6'h3F);
       fw_len = 16'd0;  // bytes of 1394 packet after FwCtrl

@@ -92,40 +92,12 @@ localparam integer NumCounters = 22;
 localparam [43:0] MacPrefix = 44'hFA610E13940;
 
 // ---- header fields ----
-function [3:0] hdr4;  // the upper nibble of byte k
-  input [511:0] hdr;
-  input integer k;
-  hdr4 = hdr[511 - 8 * k -: 4];
-endfunction
-
-function [5:0] hdr6;  // the upper six bits of byte k
-  input [511:0] hdr;
-  input integer k;
-  hdr6 = hdr[511 - 8 * k -: 6];
-endfunction
-
-function [7:0] hdr8;
-  input [511:0] hdr;
-  input integer k;  // byte offset
-  hdr8 = hdr[511 - 8 * k -: 8];
-endfunction
-
-function [15:0] hdr16;
-  input [511:0] hdr;
-  input integer k;
-  hdr16 = hdr[511 - 8 * k -: 16];
-endfunction
-
-function [31:0] hdr32;
-  input [511:0] hdr;
-  input integer k;
-  hdr32 = hdr[511 - 8 * k -: 32];
-endfunction
-
-function [47:0] hdr48;
-  input [511:0] hdr;
-  input integer k;
-  hdr48 = hdr[511 - 8 * k -: 48];
-endfunction
+// `NET_HDR(hdr, k, w): the w bits from the top of byte k of the header register (w = 8: byte k,
+// 16/32/48: the big-endian field at k, 4/6: the upper bits of byte k). A constant part-select
+// rather than a function: Verilator gives every call of a function with a 512-bit input its own
+// 512-bit copy, cleared at every evaluation (docs/rtl.md, "Simulation-speed structure").
+`ifndef NET_HDR
+`define NET_HDR(hdr, k, w) hdr[511 - 8 * (k) -: (w)]
+`endif
 
 /* verilator lint_on UNUSEDPARAM */

@@ -126,11 +126,12 @@ module net_engine (
     snap_o    = 1'b0;
     refresh_o = 1'b0;
     if (decide) begin
-      in_node   = (via_udp_i ? hdr8(hdr_i, UdpPayload + FwQ0 + 1)
-                             : hdr8(hdr_i, EthPayload + FwQ0 + 1)) & 8'h3F;
-      in_addr   = via_udp_i ? hdr16(hdr_i, UdpPayload + FwQ2 + 2)
-                            : hdr16(hdr_i, EthPayload + FwQ2 + 2);
-      in_blen   = via_udp_i ? hdr16(hdr_i, UdpPayload + FwQ3) : hdr16(hdr_i, EthPayload + FwQ3);
+      in_node   = (via_udp_i ? `NET_HDR(hdr_i, UdpPayload + FwQ0 + 1, 8)
+                             : `NET_HDR(hdr_i, EthPayload + FwQ0 + 1, 8)) & 8'h3F;
+      in_addr   = via_udp_i ? `NET_HDR(hdr_i, UdpPayload + FwQ2 + 2, 16)
+                            : `NET_HDR(hdr_i, EthPayload + FwQ2 + 2, 16);
+      in_blen   = via_udp_i ? `NET_HDR(hdr_i, UdpPayload + FwQ3, 16)
+                            : `NET_HDR(hdr_i, EthPayload + FwQ3, 16);
       snap_o    = (action_i == ActBRead) && (in_addr == 16'd0);
       refresh_o = (action_i == ActQWrite) || (action_i == ActBWrite);
     end
@@ -546,18 +547,21 @@ module net_engine (
     end
     // The request's fields, decoded once (datapath, not reset).
     if (decide) begin
-      req_mac_q  <= hdr48(hdr_i, EthSrc);
-      req_ip_q   <= hdr32(hdr_i, IpSrc);
-      req_port_q <= hdr16(hdr_i, UdpSport);
-      ip_total_q <= hdr16(hdr_i, IpTotal);
-      icmp_ck_q  <= hdr16(hdr_i, IcmpCksum);
-      arp_sha_q  <= hdr48(hdr_i, ArpSha);
-      arp_spa_q  <= hdr32(hdr_i, ArpSpa);
-      req_tl_q   <= udp_d ? hdr6(hdr_i, UdpPayload + FwQ0 + 2) : hdr6(hdr_i, EthPayload + FwQ0 + 2);
-      req_src_q  <= udp_d ? hdr16(hdr_i, UdpPayload + FwQ1) : hdr16(hdr_i, EthPayload + FwQ1);
-      req_addr_q <= udp_d ? hdr16(hdr_i, UdpPayload + FwQ2 + 2)
-                          : hdr16(hdr_i, EthPayload + FwQ2 + 2);
-      q3_q       <= udp_d ? hdr32(hdr_i, UdpPayload + FwQ3) : hdr32(hdr_i, EthPayload + FwQ3);
+      req_mac_q  <= `NET_HDR(hdr_i, EthSrc, 48);
+      req_ip_q   <= `NET_HDR(hdr_i, IpSrc, 32);
+      req_port_q <= `NET_HDR(hdr_i, UdpSport, 16);
+      ip_total_q <= `NET_HDR(hdr_i, IpTotal, 16);
+      icmp_ck_q  <= `NET_HDR(hdr_i, IcmpCksum, 16);
+      arp_sha_q  <= `NET_HDR(hdr_i, ArpSha, 48);
+      arp_spa_q  <= `NET_HDR(hdr_i, ArpSpa, 32);
+      req_tl_q   <= udp_d ? `NET_HDR(hdr_i, UdpPayload + FwQ0 + 2, 6)
+                          : `NET_HDR(hdr_i, EthPayload + FwQ0 + 2, 6);
+      req_src_q  <= udp_d ? `NET_HDR(hdr_i, UdpPayload + FwQ1, 16)
+                          : `NET_HDR(hdr_i, EthPayload + FwQ1, 16);
+      req_addr_q <= udp_d ? `NET_HDR(hdr_i, UdpPayload + FwQ2 + 2, 16)
+                          : `NET_HDR(hdr_i, EthPayload + FwQ2 + 2, 16);
+      q3_q       <= udp_d ? `NET_HDR(hdr_i, UdpPayload + FwQ3, 32)
+                          : `NET_HDR(hdr_i, EthPayload + FwQ3, 32);
     end
   end
 

@@ -45,8 +45,13 @@ bool RtlBoard::exchange(const std::uint8_t* frame, std::size_t len,
                         std::vector<CoreFrame>& replies) {
   sim_.send(std::vector<std::uint8_t>(frame, frame + len));
   bool idle = false;
+  std::uint64_t hold_end = cycle();  // the lines driven hold before this cycle
   for (std::uint64_t i = 0; i < kExchangeBound && !idle; ++i) {
-    drive(lines_->linesAt(cycle()));
+    const std::uint64_t now = cycle();
+    if (now >= hold_end) {  // look the lines up only where they may change
+      drive(lines_->linesAt(now));
+      hold_end = std::max(lines_->holdUntil(now), now + 1);
+    }
     sim_.tick();
     idle = sim_.idle();
   }
