@@ -55,6 +55,13 @@ module board_core #(
   output wire        wdog_timeout_o
 );
 
+  // ---- board id ----
+  // Registered: the id is static (switches), and a register keeps the logic it feeds (status word,
+  // node and MAC match, reply bytes) out of Verilator's input-combinational pass, which would
+  // otherwise recompute it before and after every edge (docs/rtl.md, "Simulation-speed structure").
+  reg [3:0] board_id_q;
+  always @(posedge clk_i) board_id_q <= board_id_i;
+
   // ---- network ----
   wire        bus_we, bus_re, bus_rt, snap, refresh, stat_rx, stat_tx, stat_fw, stat_fw_udp;
   wire        assign_ip, net_idle;
@@ -66,7 +73,7 @@ module board_core #(
   net_core u_net (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
-    .board_id_i    (board_id_i),
+    .board_id_i    (board_id_q),
     .our_ip_i      (our_ip),
     .drops_i       (drops),
     .s_rx_tdata    (s_rx_tdata),
@@ -116,7 +123,7 @@ module board_core #(
     .clk_i          (clk_i),
     .rst_i          (rst_i),
     .skip_i         (skip_i),
-    .board_id_i     (board_id_i),
+    .board_id_i     (board_id_q),
     .enc_a_i        (enc_a_i),
     .enc_b_i        (enc_b_i),
     .enc_i_i        (enc_i_i),
