@@ -8,8 +8,8 @@
 #include <cstdint>
 
 #include "petmoco/control/io.hpp"
-#include "petmoco/filter/edge_timing_kalman.hpp"
 #include "petmoco/control/plausibility.hpp"
+#include "petmoco/filter/edge_timing_kalman.hpp"
 #include "petmoco/filter/moving_average.hpp"
 #include "petmoco/kin/forward_kinematics.hpp"
 #include "petmoco/rt/latest_value.hpp"
