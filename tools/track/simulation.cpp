@@ -83,6 +83,11 @@ SimSummary runSimulation(SimOptions o, const std::atomic<bool>& stop) {
   }
   const double length = o.lab.head.samples.back().t - o.lab.head.samples.front().t;
   const double duration = o.duration_s > 0.0 ? o.duration_s : length;
+  // The UR3 replays one step per sample, at the file's own rate.
+  std::fprintf(stderr,
+               "petmoco-track: head trajectory %s: %zu samples at %.6g Hz (%.3f s), "
+               "replayed at its rate\n",
+               o.trajectory_path.c_str(), o.lab.head.samples.size(), o.lab.head.rate_hz, length);
   if (duration > length + 1e-9) {
     std::fprintf(stderr,
                  "petmoco-track: warning: --duration %.3f s is past the trajectory's end (%.3f s); "

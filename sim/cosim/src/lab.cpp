@@ -268,6 +268,9 @@ struct Phases {
   std::array<double, kin::kNumStrings> drum;
 };
 
+/// The replay's period in board cycles: the trajectory's own rate (a 60 Hz capture: 819200).
+double replayPeriodCycles(double rate_hz) { return kSysclkHz / rate_hz; }
+
 Phases drawPhases(std::uint32_t seed) {
   std::mt19937 rng(seed);
   Phases p{};
@@ -275,7 +278,7 @@ Phases drawPhases(std::uint32_t seed) {
   // a read's exchange is always over before the UR5 loop looks at the measurement.
   p.ur5 = kCyclesPerMs * (1 + draw(rng, 8)) + 2458 + draw(rng, kCyclesPerMs - 2 * 2458);
   p.ur3 = kCyclesPerMs + draw(rng, kUrPeriodCycles);
-  p.replay = kCyclesPerMs + draw(rng, 819200);
+  p.replay = draw(rng, 819200);  // in 1/819200 of the replay period (a 60 Hz period in cycles)
   for (double& d : p.drum) d = static_cast<double>(draw(rng, 3'000'000)) * 1e-3;
   return p;
 }
@@ -295,14 +298,23 @@ Lab::Lab(LabConfig config)
   if (config_.head.samples.size() < 2 || !(config_.head.rate_hz > 0.0)) {
     throw ConfigError("lab: the head trajectory needs at least two samples and a rate");
   }
+  // The UR3 takes one replay command per sample: at most one per controller period of 2 ms
+  // (e-Series), and not slower than 1 Hz.
+  if (!(config_.head.rate_hz >= 1.0 && config_.head.rate_hz <= 500.0)) {
+    throw ConfigError("lab: the head trajectory's rate must be 1..500 Hz, got " +
+                      std::to_string(config_.head.rate_hz) + " Hz");
+  }
   if (config_.knot_cycles < 64 || config_.knot_cycles > ur5_.period) {
     throw ConfigError("lab: knot_cycles must be 64..(the UR5 period in cycles)");
   }
   if (config_.ur5_interface == RobotInterface::kRtde && !(config_.rtde_watchdog_hz > 0.0)) {
     throw ConfigError("lab: the RTDE watchdog frequency must be > 0");
   }
+  replay_period_cycles_ = replayPeriodCycles(config_.head.rate_hz);
   const Phases phases = drawPhases(config_.seed);
-  replay_phase_ = phases.replay;
+  replay_phase_ =
+      kCyclesPerMs + static_cast<std::uint64_t>(std::llround(static_cast<double>(phases.replay) /
+                                                             819200.0 * replay_period_cycles_));
   config_.replay.period_s = 1.0 / config_.head.rate_hz;
 
   // The plant: six strings on channels 1-6 (drum angle drawn per string), 7 and 8 unused.
@@ -413,7 +425,9 @@ void Lab::extendPlant(std::uint64_t /*cycle*/) {
 void Lab::advanceUr3To(std::uint64_t cycle) {
   while (ur3_.known < cycle) {
     const std::uint64_t packet_at = ur3_.packetCycle(ur3_.next_packet);
-    const std::uint64_t replay_at = replay_phase_ + next_replay_ * 819200;
+    const std::uint64_t replay_at =
+        replay_phase_ + static_cast<std::uint64_t>(std::llround(static_cast<double>(next_replay_) *
+                                                                replay_period_cycles_));
     if (packet_at <= replay_at) {
       ur3_.deliverNext();
       if (ur3_observer_ != nullptr) {

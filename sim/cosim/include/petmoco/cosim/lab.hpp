@@ -299,8 +299,9 @@ class Lab {
   std::unique_ptr<control::HeadReplayController> replay_;
   std::unique_ptr<app::HeadReplayLoop> replay_loop_;
   std::uint64_t replay_phase_ = 0;
-  std::uint64_t next_replay_ = 0;  ///< index of the next replay step
-  std::uint64_t next_read_ = 1;    ///< index of the next encoder read (at k ms)
+  double replay_period_cycles_ = 0.0;  ///< board cycles per trajectory sample (its own rate)
+  std::uint64_t next_replay_ = 0;      ///< index of the next replay step
+  std::uint64_t next_read_ = 1;        ///< index of the next encoder read (at k ms)
   std::uint64_t next_ur5_ = 0;
   std::array<double, plant::kNumChannels> idle_lengths_{};
   LabStats stats_;
