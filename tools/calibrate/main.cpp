@@ -13,6 +13,7 @@
 #include "petmoco/kin/calibration.hpp"
 #include "petmoco/kin/calibration_log.hpp"
 #include "petmoco/version.hpp"
+#include "tool_main.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -46,12 +47,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-calibrate", app, e);
   }
   if (report_path.empty()) report_path = out_path + ".md";
   if (json_path.empty()) json_path = out_path + ".json";
-  try {
+  // Every exception is caught and named (exit 1); stdout's writes are checked at the end.
+  return petmoco::tools::guardedMain("petmoco-calibrate", [&]() -> int {
     if (geometry_path.empty()) geometry_path = petmoco::kin::StringPlatform::proposedGeometryPath();
     const petmoco::kin::StringPlatform initial = petmoco::kin::StringPlatform::load(geometry_path);
     const petmoco::kin::CalibrationLog log = petmoco::kin::CalibrationLog::load(log_path);
@@ -80,11 +81,5 @@ int main(int argc, char** argv) {
     for (const std::string& w : report.warnings)
       std::cerr << "petmoco-calibrate: warning: " << w << "\n";
     return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "petmoco-calibrate: " << e.what() << "\n";
-    return 1;
-  } catch (...) {
-    std::cerr << "petmoco-calibrate: unknown error\n";
-    return 1;
-  }
+  });
 }

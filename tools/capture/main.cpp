@@ -96,8 +96,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-capture", app, e);
   }
   if (iface.empty() && read_file.empty()) {
     std::cerr << "petmoco-capture: give -i IFACE or -r FILE (see --help)\n";

@@ -4,4 +4,4 @@
 add_library(petmoco_tool_common STATIC tool_main.cpp output_file.cpp)
 add_library(petmoco::tool_common ALIAS petmoco_tool_common)
 target_include_directories(petmoco_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(petmoco_tool_common PUBLIC petmoco::host PRIVATE petmoco::options)
+target_link_libraries(petmoco_tool_common PUBLIC petmoco::host CLI11::CLI11 PRIVATE petmoco::options)

@@ -20,6 +20,20 @@ bool flushStdout() noexcept {
   return ok;
 }
 
+int exitAfterParse(const char* tool, const CLI::App& app, const CLI::ParseError& e) noexcept {
+  int rc = kExitUsage;
+  try {
+    rc = app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (...) {
+    rc = kExitFailure;
+  }
+  if (!flushStdout()) {
+    std::fprintf(stderr, "%s: writing standard output failed\n", tool);
+    if (rc == kExitOk) rc = kExitFailure;
+  }
+  return rc;
+}
+
 bool sameFile(const std::string& a, const std::string& b) noexcept {
   struct stat sa {};
   struct stat sb {};

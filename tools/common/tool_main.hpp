@@ -3,6 +3,7 @@
 // checked at the end, and the exit codes (0 ok, 1 runtime failure, 2 usage error).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -38,6 +39,11 @@ int guardedMain(const char* tool, Body&& body) noexcept {
   }
   return rc;
 }
+
+/// What a tool returns when CLI11's parse throws: prints what CLI11 prints (the help, the version,
+/// or the usage error) and returns 0 for --help/--version, 2 for a usage error, and 1 if the help
+/// or version could not be written to stdout (/dev/full, a closed pipe).
+int exitAfterParse(const char* tool, const CLI::App& app, const CLI::ParseError& e) noexcept;
 
 /// True if both paths name the same existing file (same device and inode; hard links and
 /// symlinks included). False if either does not exist.

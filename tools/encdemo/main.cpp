@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-encdemo", app, e);
   }
 
   return petmoco::tools::guardedMain("petmoco-encdemo", [&] {

@@ -13,7 +13,8 @@ target_link_libraries(petmoco_experiments PUBLIC petmoco::sim_cosim petmoco::sim
                       petmoco_calibrate_report petmoco::host
                       PRIVATE petmoco::options)
 add_executable(petmoco-experiment main.cpp)
-target_link_libraries(petmoco-experiment PRIVATE petmoco_experiments CLI11::CLI11 petmoco::options)
+target_link_libraries(petmoco-experiment PRIVATE petmoco_experiments petmoco::tool_common CLI11::CLI11
+                      petmoco::options)
 install(TARGETS petmoco-experiment RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Found at run time beside the program (build/share/petmoco, <prefix>/share/petmoco) or --data-dir.
 petmoco_ship_data(tools/experiment/plot_experiment.py)

@@ -15,6 +15,7 @@
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
 #include "report.hpp"
+#include "tool_main.hpp"
 
 namespace ex = petmoco::experiment;
 
@@ -90,31 +91,32 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-experiment", app, e);
   }
-  std::vector<const ex::Experiment*> selected;
-  for (const ex::Experiment& e : ex::registry()) {
-    if (name == "all" || e.name == name) selected.push_back(&e);
-  }
-  if (selected.empty()) {
-    std::fprintf(stderr, "petmoco-experiment: unknown experiment '%s'\n%s\n", name.c_str(),
-                 app.help().c_str());
-    return 2;
-  }
-  petmoco::cosim::parseFirmware(firmware, o.firmware);
-  petmoco::tools::applyCompensationOptions(ctl, o.ur5, o.encoder);
-  petmoco::tools::applyRobotSimOptions(robots, o.robot);
-  petmoco::cosim::parseRobotInterface(robots.robot_interface, o.robot_interface);
-  o.sine_axis = sine_axis[0];
-  o.ramp_axis = ramp_axis[0];
-  o.plots = !no_plots;
-  o.progress = !quiet;
-  std::string command = "petmoco-experiment";
-  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  // Every exception is caught and named (exit 1); stdout's writes are checked at the end.
+  return petmoco::tools::guardedMain("petmoco-experiment", [&]() -> int {
+    std::vector<const ex::Experiment*> selected;
+    for (const ex::Experiment& e : ex::registry()) {
+      if (name == "all" || e.name == name) selected.push_back(&e);
+    }
+    if (selected.empty()) {
+      std::fprintf(stderr, "petmoco-experiment: unknown experiment '%s'\n%s\n", name.c_str(),
+                   app.help().c_str());
+      return 2;
+    }
+    petmoco::cosim::parseFirmware(firmware, o.firmware);
+    petmoco::tools::applyCompensationOptions(ctl, o.ur5, o.encoder);
+    petmoco::tools::applyRobotSimOptions(robots, o.robot);
+    petmoco::cosim::parseRobotInterface(robots.robot_interface, o.robot_interface);
+    o.sine_axis = sine_axis[0];
+    o.ramp_axis = ramp_axis[0];
+    o.plots = !no_plots;
+    o.progress = !quiet;
+    std::string command = "petmoco-experiment";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 
-  int rc = 0;
-  ex::Report report;
-  try {
+    int rc = 0;
+    ex::Report report;
     if (o.firmware == petmoco::cosim::Firmware::kRtl && !petmoco::cosim::rtlAvailable()) {
       throw petmoco::ConfigError("--firmware rtl: the RTL is not in this build");
     }
@@ -134,18 +136,8 @@ int main(int argc, char** argv) {
       }
     }
     report.write(o.out_dir, "petmoco-experiment " + name);
-  } catch (const std::exception& err) {
-    std::fprintf(stderr, "petmoco-experiment: %s\n", err.what());
-    return 1;
-  } catch (...) {
-    std::fprintf(stderr, "petmoco-experiment: unknown exception\n");
-    return 1;
-  }
-  std::printf("%s\n", report.sideBySide().c_str());
-  std::printf("report: %s/report.md\n", o.out_dir.c_str());
-  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
-    std::fprintf(stderr, "petmoco-experiment: writing standard output failed\n");
-    return 1;
-  }
-  return rc;
+    std::printf("%s\n", report.sideBySide().c_str());
+    std::printf("report: %s/report.md\n", o.out_dir.c_str());
+    return rc;
+  });
 }

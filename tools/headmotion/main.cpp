@@ -99,8 +99,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-headmotion", app, e);
   }
 
   const std::map<std::string, motion::MarkerFormat> formats = {

@@ -158,8 +158,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-regs", app, e);
   }
   std::uint16_t address = 0;
   std::uint32_t value = 0;

@@ -25,6 +25,7 @@
 #include "petmoco/rt/periodic_task.hpp"
 #include "petmoco/ur/rt_client.hpp"
 #include "petmoco/version.hpp"
+#include "tool_main.hpp"
 
 namespace {
 
@@ -84,12 +85,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-replay", app, e);
   }
   loop_cfg.stale_ns = static_cast<std::int64_t>(std::llround(stale_ms * 1e6));
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  try {
+  // Every exception is caught and named (exit 1); stdout's writes are checked at the end.
+  return petmoco::tools::guardedMain("petmoco-replay", [&]() -> int {
     if (trajectory.empty()) trajectory = petmoco::tools::defaultTrajectoryPath(data_dir);
     petmoco::motion::Trajectory tr = petmoco::motion::readTrajectoryCsv(trajectory);
     if (tr.samples.size() < 2) throw petmoco::ConfigError(trajectory + ": needs two samples");
@@ -162,11 +164,5 @@ int main(int argc, char** argv) {
                  loop.stopped() ? ", STOPPED: the robot's stream went stale" : "");
     if (!sent) throw petmoco::NetworkError("the final stopl could not be sent");
     return loop.stopped() ? 1 : 0;
-  } catch (const std::exception& e) {
-    std::cerr << "petmoco-replay: " << e.what() << "\n";
-    return 1;
-  } catch (...) {
-    std::cerr << "petmoco-replay: unknown exception\n";
-    return 1;
-  }
+  });
 }

@@ -128,8 +128,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-track", app, e);
   }
   petmoco::tools::applyCompensationOptions(ctl, sim.lab.ur5, sim.lab.encoder);
   petmoco::tools::applyRobotSimOptions(robots, sim.lab.ur3_robot);

@@ -98,11 +98,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-ursim", app, e);
   }
   if (version_opt->count() > 0 && sw_version.empty()) {
     std::cout << "petmoco-ursim " << petmoco::versionString() << "\n";
+    if (!petmoco::tools::flushStdout()) {
+      std::cerr << "petmoco-ursim: writing standard output failed\n";
+      return 1;
+    }
     return 0;
   }
   if (!petmoco::ursim::parseRobotModel(robot, cfg.controller.robot)) return 2;

@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return petmoco::tools::exitAfterParse("petmoco-vboard", app, e);
   }
   cfg.port = static_cast<std::uint16_t>(port);
   petmoco::cosim::parseFirmware(model, cfg.backend);

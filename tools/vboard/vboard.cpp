@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -225,6 +226,10 @@ VirtualBoard::VirtualBoard(const VboardConfig& config)
       throw ConfigError("petmoco-vboard: cannot write pcap " + config_.pcap_path + ": " +
                         pcap_geterr(impl_->pcap));
     }
+    // The file header reaches the file now: a full disk or /dev/full fails before the board runs.
+    if (pcap_dump_flush(impl_->dumper) != 0) {
+      throw ConfigError("petmoco-vboard: cannot write pcap " + config_.pcap_path);
+    }
   }
 }
 
@@ -349,7 +354,10 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
       stats_.core_counters_valid = true;
     }
   }
-  if (im.dumper != nullptr) pcap_dump_flush(im.dumper);
+  if (im.dumper != nullptr &&
+      (pcap_dump_flush(im.dumper) != 0 || std::ferror(pcap_dump_file(im.dumper)) != 0)) {
+    throw ConfigError("petmoco-vboard: writing pcap " + config_.pcap_path + " failed");
+  }
 }
 
 std::string formatSaturating16(std::uint16_t value) {

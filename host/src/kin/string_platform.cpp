@@ -357,7 +357,8 @@ void StringPlatform::save(const std::string& path) const {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw ConfigError(path + ": cannot open for writing");
   out << toConfigText();
-  if (!out.flush()) throw ConfigError(path + ": write failed");
+  out.close();
+  if (!out) throw ConfigError(path + ": write failed");
 }
 
 StringPlatform StringPlatform::proposedGeometry() {
