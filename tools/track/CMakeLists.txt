@@ -36,10 +36,12 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
   # Alone (not next to other tests): three processes and real-time pacing.
   set_tests_properties(petmoco_track.e2e_vboard_ursim PROPERTIES LABELS "tools;tools/track" TIMEOUT 30 RUN_SERIAL TRUE)
   # The stops of docs/safety.md end to end: a lost robot stream, a stall held until `clear`.
-  foreach(mode lost clear)
+  foreach(mode lost clear log)
     set(name petmoco_track.robot_stream_lost)
     if(mode STREQUAL "clear")
       set(name petmoco_track.stop_holds_until_clear)
+    elseif(mode STREQUAL "log")
+      set(name petmoco_track.log_refused_or_full_stops)
     endif()
     add_test(NAME ${name}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_test.sh $<TARGET_FILE:petmoco-track>

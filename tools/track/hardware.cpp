@@ -75,6 +75,12 @@ class StreamedLog {
   rt::SpscQueue<EncoderRow, 4096>& encoder() { return encoder_q_; }
   rt::SpscQueue<Ur5Row, 1024>& ur5() { return ur5_q_; }
   rt::SpscQueue<RobotRow, 1024>& ur3() { return ur3_q_; }
+  /// Rows lost so far: dropped because the writer fell behind, or not written (a write failed).
+  /// Any loss stops the robot (kLogFailed): a run is never recorded with holes.
+  std::uint64_t lost() const noexcept {
+    return encoder_q_.dropped() + ur5_q_.dropped() + ur3_q_.dropped() +
+           (write_failed_.load() ? 1 : 0);
+  }
   /// Writes what is left and closes. @throws ConfigError if a write failed or rows were dropped.
   void finish() {
     stopThread();
@@ -94,19 +100,28 @@ class StreamedLog {
     if (thread_.joinable()) thread_.join();
   }
   void drain() {
+    bool ok = true;
     EncoderRow e;
-    while (encoder_q_.pop(e))
-      app::logEncoder(encoder_, e.t_ns, e.ok, e.sample, e.measurement, cpm_);
+    while (encoder_q_.pop(e)) {
+      ok = app::logEncoder(encoder_, e.t_ns, e.ok, e.sample, e.measurement, cpm_) && ok;
+    }
     Ur5Row u;
-    while (ur5_q_.pop(u)) app::logUr5(ur5_, u.cycle, u.robot, true);
+    while (ur5_q_.pop(u)) ok = app::logUr5(ur5_, u.cycle, u.robot, true) && ok;
     RobotRow r;
     while (ur3_q_.pop(r)) {
-      if (ur3_) app::logRobot(*ur3_, r.t_ns, r.robot);
+      if (ur3_) ok = app::logRobot(*ur3_, r.t_ns, r.robot) && ok;
     }
+    if (!ok) write_failed_ = true;
   }
   void loop() {
+    // Flushed every 100 ms: a full disk shows within a few cycles, and the files hold the run
+    // up to the last 0.1 s if the process is killed.
+    int n = 0;
     while (!done_.load()) {
       drain();
+      if (++n % 10 == 0 && !(encoder_.flush() && ur5_.flush() && (!ur3_ || ur3_->flush()))) {
+        write_failed_ = true;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -118,6 +133,7 @@ class StreamedLog {
   rt::SpscQueue<Ur5Row, 1024> ur5_q_;
   rt::SpscQueue<RobotRow, 1024> ur3_q_;
   std::atomic<bool> done_{false};
+  std::atomic<bool> write_failed_{false};
   std::thread thread_;
 };
 
@@ -267,6 +283,13 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
         stop_cycles = 0;
       } else {
         std::fprintf(stderr, "petmoco-track: clear: no stop is latched\n");
+      }
+    }
+    // A log that loses rows stops the robot (a clear does not help: the stop comes back).
+    if (log && !loop.stopped()) {
+      if (const std::uint64_t lost = log->lost(); lost > 0) {
+        loop.reportStop(control::SafetyEvent{now, control::SafetyReason::kLogFailed,
+                                             static_cast<double>(lost), 0.0});
       }
     }
     const bool was_stopped = loop.stopped();

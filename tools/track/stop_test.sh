@@ -6,6 +6,10 @@
 #   stop_test.sh TRACK VBOARD URSIM DIR clear  petmoco-track is stopped (SIGSTOP) for 0.5 s: the stall
 #                                              latches a stop that holds until `clear` is typed at
 #                                              its input; then it moves again; `stop` ends it (1).
+#   stop_test.sh TRACK VBOARD URSIM DIR log    a log that cannot be written: refused before any
+#                                              motion (exit 1, no script reaches the robot); a log
+#                                              that fills up during the run (a file size limit)
+#                                              stops the robot ("log write failed", exit 1).
 set -euo pipefail
 track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5
 rm -rf "$dir"
@@ -16,7 +20,7 @@ vb=$!
 us=$!
 tr=
 cleanup() {
-  kill -CONT $us 2>/dev/null || true
+  [ -n "$us" ] && kill -CONT $us 2>/dev/null || true
   [ -n "$tr" ] && kill -CONT "$tr" 2>/dev/null && kill "$tr" 2>/dev/null
   kill $vb $us 2>/dev/null || true
 }
@@ -64,7 +68,39 @@ if [ "$mode" = lost ]; then
   exit 0
 fi
 
-[ "$mode" = clear ] || { echo "mode: lost or clear" >&2; exit 2; }
+if [ "$mode" = log ]; then
+  # 1. encoder.csv is /dev/full: the header cannot be written, the run is refused at once.
+  mkdir -p "$dir/full"
+  ln -s /dev/full "$dir/full/encoder.csv"
+  full_args=("${args[@]}")
+  full_args[${#full_args[@]}-1]="$dir/full"
+  rc=0
+  "$track" "${full_args[@]}" --duration 5 </dev/null >"$dir/track_full.out" 2>&1 || rc=$?
+  cat "$dir/track_full.out"
+  [ "$rc" = 1 ]
+  grep -q "cannot write $dir/full/encoder.csv" "$dir/track_full.out"
+  if grep -q "UR5 loop" "$dir/track_full.out"; then echo "the loop ran"; exit 1; fi
+  # 2. Files may not grow past 256 KiB (SIGXFSZ ignored, so a write fails with EFBIG instead):
+  #    the rows that no longer fit stop the robot within the writer's flush (0.1 s).
+  rc=0
+  (trap '' XFSZ; ulimit -f 512; exec "$track" "${args[@]}" --duration 20 </dev/null \
+    >"$dir/track.out" 2>&1) || rc=$?
+  cat "$dir/track.out"
+  echo "exit $rc"
+  [ "$rc" = 1 ]
+  grep -q 'STOP log write failed' "$dir/track.out"
+  # The robot moved before the log filled (encoder.csv reached the limit), then it stopped.
+  [ "$(speedl)" -gt 50 ]
+  grep -q "writing $dir/log/encoder.csv failed" "$dir/track.out"
+  # petmoco-ursim received scripts from the second run only (speedl and the final stops).
+  kill -INT $us
+  wait $us || true
+  us=
+  cat "$dir/ursim.out"
+  exit 0
+fi
+
+[ "$mode" = clear ] || { echo "mode: lost, clear or log" >&2; exit 2; }
 mkfifo "$dir/console"
 "$track" "${args[@]}" --duration 25 <"$dir/console" >"$dir/track.out" 2>&1 &
 tr=$!

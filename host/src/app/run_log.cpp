@@ -179,7 +179,9 @@ CsvFile::CsvFile(const std::string& path, const std::string& header)
   if (file_ == nullptr) {
     throw ConfigError("cannot create " + path + ": " + std::strerror(errno));
   }
-  if (std::fprintf(file_, "%s\n", header.c_str()) < 0) {
+  // The header reaches the file now: a full disk or an unwritable device fails here, before
+  // anything runs, not at the end.
+  if (std::fprintf(file_, "%s\n", header.c_str()) < 0 || std::fflush(file_) != 0) {
     std::fclose(file_);
     file_ = nullptr;
     throw ConfigError("cannot write " + path + ": " + std::strerror(errno));
@@ -213,6 +215,12 @@ bool CsvFile::write(const CsvRow& r) {
   }
   ++rows_;
   return true;
+}
+
+bool CsvFile::flush() {
+  if (file_ == nullptr) return ok_;
+  if (std::fflush(file_) != 0) ok_ = false;
+  return ok_;
 }
 
 void CsvFile::close() {

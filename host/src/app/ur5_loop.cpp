@@ -2,8 +2,8 @@
 // The 125 Hz UR5 loop: safety checks, equation 1, command limits, speedl or stop.
 #include "petmoco/app/ur5_loop.hpp"
 
-#include <limits>
 #include <cmath>
+#include <limits>
 
 namespace petmoco::app {
 namespace {
@@ -46,6 +46,8 @@ bool Ur5Loop::operatorClear(std::int64_t now_ns) noexcept {
 void Ur5Loop::requestStop(std::int64_t now_ns) noexcept {
   safety_.report(control::SafetyEvent{now_ns, SafetyReason::kOperatorStop, 0.0, 0.0});
 }
+
+void Ur5Loop::reportStop(const control::SafetyEvent& event) noexcept { safety_.report(event); }
 
 const Ur5Cycle& Ur5Loop::step(const control::RobotState& robot,
                               const control::HeadMeasurement* measurement,

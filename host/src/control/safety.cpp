@@ -56,6 +56,8 @@ const char* toString(SafetyReason reason) noexcept {
       return "loop stalled";
     case SafetyReason::kRobotTimeJump:
       return "robot packets skipped";
+    case SafetyReason::kLogFailed:
+      return "log write failed";
     case SafetyReason::kStringLengthOutOfRange:
       return "string length out of range";
     case SafetyReason::kStringRateOutOfRange:

@@ -4,5 +4,5 @@
 # allocation_test.cpp replaces the global operator new of this executable to count allocations.
 petmoco_add_test(petmoco_test_host_app
   SOURCES encoder_interface_test.cpp ur5_loop_test.cpp allocation_test.cpp
-          adapters_test.cpp count_rate_firmware_test.cpp
+          adapters_test.cpp count_rate_firmware_test.cpp run_log_test.cpp
   LIBS petmoco::host petmoco::sim_cosim)

@@ -223,6 +223,26 @@ TEST(Ur5Loop, StallLongerThanTheStaleLimitLatchesUntilTheOperatorClears) {
 
 // Packets are counted from the robot's own clock: one lost packet is counted and tolerated; a
 // jump beyond the stale limit (a burst read after a stall, packets skipped) stops.
+TEST(Ur5Loop, AStopTheApplicationReportsLatchesAndIsLoggedWithItsValue) {
+  // petmoco-track reports a log that lost rows (kLogFailed): the loop stops at once and stays
+  // stopped with fresh, healthy inputs.
+  Ur5Loop loop;
+  std::int64_t t = 100 * kMs;
+  control::HeadMeasurement m = measurement(t);
+  ASSERT_EQ(loop.step(readyRobot(t), &m, t).command.kind, RobotCommand::Kind::kSpeedl);
+  loop.reportStop(control::SafetyEvent{t + kMs, SafetyReason::kLogFailed, 3.0, 0.0});
+  for (int k = 0; k < 50; ++k) {
+    t += 8 * kMs;
+    m.t_ns = t;
+    ASSERT_EQ(loop.step(readyRobot(t), &m, t).command.kind, RobotCommand::Kind::kStop) << k;
+  }
+  EXPECT_EQ(loop.safety().firstStop().reason, SafetyReason::kLogFailed);
+  EXPECT_EQ(loop.safety().firstStop().value, 3.0);
+  EXPECT_EQ(firstLoggedStop(loop), SafetyReason::kLogFailed);
+  EXPECT_TRUE(control::isStop(SafetyReason::kLogFailed));
+  EXPECT_STREQ(control::toString(SafetyReason::kLogFailed), "log write failed");
+}
+
 TEST(Ur5Loop, RobotClockCountsMissedPacketsAndAJumpBeyondTheStaleLimitStops) {
   Ur5Loop loop;
   std::int64_t t = 0;

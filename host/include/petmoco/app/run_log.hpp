@@ -40,7 +40,8 @@ class CsvRow {
 /// One CSV file: created with its header line, rows appended, every write checked.
 class CsvFile {
  public:
-  /// @throws ConfigError naming the path if it cannot be created or the header not written.
+  /// @throws ConfigError naming the path if it cannot be created or the header not written
+  ///         (the header is flushed: a full disk fails here).
   CsvFile(const std::string& path, const std::string& header);
   ~CsvFile();
   CsvFile(const CsvFile&) = delete;
@@ -52,6 +53,9 @@ class CsvFile {
   /// One built row (its field count must match the header's; a mismatch is a failed write).
   bool write(const CsvRow& row);
   std::size_t columns() const noexcept { return columns_; }
+  /// Flushes what is buffered to the file. False (and ok() false) if it or an earlier write
+  /// failed.
+  bool flush();
   /// Flushes and closes. @throws ConfigError naming the path if a write, the flush or the close
   /// failed. Later calls do nothing.
   void close();

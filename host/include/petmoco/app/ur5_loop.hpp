@@ -6,8 +6,8 @@
 #include <cstdint>
 
 #include "petmoco/control/compensation.hpp"
-#include "petmoco/control/predictive.hpp"
 #include "petmoco/control/plausibility.hpp"
+#include "petmoco/control/predictive.hpp"
 #include "petmoco/control/safety.hpp"
 #include "petmoco/rt/clock.hpp"
 #include "petmoco/rt/latest_value.hpp"
@@ -80,6 +80,8 @@ class Ur5Loop {
 
   /// Latches an operator stop (Ctrl-C).
   void requestStop(std::int64_t now_ns) noexcept;
+  /// Latches a stop the application detected (e.g. kLogFailed), logged like the loop's own.
+  void reportStop(const control::SafetyEvent& event) noexcept;
   /// The operator's explicit clear of a latched stop (never called by the library itself):
   /// logs it, forgets the stop, the stall and plausibility history and the last command, so
   /// that motion restarts from rest within the acceleration limit. If the cause persists the

@@ -32,6 +32,7 @@ enum class SafetyReason : std::uint8_t {
   kLoopStall,             ///< The loop did not run for longer than the stale limit (host stall).
   kRobotTimeJump,         ///< The robot's own clock advanced more than the stale limit between
                           ///< two cycles: packets were skipped.
+  kLogFailed,             ///< The run's log could not be written (value: rows lost).
   // Plausibility (docs/safety.md): the measurement against physics and the robot's own motion.
   kStringLengthOutOfRange,  ///< A string length outside its physical range.
   kStringRateOutOfRange,    ///< A string rate beyond the physical limit.
