@@ -17,3 +17,5 @@ if(PETMOCO_SANITIZE)
                          -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   target_link_options(petmoco_options INTERFACE -fsanitize=${PETMOCO_SANITIZE})
 endif()
+# compile_commands.json in the build folder, for tools/tidy.sh (clang-tidy) and editors.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)

@@ -59,7 +59,7 @@ std::uint16_t portAfter(const std::string& out, const std::string& marker) {
 /// state.range(0) quadlet reads (VERSION, one every 2 ms) against a vboard with backend `model`;
 /// counts the reads slower than the stock host's 20 ms and than the default discovery timeout.
 void BM_DiscoveryReadRtt(benchmark::State& state, const char* model) {
-  test::ChildProcess vboard({PETMOCO_VBOARD_EXE, "--model", model, "--port", "0"});
+  test::ChildProcess vboard({PETMOCO_VBOARD_EXE, "--firmware", model, "--port", "0"});
   if (!vboard.waitFor("listening on", 60.0)) {
     state.SkipWithError("petmoco-vboard did not start");
     return;
@@ -108,7 +108,7 @@ BENCHMARK_CAPTURE(BM_DiscoveryReadRtt, rtl, "rtl")
 /// the 1 kHz encoder interface on vboard (`model`) and a 125 Hz loop paced by ursim's packets
 /// that records, at every packet, the newest measurement's age and the gap since the last packet.
 void BM_MeasurementAge(benchmark::State& state, const char* model) {
-  test::ChildProcess vboard({PETMOCO_VBOARD_EXE, "--model", model, "--port", "0"});
+  test::ChildProcess vboard({PETMOCO_VBOARD_EXE, "--firmware", model, "--port", "0"});
   test::ChildProcess ursim({PETMOCO_URSIM_EXE, "--rt-port", "0", "--dashboard-port", "0", "-q"});
   if (!vboard.waitFor("listening on", 60.0) || !ursim.waitFor("dashboard", 30.0)) {
     state.SkipWithError("petmoco-vboard or petmoco-ursim did not start");

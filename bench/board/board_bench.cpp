@@ -88,8 +88,8 @@ double percentile(std::vector<double> v, double p) {
 
 /// state.range(0) reads paced at 1 kHz against a vboard child with the given backend.
 void BM_ReadFeedbackVboard(benchmark::State& state, const char* model) {
-  petmoco::test::ChildProcess vboard(
-      {PETMOCO_VBOARD_EXE, "--model", model, "--port", "0", "--sine", "2,4,6,8,10,12,14,16"});
+  petmoco::test::ChildProcess vboard({PETMOCO_VBOARD_EXE, "--firmware", model, "--port", "0",
+                                      "--amplitudes", "2,4,6,8,10,12,14,16"});
   if (!vboard.waitFor("listening on", 30.0)) {
     state.SkipWithError("petmoco-vboard did not start");
     return;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // petmoco::proto / ::net benchmarks: 60-quadlet feedback encode/decode (goal < 200 ns), the CRC,
 // reply decode, and a whole block read over the in-process transport and loopback UDP, with heap
-// allocations per call counted by replacing the global operator new (goal 0).
+// allocations per call counted by the tests' counting operator new (tests/support, goal 0).
 #include <arpa/inet.h>
 #include <benchmark/benchmark.h>
 #include <netinet/in.h>
@@ -9,9 +9,6 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <thread>
 #include <vector>
 
@@ -20,22 +17,7 @@
 #include "petmoco/proto/crc.hpp"
 #include "petmoco/proto/packet.hpp"
 #include "petmoco/proto/rt_block.hpp"
-
-namespace {
-// Counted per thread, so that the UDP responder thread's own work is not charged to the client.
-thread_local std::uint64_t t_allocations = 0;
-}  // namespace
-
-// GCC cannot see that the replaced operator new below uses malloc, and warns on the matching free.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  ++t_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 namespace {
 
@@ -44,9 +26,11 @@ using namespace petmoco;
 // Reports heap allocations per iteration of the timed loop.
 class AllocationCounter {
  public:
-  explicit AllocationCounter(benchmark::State& state) : state_(state), start_(t_allocations) {}
+  // Counted per thread, so that the UDP responder thread's own work is not charged to the client.
+  explicit AllocationCounter(benchmark::State& state)
+      : state_(state), start_(test::allocationCount()) {}
   ~AllocationCounter() {
-    const auto n = t_allocations - start_;
+    const auto n = test::allocationCount() - start_;
     state_.counters["allocs_per_call"] =
         benchmark::Counter(static_cast<double>(n) / static_cast<double>(state_.iterations()));
   }

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       "the encoder counts read there, recorded in simulation or on hardware (format: "
       "docs/imaging.md, \"Calibration log\"). Writes the geometry file and a report (Markdown "
       "and JSON): residuals before and after, parameter uncertainty, poses used."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   // The shipped geometry by default (empty when it is nowhere: then the error comes inside the
   // try).
   std::string log_path, geometry_path = petmoco::findDataFile("geometry/proposed_6_6.cfg");
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--geometry", geometry_path,
                  "Initial geometry (the fit starts here; counts/mm kept)")
       ->capture_default_str();
-  app.add_option("--out", out_path, "Calibrated geometry file to write")->required();
+  app.add_option("-o,--out", out_path, "Calibrated geometry file to write")->required();
   app.add_option("--report", report_path, "Markdown report (default: <out>.md)");
   app.add_option("--json", json_path, "JSON report (default: <out>.json)");
   app.add_option("--prior-sigma-mm", prior_sigma_mm,

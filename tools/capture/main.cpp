@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "../common/command_line.hpp"
 #include "analyzer.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/proto/packet.hpp"
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
       "Capture (-i) or read (-r) dVRK 1394-over-UDP traffic, decode every datagram with the "
       "petmoco codec, pair requests with replies (address, port, label) and print round-trip "
       "times, loss, duplicates and malformed packets in a summary."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   std::string iface;
   std::string read_file;
   std::string write_file;
@@ -78,8 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("-w,--write", write_file, "Also save the captured frames to this pcap file");
   app.add_option("--format", format, "Per-packet output format")
       ->check(CLI::IsMember({"text", "csv", "jsonl"}));
-  app.add_option("-o,--output", output,
-                 "Write the decoded lines and summary here (default stdout)");
+  app.add_option("-o,--out", output, "Write the decoded lines and summary here (default stdout)");
   app.add_option("-f,--filter", filter, "BPF capture filter (default: udp port PORT)");
   app.add_option("--port", port, "The protocol's UDP port")->check(CLI::Range(1, 65535));
   app.add_option("-c,--count", count, "Stop after this many frames (0 = no limit)")
@@ -87,14 +88,18 @@ int main(int argc, char** argv) {
   app.add_option("-d,--duration", duration_s,
                  "Stop a live capture after this many seconds (0 = at Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--timeout", timeout_ms, "Replies later than this (ms) are counted late")
+  app.add_option("--timeout-ms", timeout_ms, "Replies later than this (ms) are counted late")
       ->check(CLI::PositiveNumber);
   app.add_option("--snaplen", snaplen, "Bytes kept of each live frame")
       ->check(CLI::Range(64, 262144));
-  app.add_flag("-q,--summary-only", quiet, "Print only the summary");
+  app.add_flag("-q,--quiet", quiet, "Print only the summary");
   app.set_version_flag("--version", std::string(petmoco::versionString()));
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{
+      {"--summary-only", "--quiet"}, {"--timeout", "--timeout-ms"}, {"--output", "--out"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-capture", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-capture", app, e);
   }

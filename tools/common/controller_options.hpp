@@ -35,7 +35,8 @@ inline void addCompensationOptions(CLI::App& app, app::Ur5LoopConfig& ur5,
   v.delta_r_max_deg = c.delta_r_max_deg;
   v.stale_ms = static_cast<double>(s.max_measurement_age_ns) * 1e-6;
   app.add_option("--kp", v.kp, "K_p (1/s) of equation 1 on translation and rotation (sets both)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(CLI::Range(0.0, 100.0))
+      ->default_str("");
   app.add_option("--kp-translation", c.kp_translation_per_s,
                  "K_p (1/s) on the translational error (the paper gives no value)")
       ->check(CLI::Range(0.0, 100.0))

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/command_line.hpp"
 #include "Venc_bank.h"
 #include "Venc_bank___024root.h"
 #include "petmoco/board/encoder_velocity.hpp"
@@ -211,13 +212,14 @@ bool runDemo(Bank& bank, const DemoConfig& cfg, std::array<ChannelResult, kChann
 int main(int argc, char** argv) {
   CLI::App app{
       "petmoco-encdemo: the 8-channel encoder firmware driven by string motions (2 Hz sines)"};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("petmoco-encdemo ") + petmoco::versionString());
   DemoConfig cfg;
   std::string backend = "rtl";
-  app.add_option("--backend", backend, "Firmware: rtl (Verilated) or model (C++ reference model)")
+  app.add_option("--firmware", backend, "Firmware: rtl (Verilated) or model (C++ reference model)")
       ->check(CLI::IsMember({"rtl", "model"}))
       ->capture_default_str();
-  app.add_option("--seconds", cfg.seconds, "Simulated time in seconds")
+  app.add_option("--duration", cfg.seconds, "Simulated seconds")
       ->check(CLI::Range(0.002, 60.0))
       ->capture_default_str();
   app.add_option("--frequency", cfg.frequency_hz, "Sine frequency of every string, Hz")
@@ -238,8 +240,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--csv", cfg.csv_path,
                  "Write every read (t, channel, truth, measurement) to this CSV file");
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{{"--backend", "--firmware"},
+                                                                {"--seconds", "--duration"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-encdemo", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-encdemo", app, e);
   }

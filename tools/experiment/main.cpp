@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/command_line.hpp"
 #include "../common/controller_options.hpp"
 #include "../common/data_paths.hpp"
 #include "../common/robot_sim_options.hpp"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
       "string plant, firmware, the host library), each writing CSV logs, PNG figures and "
       "report.md / report.json with the paper's figures beside this run's.\nExperiments:" +
       names_help};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("petmoco-experiment ") + petmoco::versionString());
   ex::Options o;
   std::string name, firmware = "model";
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
   petmoco::tools::RobotSimValues robots;
   std::string sine_axis = "y", ramp_axis = "y";
   app.add_option("experiment", name, "Experiment to run (see above), or all")->required();
-  app.add_option("--out", o.out_dir,
+  app.add_option("-o,--out", o.out_dir,
                  "Output folder (created): one subfolder per experiment, "
                  "report.md and report.json")
       ->required();
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
   app.add_option("--amplitude-mm", o.sine_amplitude_mm, "sine: amplitude, mm")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
-  app.add_option("--frequency-hz", o.sine_frequency_hz, "sine: frequency, Hz (the paper: 2)")
+  app.add_option("--frequency", o.sine_frequency_hz, "sine: frequency, Hz (the paper: 2)")
       ->check(CLI::Range(0.01, 20.0))
       ->capture_default_str();
   app.add_option("--axis", sine_axis, "sine: the helmet axis it moves along")
@@ -88,8 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--data-dir", o.data_dir, petmoco::tools::kDataDirHelp)
       ->check(CLI::ExistingDirectory);
   app.add_flag("-q,--quiet", quiet, "No progress lines");
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{{"--frequency-hz", "--frequency"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-experiment", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-experiment", app, e);
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/command_line.hpp"
 #include "petmoco/data_files.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/motion/head_pose.hpp"
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
       "method, Euler ZYX, Savitzky-Golay (order 4, frame 17) velocity and acceleration.\n"
       "Writes t,x,y,z,roll,pitch,yaw and their derivatives (s, mm, deg) and prints the per-axis "
       "mean/SD table."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   std::string input;
   std::string output;
   std::string plot;
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
   std::string plot_script = defaultPlotScript();
   std::string python = "/usr/bin/python3";
   app.add_option("input", input, "Marker file (.c3d, .trc or .csv)")->required();
-  app.add_option("-o,--output", output, "Trajectory CSV to write")->required();
+  app.add_option("-o,--out", output, "Trajectory CSV to write")->required();
   app.add_option("--plot", plot, "Also write a PNG of the six axes (needs python3-matplotlib)");
   app.add_option("--format", format, "Input format (default: by extension)")
       ->check(CLI::IsMember({"auto", "c3d", "trc", "csv"}));
@@ -96,8 +98,11 @@ int main(int argc, char** argv) {
                  "Plotting script (default: the shipped plot_headmotion.py)");
   app.add_option("--python", python, "Python interpreter for --plot");
   app.set_version_flag("--version", std::string(petmoco::versionString()));
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{{"--output", "--out"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-headmotion", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-headmotion", app, e);
   }

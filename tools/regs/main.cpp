@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "../common/command_line.hpp"
 #include "petmoco/board/board.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
@@ -101,26 +102,27 @@ int watch(Board& board, double rate_hz, long count) {
 
 int main(int argc, char** argv) {
   CLI::App app{"petmoco-regs: read, write, dump and watch the registers of a petmoco board"};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   std::string ip = "169.254.0.100";
   int port = petmoco::proto::kUdpPort;
   int board_id = 0;
   double timeout_ms = 20.0;
   double cpm = petmoco::board::kDefaultCountsPerMm;
   bool no_assign = false;
-  app.add_option("--ip", ip, "Board IP address")->capture_default_str();
-  app.add_option("--port", port, "Board UDP port")
+  app.add_option("--board", ip, "Board IP address")->capture_default_str();
+  app.add_option("--board-port", port, "Board UDP port")
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();
   app.add_option("--board-id", board_id, "Board id (rotary switch); -1 = as the board reports")
       ->check(CLI::Range(-1, 15))
       ->capture_default_str();
-  app.add_option("--timeout", timeout_ms, "Reply timeout of register access, ms")
+  app.add_option("--timeout-ms", timeout_ms, "Reply timeout of register access, ms")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   const petmoco::board::BoardOptions defaults;
   double discovery_timeout_ms = static_cast<double>(defaults.discovery_timeout.count()) / 1000.0;
   int discovery_attempts = defaults.discovery_attempts;
-  app.add_option("--discovery-timeout", discovery_timeout_ms,
+  app.add_option("--discovery-timeout-ms", discovery_timeout_ms,
                  "Reply timeout of each discovery read, ms (docs/safety.md)")
       ->check(CLI::Range(0.1, 60000.0))
       ->capture_default_str();
@@ -155,8 +157,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   watch_cmd->add_option("--count", count, "Stop after N reads (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{
+      {"--ip", "--board"},
+      {"--port", "--board-port"},
+      {"--timeout", "--timeout-ms"},
+      {"--discovery-timeout", "--discovery-timeout-ms"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-regs", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-regs", app, e);
   }

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "../common/command_line.hpp"
 #include "../common/controller_options.hpp"
 #include "../common/data_paths.hpp"
 #include "petmoco/app/adapters.hpp"
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
       "controller (velocity feed-forward plus K_p times the error to the predicted pose, one "
       "speedl every replay step), against a UR3 or petmoco-ursim. The trajectory is relative to "
       "the robot's TCP pose at the start."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("petmoco-replay ") + petmoco::versionString());
   std::string robot, trajectory, log_dir, data_dir;
   std::uint16_t port = 30003;
@@ -75,15 +77,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   petmoco::tools::addReplayOptions(app, replay, loop_cfg);
   double stale_ms = static_cast<double>(loop_cfg.stale_ns) * 1e-6;
-  app.add_option("--stale-ms", stale_ms,
+  app.add_option("--robot-timeout-ms", stale_ms,
                  "Stop (stopl, latched) when no robot packet arrived for this long, ms")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
   app.add_option("--log", log_dir, "Log folder (created): replay.csv (docs/experiments.md)");
   app.add_flag("--yes", yes, "Do not ask before moving the robot");
   app.add_flag("-q,--quiet", quiet, "No progress lines");
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{
+      {"--stale-ms", "--robot-timeout-ms"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-replay", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-replay", app, e);
   }

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
       "lab (--simulate: UR3 head replay, strings, firmware and UR5 in one process). A safety stop "
       "latches: against hardware type 'clear' and Enter to resume, 'stop' and Enter or Ctrl-C to "
       "end (docs/safety.md)."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("petmoco-track ") + petmoco::versionString());
   std::string board_ip, robot_ip, head_robot, log_dir, firmware = "model";
   bool simulate = false, yes = false, preload_zero = false, realtime = false, quiet = false;

@@ -14,9 +14,9 @@ set -euo pipefail
 track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5
 rm -rf "$dir"
 mkdir -p "$dir"
-"$vboard" --model ref --port 0 --sine 1,1,1,1,1,1,0,0 --freq 0.5 --duration 30 >"$dir/vboard.out" 2>&1 &
+"$vboard" --firmware model --port 0 --amplitudes 1,1,1,1,1,1,0,0 --frequency 0.5 --duration 30 >"$dir/vboard.out" 2>&1 &
 vb=$!
-"$ursim" --robot ur5 --rt-port 0 --dashboard-port 0 --duration-s 30 >"$dir/ursim.out" 2>&1 &
+"$ursim" --robot-type ur5 --rt-port 0 --dashboard-port 0 --duration 30 >"$dir/ursim.out" 2>&1 &
 us=$!
 tr=
 cleanup() {

@@ -9,9 +9,9 @@
 set -euo pipefail
 ursim=$1 vboard=$2 replay=$3 track=$4 dir=$5 seconds=${6:-4}
 mkdir -p "$dir"
-"$ursim" --robot ur3 --lab-scene --rt-port 0 --dashboard-port 0 --duration-s 60 >"$dir/ur3.out" 2>&1 &
+"$ursim" --robot-type ur3 --lab-scene --rt-port 0 --dashboard-port 0 --duration 60 >"$dir/ur3.out" 2>&1 &
 p3=$!
-"$ursim" --robot ur5 --lab-scene --rt-port 0 --dashboard-port 0 --duration-s 60 >"$dir/ur5.out" 2>&1 &
+"$ursim" --robot-type ur5 --lab-scene --rt-port 0 --dashboard-port 0 --duration 60 >"$dir/ur5.out" 2>&1 &
 p5=$!
 trap 'kill $p3 $p5 ${pv:-} ${pr:-} 2>/dev/null || true' EXIT
 rtport() { sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$1" | head -1; }
@@ -36,7 +36,7 @@ bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.ou
   --log "$dir/track" -q &
 pt=$!
 sleep 0.3
-"$replay" --robot 127.0.0.1 --robot-port "$r3" --yes --duration "$seconds" --stale-ms 200 \
+"$replay" --robot 127.0.0.1 --robot-port "$r3" --yes --duration "$seconds" --robot-timeout-ms 200 \
   --log "$dir/replay" -q &
 pr=$!
 wait $pt

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "../common/command_line.hpp"
 #include "json.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/ur/rt_client.hpp"
@@ -21,6 +22,7 @@ void onSignal(int) { g_stop = 1; }
 
 int main(int argc, char** argv) {
   CLI::App app{"UR real-time interface (port 30003) client."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string(petmoco::versionString()));
   app.require_subcommand(1);
   auto* status = app.add_subcommand(
@@ -32,17 +34,21 @@ int main(int argc, char** argv) {
   std::uint64_t count = 0;
   int timeout_ms = 2000;
   std::string expect;
-  status->add_option("--host", host, "Controller address")->required();
-  status->add_option("--port", port, "Real-time port")->check(CLI::Range(1, 65535));
+  status->add_option("--robot", host, "Controller address")->required();
+  status->add_option("--robot-port", port, "Real-time port")->check(CLI::Range(1, 65535));
   status->add_flag("-f,--follow", follow, "Keep printing, one line per packet, until Ctrl-C");
-  status->add_option("-n,--count", count, "With --follow: stop after this many packets");
+  status->add_option("-c,-n,--count", count, "With --follow: stop after this many packets");
   status->add_option("--timeout-ms", timeout_ms, "Give up when no packet arrives for this long")
       ->check(CLI::Range(1, 600000));
   status->add_option(
       "--expect-version", expect,
       "Accept only this software version's packets (e.g. 3.2, 1060); default: detect");
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{{"--host", "--robot"},
+                                                                {"--port", "--robot-port"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-ur", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-ur", app, e);
   }

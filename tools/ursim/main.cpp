@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "../common/command_line.hpp"
 #include "petmoco/cosim/lab.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/ursim/rtde_server.hpp"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
       "with --rtde-port also RTDE (protocol 2, recipes, output frequency, input registers, "
       "petmoco's register-driven control program and its watchdog). Prints 'petmoco-ursim: rt "
       "ADDR:PORT dashboard ADDR:PORT ...' when listening (and ' rtde ADDR:PORT' at its end)."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   petmoco::ursim::ServerConfig cfg;
   std::string robot = "ur5";
   std::string sw_version;
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
   double duration_s = 0.0;
   double estop_at_s = -1.0;
   bool quiet = false;
-  app.add_option("--robot", robot, "ur5 or ur3")->check(CLI::IsMember({"ur5", "ur3"}));
+  app.add_option("--robot-type", robot, "ur5 or ur3")->check(CLI::IsMember({"ur5", "ur3"}));
   auto* version_opt = app.add_option(
       "--version,--controller-version", sw_version,
       "Controller software version whose packet layout is sent: 1.6 1.7 1.8 3.0 3.2 3.5 3.10 "
@@ -59,15 +61,18 @@ int main(int argc, char** argv) {
   app.add_option("--port-base", port_base,
                  "Shift the ports: real-time = BASE+3, dashboard = BASE-1, RTDE = BASE+4 "
                  "(30000 gives UR's)")
-      ->check(CLI::Range(1, 65531));
+      ->check(CLI::Range(1, 65531))
+      ->default_str("");
   app.add_option("--rtde-port", rtde_port,
                  "Serve RTDE on this port (0 = any free port; not given: no RTDE unless "
                  "--port-base)")
-      ->check(CLI::Range(0, 65535));
+      ->check(CLI::Range(0, 65535))
+      ->default_str("");
   app.add_option(
          "--period-ms", period_ms,
          "Controller period: 8 (CB3, 125 Hz) or 2 (e-Series, 500 Hz); default 8, 2 for 5.10")
-      ->check(CLI::IsMember({8.0, 2.0}));
+      ->check(CLI::IsMember({8.0, 2.0}))
+      ->default_str("");
   app.add_option("--latency-ms", latency_ms, "Extra command-to-motion latency")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--servo-lag-ms", servo_ms, "Servo first-order time constant")
@@ -89,14 +94,19 @@ int main(int argc, char** argv) {
                  "Fault: 7 garbage bytes before every N-th packet");
   app.add_option("--disconnect-after", cfg.faults.disconnect_after,
                  "Fault: close each client after N packets");
-  app.add_option("--estop-at-s", estop_at_s, "Press the emergency stop at this controller time");
-  app.add_option("--duration-s", duration_s, "Stop after this long (0 = until Ctrl-C)")
+  app.add_option("--estop-at-s", estop_at_s, "Press the emergency stop at this controller time")
+      ->default_str("");
+  app.add_option("--duration", duration_s, "Stop after this long (0 = until Ctrl-C)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_flag("-q,--quiet", quiet, "Do not log rejected scripts and safety events");
   bool realtime = false;
   app.add_flag("--rt", realtime, "Run the 125 Hz loop SCHED_FIFO if permitted");
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{{"--robot", "--robot-type"},
+                                                                {"--duration-s", "--duration"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-ursim", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-ursim", app, e);
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/command_line.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/version.hpp"
 #include "robot_lines.hpp"
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
       "petmoco-vboard: a virtual FPGA1394 Rev 7 board (8 encoder channels) answering the dVRK "
       "1394-over-UDP protocol, with the Verilated board core (or the C++ model) inside, paced to "
       "wall time. Prints its real-time factor and counters on exit (Ctrl-C)."};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("petmoco-vboard ") + petmoco::versionString());
 
   VboardConfig cfg;
@@ -60,7 +62,7 @@ int main(int argc, char** argv) {
   double nominal = 120.0;
   std::string trajectory, pcap_clock = "sim";
   int port = 1394;
-  app.add_option("--firmware,--model", model,
+  app.add_option("--firmware", model,
                  "Firmware: rtl (Verilated board core) or model (the C++ reference model; 'ref' "
                  "is the same)")
       ->check(CLI::IsMember({"rtl", "model", "ref"}))
@@ -77,16 +79,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 15))
       ->capture_default_str();
   auto* sine =
-      app.add_option("--sine", amplitudes, "Sine amplitudes per channel, mm (AMP[,AMP...])")
+      app.add_option("--amplitudes", amplitudes, "Sine amplitudes per channel, mm (AMP[,AMP...])")
           ->delimiter(',')
           ->capture_default_str();
-  auto* freq = app.add_option("--freq", frequencies, "Sine frequency, Hz (one, or one per channel)")
-                   ->delimiter(',')
-                   ->capture_default_str();
+  auto* freq =
+      app.add_option("--frequency", frequencies, "Sine frequency, Hz (one, or one per channel)")
+          ->delimiter(',')
+          ->capture_default_str();
   app.add_option("--nominal", nominal, "String length at t = 0 (sine centre), mm")
       ->check(CLI::Range(0.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--trajectory", trajectory,
+  app.add_option("--lengths", trajectory,
                  "CSV of string lengths: t_s,L1,...,L8 (mm) per line, times increasing")
       ->check(CLI::ExistingFile)
       ->excludes(sine)
@@ -121,8 +124,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", cfg.seed, "Seed of the RTL's randomized initial state")
       ->capture_default_str();
+  const std::vector<petmoco::tools::DeprecatedSpelling> renamed{{"--model", "--firmware"},
+                                                                {"--sine", "--amplitudes"},
+                                                                {"--freq", "--frequency"},
+                                                                {"--trajectory", "--lengths"}};
+  app.footer(petmoco::tools::deprecatedFooter(renamed));
   try {
-    app.parse(argc, argv);
+    petmoco::tools::CommandLine cl(argc, argv, "petmoco-vboard", renamed);
+    app.parse(cl.argc(), cl.argv());
   } catch (const CLI::ParseError& e) {
     return petmoco::tools::exitAfterParse("petmoco-vboard", app, e);
   }

@@ -181,24 +181,13 @@ MarkerData readTrc(const std::string& path) {
 }
 
 MarkerData readMarkerCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError(path + ": cannot open the marker CSV file");
-  }
-  auto fail = [&path](int line, const std::string& field, const std::string& why) {
-    throw ConfigError(path + ": marker CSV line " + std::to_string(line) + ", " + field + ": " +
-                      why);
+  detail::CsvRows rows(path, "marker CSV");
+  auto fail = [&rows](int line, const std::string& field, const std::string& why) {
+    rows.fail(line, field, why);
   };
-  std::string line;
-  int line_no = 0;
   std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!trim(line).empty() && trim(line)[0] != '#') {
-      header = split(line, ',');
-      break;
-    }
-  }
+  rows.next(header);
+  int line_no = rows.line();
   if (header.size() < 5 || trim(header[0]) != "frame" || trim(header[1]) != "time_s") {
     fail(line_no, "header", "expected 'frame,time_s,<marker>_x,<marker>_y,<marker>_z,...'");
   }
@@ -224,16 +213,10 @@ MarkerData readMarkerCsv(const std::string& path) {
   std::vector<double> times;
   std::vector<int> frame_numbers;
   std::vector<int> frame_lines;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (trim(line).empty() || trim(line)[0] == '#') {
-      continue;
-    }
-    const std::vector<std::string> f = split(line, ',');
-    if (f.size() != header.size()) {
-      fail(line_no, "row",
-           std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
-    }
+  std::vector<std::string> f;
+  while (rows.next(f)) {
+    line_no = rows.line();
+    rows.requireWidth(f, header.size());
     double frame = 0.0;
     double t = 0.0;
     int frame_number = 0;
@@ -277,7 +260,7 @@ MarkerData readMarkerCsv(const std::string& path) {
   }
   out.frames = times.size();
   if (out.frames < 2) {
-    fail(line_no, "data", "needs at least 2 rows to know the rate");
+    fail(rows.line(), "data", "needs at least 2 rows to know the rate");
   }
   out.rate_hz = detail::snapRate(static_cast<double>(out.frames - 1) / (times.back() - times[0]));
   detail::UniformFrames uniform(out.rate_hz);

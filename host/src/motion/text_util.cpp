@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
+
+#include "petmoco/error.hpp"
 
 namespace petmoco::motion::detail {
 
@@ -99,6 +102,38 @@ std::string UniformFrames::add(int frame, double t_s) {
 double snapRate(double rate_hz) {
   const double r = std::round(rate_hz);
   return (r > 0 && std::abs(rate_hz - r) <= 1e-3 * r) ? r : rate_hz;
+}
+
+CsvRows::CsvRows(const std::string& path, std::string what)
+    : in_(path), path_(path), what_(std::move(what)) {
+  if (!in_) {
+    throw ConfigError(path_ + ": cannot open the " + what_ + " file");
+  }
+}
+
+bool CsvRows::next(std::vector<std::string>& fields) {
+  std::string line;
+  while (std::getline(in_, line)) {
+    ++line_no_;
+    const std::string t = trim(line);
+    if (!t.empty() && t[0] != '#') {
+      fields = split(line, ',');
+      return true;
+    }
+  }
+  return false;
+}
+
+void CsvRows::fail(int line, const std::string& field, const std::string& why) const {
+  throw ConfigError(path_ + ": " + what_ + " line " + std::to_string(line) + ", " + field + ": " +
+                    why);
+}
+
+void CsvRows::requireWidth(const std::vector<std::string>& fields, std::size_t header_width) const {
+  if (fields.size() != header_width) {
+    fail(line_no_, "row",
+         std::to_string(fields.size()) + " fields, the header has " + std::to_string(header_width));
+  }
 }
 
 }  // namespace petmoco::motion::detail

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,28 @@ class UniformFrames {
   int previous_frame_ = 0;
   double first_t_ = 0.0;
   bool have_time_ = false;
+};
+
+/// A CSV file read row by row, as the marker and trajectory readers read theirs: blank lines and
+/// '#' comments skipped, fields split on ',', errors that name the file, the line and the field
+/// ("<path>: <what> line N, <field>: <why>", a petmoco::ConfigError).
+class CsvRows {
+ public:
+  /// Opens `path`. @throws ConfigError "<path>: cannot open the <what> file".
+  CsvRows(const std::string& path, std::string what);
+  /// The next row that is neither blank nor a comment; false at the end of the file.
+  bool next(std::vector<std::string>& fields);
+  /// The number of the line read last (every line counts, also skipped ones; 0 before the first).
+  int line() const { return line_no_; }
+  /// @throws ConfigError naming line `line`, `field` and `why`.
+  [[noreturn]] void fail(int line, const std::string& field, const std::string& why) const;
+  /// A row whose field count is not the header's fails (at the line read last).
+  void requireWidth(const std::vector<std::string>& fields, std::size_t header_width) const;
+
+ private:
+  std::ifstream in_;
+  std::string path_, what_;
+  int line_no_ = 0;
 };
 
 }  // namespace petmoco::motion::detail

@@ -67,27 +67,15 @@ void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
 }
 
 Trajectory readTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError(path + ": cannot open the trajectory file");
-  }
-  auto fail = [&path](int line, const std::string& field, const std::string& why) {
-    throw ConfigError(path + ": trajectory line " + std::to_string(line) + ", " + field + ": " +
-                      why);
+  detail::CsvRows rows(path, "trajectory");
+  auto fail = [&rows](int line, const std::string& field, const std::string& why) {
+    rows.fail(line, field, why);
   };
-  std::string line;
-  int line_no = 0;
   std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string t = detail::trim(line);
-    if (!t.empty() && t[0] != '#') {
-      header = detail::split(line, ',');
-      break;
-    }
-  }
+  rows.next(header);
+  const int header_line = rows.line();
   if (header.empty()) {
-    fail(line_no, "header", "no header line");
+    fail(header_line, "header", "no header line");
   }
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -97,26 +85,18 @@ Trajectory readTrajectoryCsv(const std::string& path) {
   for (std::size_t k = 0; k < kColumns.size(); ++k) {
     const auto it = index.find(kColumns[k]);
     if (it == index.end()) {
-      fail(line_no, std::string("column ") + kColumns[k], "missing from the header");
+      fail(header_line, std::string("column ") + kColumns[k], "missing from the header");
     }
     col[k] = it->second;
   }
   Trajectory out;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string t = detail::trim(line);
-    if (t.empty() || t[0] == '#') {
-      continue;
-    }
-    const std::vector<std::string> f = detail::split(line, ',');
-    if (f.size() != header.size()) {
-      fail(line_no, "row",
-           std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
-    }
+  std::vector<std::string> f;
+  while (rows.next(f)) {
+    rows.requireWidth(f, header.size());
     std::array<double, 19> v{};
     for (std::size_t k = 0; k < kColumns.size(); ++k) {
       if (!detail::parseNumber(f[col[k]], v[k]) || std::isnan(v[k])) {
-        fail(line_no, kColumns[k], "'" + f[col[k]] + "' is not a finite number");
+        fail(rows.line(), kColumns[k], "'" + f[col[k]] + "' is not a finite number");
       }
     }
     TrajectorySample s;
@@ -127,12 +107,12 @@ Trajectory readTrajectoryCsv(const std::string& path) {
       s.acceleration[a] = v[13 + a];
     }
     if (!out.samples.empty() && s.t <= out.samples.back().t) {
-      fail(line_no, "t", "does not increase");
+      fail(rows.line(), "t", "does not increase");
     }
     out.samples.push_back(s);
   }
   if (out.samples.size() < 2) {
-    fail(line_no, "data", "needs at least 2 rows");
+    fail(rows.line(), "data", "needs at least 2 rows");
   }
   const double span = out.samples.back().t - out.samples.front().t;
   out.rate_hz = detail::snapRate(static_cast<double>(out.samples.size() - 1) / span);

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # petmoco::app: the encoder interface, the UR5 loop, their allocation
 # freedom, and the adapters (the board adapter over the in-process board-core model).
-# allocation_test.cpp replaces the global operator new of this executable to count allocations.
+# allocation_test.cpp counts allocations with the test-support counting operator new.
 petmoco_add_test(petmoco_test_host_app
   SOURCES encoder_interface_test.cpp ur5_loop_test.cpp allocation_test.cpp
           adapters_test.cpp count_rate_firmware_test.cpp run_log_test.cpp

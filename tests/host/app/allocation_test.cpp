@@ -1,53 +1,13 @@
 // SPDX-License-Identifier: MIT
-// Proves the per-cycle paths allocate nothing: this test binary replaces the global operator new
-// (every form) with a counting one and runs each path for many cycles after set-up.
+// Proves the per-cycle paths allocate nothing: every form of the global operator new is counted
+// (tests/support/alloc_counter) while each path runs for many cycles after set-up.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "fakes.hpp"
 #include "petmoco/app/encoder_interface.hpp"
 #include "petmoco/app/ur5_loop.hpp"
 #include "petmoco/rt/periodic_task.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-
-void* countedNew(std::size_t size) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* countedAlignedNew(std::size_t size, std::align_val_t align) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  const auto a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return countedNew(size); }
-void* operator new[](std::size_t size) { return countedNew(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size ? size : 1);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size ? size : 1);
-}
-void* operator new(std::size_t size, std::align_val_t a) { return countedAlignedNew(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return countedAlignedNew(size, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 namespace petmoco::app {
 namespace {
@@ -58,12 +18,14 @@ using rt::SimulatedClock;
 
 constexpr std::int64_t kMs = 1'000'000;
 
-long news() { return g_news.load(std::memory_order_relaxed); }
+long news() { return static_cast<long>(test::allocationCountAllThreads()); }
 
 TEST(AllocationCounter, CountingOperatorNewSeesAnAllocation) {
   const long before = news();
-  auto* p = new int(3);
-  delete p;
+  // Through a volatile pointer, so that the optimizer may not drop the new/delete pair.
+  static int* volatile sink = nullptr;
+  sink = new int(3);
+  delete sink;
   EXPECT_EQ(news() - before, 1);
 }
 

@@ -45,8 +45,8 @@ class VboardE2e : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     vboard_ = std::make_unique<test::ChildProcess>(std::vector<std::string>{
-        PETMOCO_VBOARD_EXE, "--model", GetParam(), "--port", "0", "--board-id", "2", "--sine",
-        "2,4,6,8,10,12,14,0", "--freq", "2", "--nominal", "149.91"});
+        PETMOCO_VBOARD_EXE, "--firmware", GetParam(), "--port", "0", "--board-id", "2",
+        "--amplitudes", "2,4,6,8,10,12,14,0", "--frequency", "2", "--nominal", "149.91"});
     ASSERT_TRUE(vboard_->started());
     ASSERT_TRUE(vboard_->waitFor("listening on", 30.0)) << vboard_->out() << vboard_->err();
     const std::string& out = vboard_->out();
@@ -170,7 +170,8 @@ std::string runRegs(std::vector<std::string> args, int& rc, std::string* err = n
 
 TEST_P(VboardE2e, RegsToolReadsWritesDumpsAndWatches) {
   const std::vector<std::string> common{
-      "--ip", "127.0.0.1", "--port", std::to_string(port_), "--board-id", "2", "--timeout", "500"};
+      "--board",    "127.0.0.1", "--board-port", std::to_string(port_),
+      "--board-id", "2",         "--timeout-ms", "500"};
   auto with = [&](std::vector<std::string> more) {
     std::vector<std::string> a = common;
     a.insert(a.end(), more.begin(), more.end());
@@ -248,8 +249,9 @@ std::uint16_t deadPort() {
 }
 
 TEST(RegsTool, UsageErrorsExit2AndAMissingBoardExits1) {
-  std::vector<std::string> base{PETMOCO_REGS_EXE,           "--ip",      "127.0.0.1", "--port",
-                                std::to_string(deadPort()), "--timeout", "20"};
+  std::vector<std::string> base{
+      PETMOCO_REGS_EXE,           "--board",      "127.0.0.1", "--board-port",
+      std::to_string(deadPort()), "--timeout-ms", "20"};
   auto run = [&](std::vector<std::string> more, std::string* err = nullptr) {
     std::vector<std::string> a = base;
     a.insert(a.end(), more.begin(), more.end());
@@ -265,7 +267,8 @@ TEST(RegsTool, UsageErrorsExit2AndAMissingBoardExits1) {
   std::string err;
   EXPECT_EQ(run({"read", "4"}, &err), 1);
   EXPECT_NE(err.find("no reply from node 63 in 100 ms after 3 attempts"), std::string::npos) << err;
-  EXPECT_EQ(run({"--discovery-timeout", "20", "--discovery-attempts", "1", "read", "4"}, &err), 1);
+  EXPECT_EQ(run({"--discovery-timeout-ms", "20", "--discovery-attempts", "1", "read", "4"}, &err),
+            1);
   EXPECT_NE(err.find("no reply from node 63 in 20 ms after 1 attempt "), std::string::npos) << err;
   test::ChildProcess version({PETMOCO_REGS_EXE, "--version"});
   EXPECT_EQ(version.finish(0, 10.0), 0);

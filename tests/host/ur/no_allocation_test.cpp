@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The per-cycle path (decode, framing, missed cycles, command formatting, the socket client's
-// waitForState/send) does not allocate: counted by replacing global operator new.
+// waitForState/send) does not allocate: counted by the tests' counting operator new
+// (tests/support).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
 #include "petmoco/ur/rt_client.hpp"
@@ -18,23 +16,11 @@
 #include "reference_packets.hpp"
 #include "rtde_fake_stream.hpp"
 #include "rtde_reference_packages.hpp"
+#include "support/alloc_counter.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
 
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-namespace {
+using petmoco::test::allocationCountAllThreads;
 
 TEST(UrNoAllocation, StreamDecodeAndFormatDoNotAllocate) {
   std::vector<std::uint8_t> bytes;
@@ -48,14 +34,14 @@ TEST(UrNoAllocation, StreamDecodeAndFormatDoNotAllocate) {
   char line[256];
   petmoco::ur::SpeedL s;
   s.twist = {0.01, 0.02, -0.03, 0.1, 0.0, 0.2};
-  const long before = g_allocations.load();
+  const auto before = allocationCountAllThreads();
   std::size_t n = 0;
   for (std::size_t i = 0; i < bytes.size(); i += 333) {
     n += stream.feed(bytes.data() + i, std::min<std::size_t>(333, bytes.size() - i), stats);
     n += petmoco::ur::formatCommand(s, {}, {}, line, sizeof line).length;
     n += petmoco::ur::formatCommand(petmoco::ur::StopL{}, {}, {}, line, sizeof line).length;
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocationCountAllThreads(), before);
   EXPECT_EQ(stats.packets, 50u);
   EXPECT_GT(stats.resyncs, 0u);
   EXPECT_GT(n, 0u);
@@ -81,14 +67,14 @@ TEST(UrNoAllocation, SocketClientCycleDoesNotAllocate) {
   petmoco::ur::SpeedL s;
   s.twist = {0.01, 0, 0, 0, 0, 0};
   char sink[4096];
-  const long before = g_allocations.load();
+  const auto before = allocationCountAllThreads();
   for (const auto& p : packets) {
     ASSERT_EQ(::send(peer, p.data(), p.size(), 0), static_cast<ssize_t>(p.size()));
     ASSERT_TRUE(client.waitForState(std::chrono::milliseconds(500)));
     ASSERT_TRUE(client.send(s));
     ASSERT_GT(::recv(peer, sink, sizeof sink, 0), 0);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocationCountAllThreads(), before);
   EXPECT_EQ(client.stats().packets, 20u);
   ::close(peer);
   ::close(lfd);
@@ -142,7 +128,7 @@ TEST(UrNoAllocation, RtdeClientCycleDoesNotAllocate) {
   petmoco::ur::SpeedL s;
   s.twist = {0.01, 0, 0, 0, 0, 0.02};
   stream.setChunk(100);  // split reads
-  const long before = g_allocations.load();
+  const auto before = allocationCountAllThreads();
   for (const auto& p : states) {
     stream.push(p);
     while (!client.waitForState(std::chrono::microseconds(0))) {
@@ -151,7 +137,7 @@ TEST(UrNoAllocation, RtdeClientCycleDoesNotAllocate) {
     ASSERT_TRUE(client.send(petmoco::ur::StopL{}));
     stream.fromClient().clear();
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocationCountAllThreads(), before);
   EXPECT_EQ(client.stats().packets, 50u);
 }
 
@@ -195,14 +181,14 @@ TEST(UrNoAllocation, RtdeClientOverTcpDoesNotAllocate) {
   petmoco::ur::SpeedL s;
   s.twist = {0.01, 0, 0, 0, 0, 0};
   char sink[4096];
-  const long before = g_allocations.load();
+  const auto before = allocationCountAllThreads();
   for (const auto& p : states) {
     ASSERT_EQ(::send(peer, p.data(), p.size(), 0), static_cast<ssize_t>(p.size()));
     ASSERT_TRUE(client.waitForState(std::chrono::milliseconds(500)));
     ASSERT_TRUE(client.send(s));
     ASSERT_GT(::recv(peer, sink, sizeof sink, 0), 0);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocationCountAllThreads(), before);
   EXPECT_EQ(client.stats().packets, 20u);
   ::close(peer);
   ::close(lfd);

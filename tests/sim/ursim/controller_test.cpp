@@ -169,6 +169,33 @@ TEST(UrController, MoveJFollowsTheTrapezoidOfItsLeadingJoint) {
   EXPECT_EQ(c.state().q_actual, q1);
 }
 
+TEST(UrController, MoveJTooShortToReachItsSpeedIsTriangular) {
+  // 0.6 rad with a = 1.4 rad/s^2, v = 1.05 rad/s: reaching v takes 0.75 s and 0.39375 rad, so
+  // accelerating and braking to v needs 0.7875 rad > 0.6 rad: a triangle, peak a * ta with
+  // ta = sqrt(0.6 / 1.4) = 0.6547 s (0.9165 rad/s < v), T = 2 ta = 1.3093 s, no overshoot.
+  UrController c(ideal());
+  auto q1 = c.state().q_actual;
+  const auto q0 = q1;
+  q1[0] += 0.6;
+  char line[256];
+  std::snprintf(line, sizeof line, "movej([%.17g,%.17g,%.17g,%.17g,%.17g,%.17g], a=1.4, v=1.05)",
+                q1[0], q1[1], q1[2], q1[3], q1[4], q1[5]);
+  c.submitScript(line);
+  c.step();
+  const double T0 = c.time();
+  const double ta = std::sqrt(0.6 / 1.4);
+  double peak = 0.0;
+  while (c.time() < T0 + 2.0 * ta - 1e-9) {
+    peak = std::max(peak, c.state().qd_actual[0]);
+    ASSERT_LE(c.state().q_actual[0] - q0[0], 0.6 + 1e-12) << "overshoot at " << c.time() - T0;
+    c.step();
+  }
+  EXPECT_LE(peak, 1.4 * ta + 1e-9);
+  EXPECT_GT(peak, 1.4 * (ta - kDt));
+  EXPECT_EQ(c.state().q_actual[0], q1[0]) << "arrives in the first cycle at or after 2 ta";
+  EXPECT_EQ(c.state().qd_actual[0], 0.0);
+}
+
 TEST(UrController, MoveJWithTimeAndShortMoves) {
   UrController c(ideal());
   auto q1 = c.state().q_actual;

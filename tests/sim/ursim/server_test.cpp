@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,8 +19,7 @@
 #include <thread>
 
 #include "petmoco/ur/rt_client.hpp"
-
-extern char** environ;
+#include "support/child_process.hpp"
 
 namespace {
 
@@ -188,30 +186,6 @@ TEST(UrSimServer, UnknownScriptOverTcpIsRejectedAndLogged) {
 
 #if defined(PETMOCO_URSIM_EXE) && defined(PETMOCO_UR_EXE)
 
-// Starts petmoco-ursim with `args`, returns its pid and the first line it printed.
-pid_t spawnUrsim(const std::vector<std::string>& args, std::string& first_line, int& out_fd) {
-  int pipefd[2];
-  if (::pipe(pipefd) != 0) return -1;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, pipefd[1], 1);
-  posix_spawn_file_actions_addclose(&fa, pipefd[0]);
-  std::vector<std::string> all = {PETMOCO_URSIM_EXE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, PETMOCO_URSIM_EXE, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(pipefd[1]);
-  if (rc != 0) return -1;
-  char c;
-  while (::read(pipefd[0], &c, 1) == 1 && c != '\n') first_line += c;
-  out_fd = pipefd[0];
-  return pid;
-}
-
 std::string run(const std::string& cmd, int& status) {
   std::string out;
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -224,12 +198,12 @@ std::string run(const std::string& cmd, int& status) {
 }
 
 TEST(PetmocoUrsim, StatusToolPrintsTheDecodedStateAsJson) {
-  std::string line;
-  int out_fd = -1;
-  const pid_t pid = spawnUrsim({"--rt-port", "0", "--dashboard-port", "0", "--version", "3.2",
-                                "--robot", "ur3", "--duration-s", "20", "-q"},
-                               line, out_fd);
-  ASSERT_GT(pid, 0);
+  petmoco::test::ChildProcess ursim({PETMOCO_URSIM_EXE, "--rt-port", "0", "--dashboard-port", "0",
+                                     "--version", "3.2", "--robot-type", "ur3", "--duration", "20",
+                                     "-q"});
+  ASSERT_TRUE(ursim.started());
+  ASSERT_TRUE(ursim.waitFor("petmoco-ursim: rt ", 20.0)) << ursim.err();
+  const std::string line = ursim.out().substr(0, ursim.out().find('\n'));
   // "petmoco-ursim: rt 127.0.0.1:PORT dashboard 127.0.0.1:PORT robot ur3 version 3.2 (1060 bytes)"
   const auto at = line.find("rt 127.0.0.1:");
   ASSERT_NE(at, std::string::npos) << line;
@@ -237,9 +211,9 @@ TEST(PetmocoUrsim, StatusToolPrintsTheDecodedStateAsJson) {
   EXPECT_NE(line.find("(1060 bytes)"), std::string::npos) << line;
 
   int status = -1;
-  const std::string one =
-      run(std::string(PETMOCO_UR_EXE) + " status --host 127.0.0.1 --port " + std::to_string(port),
-          status);
+  const std::string one = run(std::string(PETMOCO_UR_EXE) +
+                                  " status --robot 127.0.0.1 --robot-port " + std::to_string(port),
+                              status);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(one.rfind("{\"time\":", 0), 0u) << one;
   EXPECT_NE(one.find("\"version\":\"3.2\""), std::string::npos) << one;
@@ -249,39 +223,34 @@ TEST(PetmocoUrsim, StatusToolPrintsTheDecodedStateAsJson) {
   EXPECT_NE(one.find("\"joint_modes\":[253,253,253,253,253,253]"), std::string::npos);
 
   const std::string many =
-      run(std::string(PETMOCO_UR_EXE) + " status --host 127.0.0.1 --follow --count 5 --port " +
-              std::to_string(port),
+      run(std::string(PETMOCO_UR_EXE) +
+              " status --robot 127.0.0.1 --follow --count 5 --robot-port " + std::to_string(port),
           status);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   std::size_t lines = 0;
   for (char c : many) lines += c == '\n';
   EXPECT_EQ(lines, 5u);
 
-  ::kill(pid, SIGTERM);
-  int wstatus = 0;
-  ::waitpid(pid, &wstatus, 0);
-  EXPECT_TRUE(WIFEXITED(wstatus));
-  EXPECT_EQ(WEXITSTATUS(wstatus), 0);
-  ::close(out_fd);
+  EXPECT_EQ(ursim.finish(SIGTERM), 0) << ursim.err();
 
   // Nothing listening any more: a runtime failure (1); a bad flag is a usage error (2).
-  run(std::string(PETMOCO_UR_EXE) + " status --host 127.0.0.1 --port " + std::to_string(port) +
-          " 2>/dev/null",
+  run(std::string(PETMOCO_UR_EXE) + " status --robot 127.0.0.1 --robot-port " +
+          std::to_string(port) + " 2>/dev/null",
       status);
   EXPECT_EQ(WEXITSTATUS(status), 1);
-  run(std::string(PETMOCO_UR_EXE) + " status --port 5 2>/dev/null", status);
+  run(std::string(PETMOCO_UR_EXE) + " status --robot-port 5 2>/dev/null", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
-  run(std::string(PETMOCO_URSIM_EXE) + " --robot ur7 2>/dev/null", status);
+  run(std::string(PETMOCO_URSIM_EXE) + " --robot-type ur7 2>/dev/null", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }
 
 // SIGINT is honoured while a client floods the real-time port (it used to freeze the process).
 TEST(PetmocoUrsim, SigintIsHonouredDuringAFlood) {
-  std::string line;
-  int out_fd = -1;
-  const pid_t pid =
-      spawnUrsim({"--rt-port", "0", "--dashboard-port", "0", "--duration-s", "30"}, line, out_fd);
-  ASSERT_GT(pid, 0);
+  petmoco::test::ChildProcess ursim(
+      {PETMOCO_URSIM_EXE, "--rt-port", "0", "--dashboard-port", "0", "--duration", "30"});
+  ASSERT_TRUE(ursim.started());
+  ASSERT_TRUE(ursim.waitFor("petmoco-ursim: rt ", 20.0)) << ursim.err();
+  const std::string line = ursim.out().substr(0, ursim.out().find('\n'));
   const auto at = line.find("rt 127.0.0.1:");
   ASSERT_NE(at, std::string::npos) << line;
   const int port = std::stoi(line.substr(at + 13));
@@ -304,25 +273,14 @@ TEST(PetmocoUrsim, SigintIsHonouredDuringAFlood) {
   });
   std::this_thread::sleep_for(500ms);
   const auto t0 = std::chrono::steady_clock::now();
-  ::kill(pid, SIGINT);
-  int wstatus = 0;
-  pid_t done = 0;
-  while (done == 0 && std::chrono::steady_clock::now() - t0 < 5s) {
-    done = ::waitpid(pid, &wstatus, WNOHANG);
-    if (done == 0) std::this_thread::sleep_for(10ms);
-  }
+  // The exit code, or -1 if it had not exited 5 s after SIGINT (then it is killed).
+  const int rc = ursim.finish(SIGINT, 5.0);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stop = true;
   flood.join();
-  if (done == 0) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &wstatus, 0);
-  }
-  ::close(out_fd);
-  ASSERT_EQ(done, pid) << "petmoco-ursim ignored SIGINT during the flood";
+  ASSERT_NE(rc, -1) << "petmoco-ursim ignored SIGINT during the flood";
   EXPECT_LT(took, 1.0);
-  EXPECT_TRUE(WIFEXITED(wstatus));
-  EXPECT_EQ(WEXITSTATUS(wstatus), 0);
+  EXPECT_EQ(rc, 0);
 }
 
 #endif

@@ -114,12 +114,13 @@ std::uint32_t expectQuadReply(const std::vector<std::uint8_t>& r, std::uint8_t t
   return getBe(r, 12);
 }
 
-/// The end-to-end tests run on both backends: --model rtl (Verilated) and --model ref (C++ model).
+/// The end-to-end tests run on both backends: --firmware rtl (Verilated) and --firmware model (C++
+/// model; the test passes its old name ref).
 class VboardBackend : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(VboardBackend, AnswersTheStockDvrkDiscoverySequenceByteForByte) {
   VboardProcess vb(
-      {"--model", GetParam(), "--board-id", std::to_string(kBoardId), "--duration", "30"});
+      {"--firmware", GetParam(), "--board-id", std::to_string(kBoardId), "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
   ASSERT_NE(vb.out().find("127.255.255.255"), std::string::npos) << vb.out();
@@ -191,8 +192,8 @@ TEST_P(VboardBackend, RealTimeBlockPositionsFollowTheSineStimulus) {
   // the length at t = 0) position_k(t) = floor(60 (120 + A_k sin(2 pi f t))) - 7200.
   const std::vector<double> amp{2, 4, 6, 8, 10, 12, 14, 16};
   const double f = 10.0;
-  VboardProcess vb(
-      {"--model", GetParam(), "--sine", "2,4,6,8,10,12,14,16", "--freq", "10", "--duration", "30"});
+  VboardProcess vb({"--firmware", GetParam(), "--amplitudes", "2,4,6,8,10,12,14,16", "--frequency",
+                    "10", "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
   const auto ready = std::chrono::steady_clock::now();  // the run starts after this line
@@ -249,7 +250,7 @@ TEST_P(VboardBackend, PcapHoldsEveryFrameInAndOut) {
   const std::string path =
       std::string(PETMOCO_VBOARD_TEST_OUT) + "/vboard_test_" + GetParam() + ".pcap";
   std::remove(path.c_str());
-  VboardProcess vb({"--model", GetParam(), "-w", path, "--duration", "30"});
+  VboardProcess vb({"--firmware", GetParam(), "-w", path, "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
   UdpSocket host;
@@ -329,7 +330,7 @@ TEST(Vboard, FollowsTheExitCodeContract) {
   {
     VboardProcess vb({"--help"});
     EXPECT_EQ(vb.finish(false), 0);
-    EXPECT_NE(vb.out().find("--trajectory"), std::string::npos);
+    EXPECT_NE(vb.out().find("--lengths"), std::string::npos);
   }
   {
     VboardProcess vb({"--version"});
@@ -341,8 +342,15 @@ TEST(Vboard, FollowsTheExitCodeContract) {
     EXPECT_EQ(vb.finish(false), 2);
   }
   {
+    VboardProcess vb({"--amplitudes", "1", "--lengths", PETMOCO_VBOARD_EXE});
+    EXPECT_EQ(vb.finish(false), 2);
+  }
+  {
+    // The deprecated spellings (docs/tools.md) still mean the same, with a warning.
     VboardProcess vb({"--sine", "1", "--trajectory", PETMOCO_VBOARD_EXE});
     EXPECT_EQ(vb.finish(false), 2);
+    EXPECT_NE(vb.err().find("--sine is deprecated, use --amplitudes"), std::string::npos)
+        << vb.err();
   }
 }
 
