@@ -4,7 +4,8 @@
 # lab's scene (UR3 with the helmet, UR5 with the ring), petmoco-vboard taking its strings from the
 # two robots' streams, petmoco-replay moving the UR3 through the head trajectory, petmoco-track
 # compensating with the UR5. Passes if the track run ends without a safety stop (exit 0), logged
-# speedl cycles, and the strings saw the head move (the ring-frame x-y of the helmet left 1 mm).
+# speedl cycles, the strings saw the head move (the ring-frame x-y of the helmet left 1 mm), and
+# the residual stayed within the loop's lag times the head's speed (below).
 # Usage: virtual_lab_test.sh URSIM VBOARD REPLAY TRACK DIR [SECONDS]
 set -euo pipefail
 ursim=$1 vboard=$2 replay=$3 track=$4 dir=$5 seconds=${6:-4}
@@ -50,3 +51,19 @@ moved=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "fk_x_mm") x = 
         "$dir/track/encoder.csv")
 echo "strings followed the robots: $moved"
 [ "$moved" = 1 ]
+# The loop tracked. Without compensation the residual (the helmet in the ring frame, measured by
+# the strings) is the head's whole excursion; a loop with lag tau leaves about |x(t) - x(t - tau)|
+# <= tau |v|, so over the run mean |e| <= tau x (RMS head speed). tau = 80 ms, the paper's worst
+# lag (the lock-step lab measures about 50 ms on this plant, docs/experiments.md; the sockets add
+# at most the 1 ms read and one 8 ms robot period). The maximum is bounded by the safety stop at
+# 40 mm (no stop, checked above). The residual counts from 0.5 s after the replay started.
+vrms=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "xdd_x_m_s") a = i; if ($i == "fresh") f = i }; next }
+                $f == 1 { s += $a ^ 2 + $(a + 1) ^ 2 + $(a + 2) ^ 2; n++ }
+                END { if (n > 0) printf "%.1f", 1e3 * sqrt(s / n); else print 0 }' "$dir/replay/replay.csv")
+mean=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "fk_x_mm") x = i; next }
+                t0 == "" { t0 = $1 }
+                $1 - t0 > 0.8 { s += sqrt($x ^ 2 + $(x + 1) ^ 2 + $(x + 2) ^ 2); n++ }
+                END { if (n > 0) printf "%.2f", s / n; else print 1e9 }' "$dir/track/encoder.csv")
+bound=$(awk -v v="$vrms" 'BEGIN { printf "%.2f", 0.080 * v }')
+echo "RMS head speed $vrms mm/s; mean xyz residual $mean mm (bound 80 ms x RMS speed = $bound mm)"
+awk -v m="$mean" -v b="$bound" -v v="$vrms" 'BEGIN { exit !(v > 50 && m <= b) }'

@@ -56,25 +56,42 @@ void parseRobots(const std::string& text, RobotAddress& ur3, RobotAddress& ur5) 
   ur5 = parseOne(text.substr(comma + 1));
 }
 
-void RobotLines::Stream::drain() {
-  bool fresh = false;
-  while (client->waitForState(std::chrono::microseconds(0))) fresh = true;
-  if (!fresh || !client->hasState()) return;
+void RobotLines::Stream::take(double wall_s) {
+  const ur::RobotState& p = client->latest();
+  if (!history.empty() && !(p.time_s > history.back().time_s)) return;  // not a newer packet
   control::RobotState s;
-  app::UrRobotIo::convert(client->latest(), s);
-  T.linear() = s.tcp.rotation;
-  T.translation() = s.tcp.p_m;
-  twist = s.tcp_twist;
-  received = std::chrono::steady_clock::now();
+  app::UrRobotIo::convert(p, s);
+  Sample x;
+  x.time_s = p.time_s;
+  x.offset_s = wall_s - p.time_s;
+  x.T.linear() = s.tcp.rotation;
+  x.T.translation() = s.tcp.p_m;
+  x.twist = s.tcp_twist;
+  history.push_back(x);
+  while (history.size() > 2 && history.front().time_s < x.time_s - 1.0) history.pop_front();
 }
 
-void RobotLines::Stream::at(std::chrono::steady_clock::time_point when, Eigen::Isometry3d& T_out,
+void RobotLines::Stream::drain(double wall_s) {
+  if (history.empty() && client->hasState()) take(wall_s);  // the constructor's packet
+  while (client->waitForState(std::chrono::microseconds(0))) {
+    if (client->hasState()) take(wall_s);
+  }
+  if (history.empty()) return;
+  offset_s = history.back().offset_s;
+  for (const Sample& h : history) offset_s = std::min(offset_s, h.offset_s);
+}
+
+void RobotLines::Stream::at(double wall_s, Eigen::Isometry3d& T_out,
                             kin::Vector6& twist_out) const {
-  const double dt = std::clamp(std::chrono::duration<double>(when - received).count(), 0.0, 0.05);
-  T_out = T;
-  T_out.translation() += dt * twist.head<3>();
-  T_out.linear() = kin::expSo3(dt * twist.tail<3>()) * T.linear();
-  twist_out = twist;
+  const double t = wall_s - offset_s;  // on the controller's clock
+  auto it = std::upper_bound(history.begin(), history.end(), t,
+                             [](double v, const Sample& h) { return v < h.time_s; });
+  const Sample& s = it == history.begin() ? history.front() : *(it - 1);
+  const double dt = std::clamp(t - s.time_s, 0.0, 0.05);
+  T_out = s.T;
+  T_out.translation() += dt * s.twist.head<3>();
+  T_out.linear() = kin::expSo3(dt * s.twist.tail<3>()) * s.T.linear();
+  twist_out = s.twist;
 }
 
 RobotLines::RobotLines(const RobotAddress& ur3, const RobotAddress& ur5,
@@ -82,7 +99,8 @@ RobotLines::RobotLines(const RobotAddress& ur3, const RobotAddress& ur5,
                        const plant::StringEncoderConfig& encoder)
     : platform_(platform),
       frames_(cosim::solveScene(cosim::Scene{})),
-      lines_(encoders(platform, encoder)) {
+      lines_(encoders(platform, encoder)),
+      wall0_(std::chrono::steady_clock::now()) {
   for (auto [stream, addr] : {std::pair<Stream*, const RobotAddress*>{&ur3_, &ur3},
                               std::pair<Stream*, const RobotAddress*>{&ur5_, &ur5}}) {
     ur::RtClientConfig c;
@@ -94,10 +112,10 @@ RobotLines::RobotLines(const RobotAddress& ur3, const RobotAddress& ur5,
       throw TimeoutError("--robots: no real-time packet from " + addr->host + ":" +
                          std::to_string(addr->port) + " within 2 s");
     }
-    stream->drain();
+    stream->drain(wallNow());
   }
   plant::ChannelValues l{}, v{};
-  knot(std::chrono::steady_clock::now(), l, v);
+  knot(wallNow(), l, v);
   lines_.start(l, v);
   lines_.setExtender([this](std::uint64_t cycle) { extend(cycle); });
 }
@@ -106,7 +124,11 @@ std::uint64_t RobotLines::packets() const noexcept {
   return ur3_.client->stats().packets + ur5_.client->stats().packets;
 }
 
-void RobotLines::knot(std::chrono::steady_clock::time_point when, plant::ChannelValues& l,
+double RobotLines::wallNow() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+}
+
+void RobotLines::knot(double when, plant::ChannelValues& l,
                       plant::ChannelValues& v) {
   Eigen::Isometry3d T3, T5;
   kin::Vector6 v3, v5;
@@ -136,18 +158,17 @@ void RobotLines::knot(std::chrono::steady_clock::time_point when, plant::Channel
 }
 
 void RobotLines::extend(std::uint64_t cycle) {
+  const double now = wallNow();
   if (!started_) {
-    t0_ = std::chrono::steady_clock::now();
+    t0_s_ = now;
     started_ = true;
   }
-  ur3_.drain();
-  ur5_.drain();
+  ur3_.drain(now);
+  ur5_.drain(now);
   while (lines_.horizon() <= cycle) {
     const std::uint64_t next = (lines_.horizon() / kKnotCycles + 1) * kKnotCycles;
-    const auto when = t0_ + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                static_cast<double>(next) * (1e9 / kSysclkHz)));
     plant::ChannelValues l{}, v{};
-    knot(when, l, v);
+    knot(t0_s_ + static_cast<double>(next) / kSysclkHz, l, v);
     lines_.extendTo(next, l, v);
   }
 }

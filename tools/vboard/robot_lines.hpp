@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 
@@ -43,26 +44,41 @@ class RobotLines final : public plant::LineSource {
   std::uint64_t packets() const noexcept;
 
  private:
+  /// One robot's stream and its recent motion. The knots are placed on the robot's own clock
+  /// (the packets' controller time), mapped to wall time by the smallest receive-minus-controller
+  /// time seen over the last second (the packet cannot arrive before it was sent): so a knot for
+  /// an instant in the past (the board running behind wall time) uses the packets around that
+  /// instant, not the newest one.
   struct Stream {
+    struct Sample {
+      double time_s = 0.0;  ///< controller time
+      double offset_s = 0.0;  ///< wall time of receipt (since wall0) minus controller time
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      kin::Vector6 twist = kin::Vector6::Zero();
+    };
     std::unique_ptr<ur::RtClient> client;
-    std::chrono::steady_clock::time_point received;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    kin::Vector6 twist = kin::Vector6::Zero();
-    void drain();
-    /// The TCP pose and twist extrapolated to `at` (at most 50 ms past the packet).
-    void at(std::chrono::steady_clock::time_point at, Eigen::Isometry3d& T_out,
-            kin::Vector6& twist_out) const;
+    std::deque<Sample> history;  ///< oldest first, the last second
+    double offset_s = 0.0;       ///< the wall-minus-controller time used
+    /// Takes every packet that arrived (and, on the first call, the one the constructor waited
+    /// for). `wall_s`: now, in seconds since the lines' wall-clock origin.
+    void drain(double wall_s);
+    void take(double wall_s);  ///< appends the newest packet if it is newer than the history
+    /// The TCP pose and twist at `wall_s`: from the packet before that instant, moved on with its
+    /// reported speed (at most 50 ms past the newest packet).
+    void at(double wall_s, Eigen::Isometry3d& T_out, kin::Vector6& twist_out) const;
   };
   void extend(std::uint64_t cycle);
-  void knot(std::chrono::steady_clock::time_point at, plant::ChannelValues& l,
+  void knot(double wall_s, plant::ChannelValues& l,
             plant::ChannelValues& v);
 
   kin::StringPlatform platform_;
   cosim::SceneFrames frames_;
   Stream ur3_, ur5_;
   plant::StringLines lines_;
-  std::chrono::steady_clock::time_point t0_;
+  std::chrono::steady_clock::time_point wall0_;  ///< origin of the streams' wall times
+  double t0_s_ = 0.0;  ///< wall time (since wall0_) of board cycle 0: the first query
   bool started_ = false;
+  double wallNow() const;
 };
 
 }  // namespace petmoco::vboard
