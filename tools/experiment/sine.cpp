@@ -106,6 +106,12 @@ void runSine(Context& ctx) {
                 "amplitude nor axis), faded in over %.1f s; statistics from t = %.0f s.",
                 A, o.sine_frequency_hz, o.sine_axis, kSineFadeS, kSkipS);
   ctx.note(buf);
+  ctx.note(
+      "Measurement latency: the snapshot-to-stamp time of a board read on the 100 Mb/s link "
+      "(the request's and the reply's wire time; the host stamps the sample at the reply's "
+      "arrival). No documented part of the chain gives the paper's 4 ms; how the paper "
+      "time-stamped its two signals is not described (docs/experiments.md, \"Measurement "
+      "latency\").");
 }
 
 }  // namespace

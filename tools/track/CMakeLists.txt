@@ -57,11 +57,8 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TA
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/virtual_lab_test.sh $<TARGET_FILE:petmoco-ursim>
                    $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-replay>
                    $<TARGET_FILE:petmoco-track> ${CMAKE_CURRENT_BINARY_DIR}/virtual_lab 4)
-  # DISABLED (listed as "Not Run" in every ctest run): until now it was never registered (replay
-  # was added after track); registered, it fails on the shared 2-core machine: board discovery
-  # times out (20 ms), and a run that gets through stops 0.3 s in ("helmet pose out of range")
-  # after a raw first command of 22 m/s with 276 overruns of the 1 kHz loop. To investigate:
-  # tools/track/virtual_lab_test.sh by hand on a quiet machine.
+  # Alone (RUN_SERIAL): five processes pacing to wall time. docs/vboard.md says what it checks and
+  # why it failed before (the virtual board's first knots; knots from the newest packet).
   set_tests_properties(petmoco_track.virtual_lab_closed_loop PROPERTIES
-                       LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE DISABLED TRUE)
+                       LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

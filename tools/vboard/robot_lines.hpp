@@ -28,8 +28,8 @@ void parseRobots(const std::string& text, RobotAddress& ur3, RobotAddress& ur5);
 
 /// Lines of the six strings between the two robots' TCPs (UR3 = helmet, UR5 = ring; channels 7
 /// and 8 still). The board's time is wall time since the first query (the virtual board paces to
-/// it); knots every kKnotCycles, each from the newest packet of each robot extrapolated with its
-/// reported speed to the knot's wall time (at most 50 ms), cubic Hermite between knots.
+/// it); knots every kKnotCycles, each from each robot's packet before the knot's instant (on the
+/// robot's clock) moved on with its reported speed (at most 50 ms), cubic Hermite between knots.
 class RobotLines final : public plant::LineSource {
  public:
   static constexpr std::uint64_t kKnotCycles = 49152;  // 1 ms

@@ -304,6 +304,11 @@ Lab::Lab(LabConfig config)
     throw ConfigError("lab: the head trajectory's rate must be 1..500 Hz, got " +
                       std::to_string(config_.head.rate_hz) + " Hz");
   }
+  const double bps = config_.board_link_bits_per_s;
+  if (!(bps == 0.0 || (bps >= 100e6 && bps <= 100e9))) {
+    // Slower links would let a read's exchange reach the UR5 loop's packet 50 us later.
+    throw ConfigError("lab: board_link_bits_per_s must be 0 or 100e6..100e9");
+  }
   if (config_.knot_cycles < 64 || config_.knot_cycles > ur5_.period) {
     throw ConfigError("lab: knot_cycles must be 64..(the UR5 period in cycles)");
   }
@@ -352,7 +357,9 @@ Lab::Lab(LabConfig config)
 
   // The firmware and the board client, discovered as on hardware.
   stepper_ = makeBoardStepper(config_.firmware, 0, *lines_, config_.seed);
-  handler_ = std::make_unique<CoreDatagramHandler>(*stepper_);
+  LinkConfig link;
+  link.wire_bits_per_s = config_.board_link_bits_per_s;
+  handler_ = std::make_unique<CoreDatagramHandler>(*stepper_, link, &clock_);
   transport_ = std::make_unique<net::InProcessTransport>(*handler_);
   board_ = std::make_unique<board::Board>(*transport_, kBoardIp);
   if (config_.preload_zero) {
@@ -465,7 +472,7 @@ void Lab::encoderEvent(std::uint64_t cycle, LabObserver* observer) {
     r.measurement = &encoder_->last();
     r.feedback = &board_source_->lastFeedback();
     r.sample = &sample_;
-    relativeAt(static_cast<double>(cycle), r.truth, r.truth_twist);
+    relativeAt(static_cast<double>(r.t_ns) * (kSysclkHz / 1e9), r.truth, r.truth_twist);
     r.truth_lengths = config_.plantPlatform().lengths(r.truth);
     observer->onEncoder(r);
   }

@@ -13,6 +13,7 @@
 
 #include "petmoco/cosim/board_stepper.hpp"
 #include "petmoco/net/transport.hpp"
+#include "petmoco/rt/clock.hpp"
 #include "petmoco/simnet/eth_frame.hpp"
 
 namespace petmoco::cosim {
@@ -27,7 +28,17 @@ struct LinkConfig {
   std::uint16_t host_port = 49152;
   /// Idle cycles run before each request: simulated time between requests (0: back to back).
   std::uint64_t idle_cycles_before_request = 0;
+  /// Bit rate of the Ethernet link between host and board, bit/s (0: frames take no time on the
+  /// wire). With a rate, a request reaches the core its wire time after it was sent (the
+  /// snapshot is taken that much later) and a reply reaches the host its wire time after its
+  /// first byte left the core. Wire time = (preamble and SFD 8 + frame padded to 60 + FCS 4 +
+  /// inter-frame gap 12 bytes) x 8 / rate (IEEE 802.3). The FPGA1394 V2's KSZ8851 is 100 Mb/s.
+  double wire_bits_per_s = 0.0;
 };
+
+/// Cycles (49.152 MHz) a frame of `frame_bytes` (without FCS) occupies a link of `bits_per_s`
+/// (0 for a rate of 0), rounded up.
+std::uint64_t wireCycles(std::size_t frame_bytes, double bits_per_s) noexcept;
 
 /// What the handler saw.
 struct LinkCounters {
@@ -42,8 +53,11 @@ struct LinkCounters {
 /// The DatagramHandler: one request datagram in, at most one reply datagram out.
 class CoreDatagramHandler final : public net::DatagramHandler {
  public:
-  /// `core` must outlive the handler.
-  explicit CoreDatagramHandler(BoardStepper& core, const LinkConfig& link = {});
+  /// `core` (and `host_clock`) must outlive the handler. With a `host_clock`, each reply sets it
+  /// to the reply's arrival at the host (never back): the host stamps what it reads at the time
+  /// it has it, as on hardware.
+  explicit CoreDatagramHandler(BoardStepper& core, const LinkConfig& link = {},
+                               rt::SimulatedClock* host_clock = nullptr);
 
   void handle(const std::uint8_t* request, std::size_t size, net::Destination dest,
               net::ReplyBuffer& reply) noexcept override;
@@ -56,6 +70,7 @@ class CoreDatagramHandler final : public net::DatagramHandler {
   BoardStepper& core_;
   LinkConfig link_;
   LinkCounters counters_;
+  rt::SimulatedClock* host_clock_;
   std::vector<CoreFrame> replies_;
 };
 

@@ -131,6 +131,11 @@ struct LabConfig {
   std::uint64_t knot_cycles = 49152;
   /// Preload channels 1-6 to 0 after discovery (the helmet is at nominal), as on hardware.
   bool preload_zero = true;
+  /// The Ethernet link between host and board (bit/s; 0: frames take no time). The FPGA1394
+  /// V2's KSZ8851 is 100 Mb/s: a read's request reaches the board its wire time after it was
+  /// sent, and the host stamps the sample when the reply's last bit is in (docs/experiments.md,
+  /// "Measurement latency").
+  double board_link_bits_per_s = 100e6;
 };
 
 /// Switches `config` to RTDE on an e-Series UR5 at `period_s` (0.002: 500 Hz): the UR5
@@ -140,9 +145,10 @@ struct LabConfig {
 /// 24 ms). The UR3 keeps the real-time interface. Call it once, on a 125 Hz configuration.
 void useRtde(LabConfig& config, double period_s = 0.002);
 
-/// One 1 kHz encoder cycle, with the truth at the read time (the plant's exact relative pose).
+/// One 1 kHz encoder cycle, with the truth at the sample's time stamp (the plant's exact relative
+/// pose when the host has the sample: the reply's arrival).
 struct EncoderRecord {
-  std::int64_t t_ns = 0;
+  std::int64_t t_ns = 0;  ///< the sample's time stamp (the reply's arrival at the host)
   bool read_ok = false;
   const control::EncoderSample* sample = nullptr;
   const control::HeadMeasurement* measurement = nullptr;
