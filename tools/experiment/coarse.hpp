@@ -14,6 +14,9 @@ namespace petmoco::experiment {
 
 /// From t = kCoarseSkipS (the start from rest into a trajectory in mid-stride is left out).
 inline constexpr double kCoarseSkipS = 1.0;
+/// The paper's coarse figures used in the analysis: typical lag (s) and mean x-y error (mm).
+inline constexpr double kPaperTypicalLagS = 0.055;
+inline constexpr double kPaperMeanXyMm = 5.8;
 
 /// The tracking error, lag and clearance of one lab run with the UR5 compensating.
 struct CoarseResult {
@@ -30,6 +33,11 @@ struct CoarseResult {
   std::vector<double> clearance_mm;
   /// |head x-y(t) - head x-y(t - typical lag)| (mm): what a pure delay leaves on this input.
   std::vector<double> delay_xy;
+  /// The same for a pure delay by the paper's typical lag (55 ms).
+  std::vector<double> paper_delay_xy;
+  /// The pure delay (s) whose mean x-y error on this input is the paper's 5.8 mm (NaN if none
+  /// up to 200 ms).
+  double paper_mean_delay_s = 0.0;
   double typical_lag_s = 0.0;
 };
 
