@@ -322,8 +322,7 @@ void runCoarse(Context& ctx) {
         within.empty() ? "none" : within.c_str(), outside.empty() ? "none" : outside.c_str(),
         rms_xy, paperRmsVelocity(0, 1), 100.0 * dev[0], 100.0 * dev[1], 100.0 * dev[2],
         paper_delay_mean, maxOf(res.paper_delay_xy), 1e3 * res.paper_mean_delay_s, mean_xy,
-        1e3 * tau, mean_xy / delay_mean, delay_mean, sum_abs_xy / nd,
-        sum_abs_xy / nd / rms_xy);
+        1e3 * tau, mean_xy / delay_mean, delay_mean, sum_abs_xy / nd, sum_abs_xy / nd / rms_xy);
     ctx.note(fid);
   }
   ctx.note(describeControllers(cfg));

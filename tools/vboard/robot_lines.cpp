@@ -128,8 +128,7 @@ double RobotLines::wallNow() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
 }
 
-void RobotLines::knot(double when, plant::ChannelValues& l,
-                      plant::ChannelValues& v) {
+void RobotLines::knot(double when, plant::ChannelValues& l, plant::ChannelValues& v) {
   Eigen::Isometry3d T3, T5;
   kin::Vector6 v3, v5;
   ur3_.at(when, T3, v3);

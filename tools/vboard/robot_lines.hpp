@@ -51,7 +51,7 @@ class RobotLines final : public plant::LineSource {
   /// instant, not the newest one.
   struct Stream {
     struct Sample {
-      double time_s = 0.0;  ///< controller time
+      double time_s = 0.0;    ///< controller time
       double offset_s = 0.0;  ///< wall time of receipt (since wall0) minus controller time
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       kin::Vector6 twist = kin::Vector6::Zero();
@@ -68,8 +68,7 @@ class RobotLines final : public plant::LineSource {
     void at(double wall_s, Eigen::Isometry3d& T_out, kin::Vector6& twist_out) const;
   };
   void extend(std::uint64_t cycle);
-  void knot(double wall_s, plant::ChannelValues& l,
-            plant::ChannelValues& v);
+  void knot(double wall_s, plant::ChannelValues& l, plant::ChannelValues& v);
 
   kin::StringPlatform platform_;
   cosim::SceneFrames frames_;

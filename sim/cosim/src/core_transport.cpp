@@ -15,7 +15,8 @@ constexpr std::uint64_t kReplyStartCycles = 16;  // decision -> first reply byte
 
 std::uint64_t wireCycles(std::size_t frame_bytes, double bits_per_s) noexcept {
   if (!(bits_per_s > 0.0)) return 0;
-  const double bytes = 8.0 + static_cast<double>(std::max<std::size_t>(frame_bytes, 60)) + 12.0 + 4.0;
+  const double bytes =
+      8.0 + static_cast<double>(std::max<std::size_t>(frame_bytes, 60)) + 12.0 + 4.0;
   return static_cast<std::uint64_t>(std::ceil(bytes * 8.0 / bits_per_s * kSysclkHz));
 }
 

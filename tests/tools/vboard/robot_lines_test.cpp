@@ -2,6 +2,8 @@
 // petmoco-vboard --robots: the strings from two simulated robots' real-time streams (ursim on
 // loopback TCP) in the lab's scene. With both robots still at their start, the helmet sits at the
 // ring's nominal pose: every string stays at its nominal length, so its lines do not move.
+#include "robot_lines.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,7 +13,6 @@
 
 #include "petmoco/cosim/lab.hpp"
 #include "petmoco/ursim/server.hpp"
-#include "robot_lines.hpp"
 
 namespace petmoco::test {
 namespace {
