@@ -86,12 +86,29 @@ void RobotLines::Stream::at(double wall_s, Eigen::Isometry3d& T_out,
   const double t = wall_s - offset_s;  // on the controller's clock
   auto it = std::upper_bound(history.begin(), history.end(), t,
                              [](double v, const Sample& h) { return v < h.time_s; });
-  const Sample& s = it == history.begin() ? history.front() : *(it - 1);
+  const std::size_t i =
+      it == history.begin() ? 0 : static_cast<std::size_t>(it - history.begin()) - 1;
+  const Sample& s = history[i];
   const double dt = std::clamp(t - s.time_s, 0.0, 0.05);
+  // The twist's rate of change: towards the next packet when t lies between two packets, from the
+  // previous one past the newest packet (held for one 8 ms period at most, then constant speed),
+  // so that the knots do not jump by the speed change of a period when the next packet comes in.
+  kin::Vector6 accel = kin::Vector6::Zero();
+  double dt_a = 0.0;
+  if (i + 1 < history.size()) {
+    const Sample& n = history[i + 1];
+    accel = (n.twist - s.twist) / (n.time_s - s.time_s);
+    dt_a = std::min(dt, n.time_s - s.time_s);
+  } else if (i > 0) {
+    const Sample& p = history[i - 1];
+    accel = (s.twist - p.twist) / (s.time_s - p.time_s);
+    dt_a = std::min(dt, 0.008);
+  }
+  const kin::Vector6 moved = dt * s.twist + accel * (dt_a * (dt - 0.5 * dt_a));
   T_out = s.T;
-  T_out.translation() += dt * s.twist.head<3>();
-  T_out.linear() = kin::expSo3(dt * s.twist.tail<3>()) * s.T.linear();
-  twist_out = s.twist;
+  T_out.translation() += moved.head<3>();
+  T_out.linear() = kin::expSo3(moved.tail<3>()) * s.T.linear();
+  twist_out = s.twist + dt_a * accel;
 }
 
 RobotLines::RobotLines(const RobotAddress& ur3, const RobotAddress& ur5,

@@ -29,7 +29,8 @@ void parseRobots(const std::string& text, RobotAddress& ur3, RobotAddress& ur5);
 /// Lines of the six strings between the two robots' TCPs (UR3 = helmet, UR5 = ring; channels 7
 /// and 8 still). The board's time is wall time since the first query (the virtual board paces to
 /// it); knots every kKnotCycles, each from each robot's packet before the knot's instant (on the
-/// robot's clock) moved on with its reported speed (at most 50 ms), cubic Hermite between knots.
+/// robot's clock) moved on with its reported speed and that speed's rate of change (at most
+/// 50 ms), cubic Hermite between knots.
 class RobotLines final : public plant::LineSource {
  public:
   static constexpr std::uint64_t kKnotCycles = 49152;  // 1 ms
@@ -64,7 +65,7 @@ class RobotLines final : public plant::LineSource {
     void drain(double wall_s);
     void take(double wall_s);  ///< appends the newest packet if it is newer than the history
     /// The TCP pose and twist at `wall_s`: from the packet before that instant, moved on with its
-    /// reported speed (at most 50 ms past the newest packet).
+    /// reported speed and the speed's rate of change (at most 50 ms past the newest packet).
     void at(double wall_s, Eigen::Isometry3d& T_out, kin::Vector6& twist_out) const;
   };
   void extend(std::uint64_t cycle);
