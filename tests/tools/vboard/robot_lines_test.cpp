@@ -50,8 +50,8 @@ TEST(VboardRobotLines, StillRobotsInTheLabSceneGiveStillStringsFromTheFirstCycle
     const std::uint64_t next = lines.holdUntil(c);
     ASSERT_GT(next, c);
     c = next;
-    std::this_thread::sleep_until(
-        t0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(c) / 49.152)));
+    std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                           static_cast<double>(c) / 0.049152)));
     if (c < end && lines.linesAt(c) != first) ++changes;
   }
   EXPECT_EQ(changes, 0);
