@@ -44,7 +44,7 @@ declare -A allowed=(
   [pet]=""
   [ursim]="plant"
   [rtl]="model"
-  [cosim]="model plant simnet rtl ursim"
+  [cosim]="model plant simnet rtl ursim m25p16"
 )
 host_areas="proto net board kin filter motion ur control rt imaging app"
 sim_areas_with_app="cosim"

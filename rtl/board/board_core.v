@@ -9,7 +9,7 @@
 //   Rev 7 QLA block of 28 quadlets), INDEX_LATCH 28-31.
 //
 // Quiet cycles (docs/rtl.md, "Skipping quiet cycles"): settled_o says that no frame is in flight
-// or being sent and the encoder bank is settled; then, with every input as at the last edge and
+// or being sent, no PROM transaction is running and the encoder bank is settled; then, with every input as at the last edge and
 // no frame offered, one evaluation may stand for 1 + skip_i identical edges, skip_i up to
 // quiet_o. The free-running counters (timestamp, watchdog) advance in closed form. The Verilated
 // core is built with QuietSkip = 1; on the board (the default, 0) skip_i is ignored, settled_o and
@@ -21,7 +21,9 @@ module board_core #(
   parameter [31:0]  HwVersion        = 32'h44514C41,  // VERSION register ("DQLA")
   parameter integer DebounceLen      = 9,             // encoder A/B debounce length
   parameter integer IndexDebounceLen = 9,             // encoder index debounce length
-  parameter integer QuietSkip        = 0              // 1: skip_i is used (simulation); 0: it is ignored and no skipping logic is built
+  parameter integer QuietSkip        = 0,             // 1: skip_i is used (simulation); 0: it is ignored and no skipping logic is built
+  parameter integer HubRead          = 1,             // 1: the broadcast read (0x1000/0x1800); 0: they read 0
+  parameter integer PromIf           = 1              // 1: the PROM interface; 0: its pins idle, 8/9/0x2000 read 0
 ) (
   input  wire        clk_i,
   input  wire        rst_i,
@@ -45,6 +47,11 @@ module board_core #(
   input  wire [7:0]  enc_b_i,
   input  wire [7:0]  enc_i_i,       // channels NumEnc..7 unused
   input  wire [11:0] sw_i,          // QLA {neg, pos, home}[3:0] for DIGIN (NumEnc 4)
+  // M25P16 configuration PROM (SPI, rtl/prom/prom_if.v)
+  output wire        prom_sclk_o,
+  output wire        prom_mosi_o,
+  output wire        prom_cs_n_o,
+  input  wire        prom_miso_i,
   // chip driver status
   input  wire        eth_init_ok_i,
   input  wire        eth_link_i,
@@ -70,7 +77,7 @@ module board_core #(
   wire [4:0]  stat_drop;
   wire [7:0]  drops;
 
-  net_core u_net (
+  net_core #(.HubQuery(HubRead)) u_net (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
     .board_id_i    (board_id_q),
@@ -105,6 +112,9 @@ module board_core #(
   );
 
   // ---- address decode (main space: [15:12] = 0, [11:8] not decoded) ----
+  wire w_hubq  = (bus_waddr == 16'h1800);  // the broadcast query {seq, board mask}
+  wire r_hubq  = (bus_raddr == 16'h1800);
+  wire r_hub   = (bus_raddr[15:11] == 5'b00010);  // hub data 0x1000..0x17FF
   wire w_main  = (bus_waddr[15:12] == 4'd0);
   wire w_board = w_main && (bus_waddr[7:4] == 4'd0);
   wire r_main  = (bus_raddr[15:12] == 4'd0);
@@ -164,6 +174,41 @@ module board_core #(
     .drops_o       (drops)
   );
 
+  // ---- the configuration PROM: board registers 8/9 and the PROM space 0x2000 ----
+  // Its read data is 0 unless it was addressed (and everything else reads 0 there), so it is ORed
+  // into the read data; the real-time block's quadlet numbers are not addresses.
+  wire [31:0] prom_rdata;
+  wire        prom_hit, prom_idle;
+
+  generate
+    if (PromIf != 0) begin : g_prom
+      prom_if u_prom (
+        .clk_i   (clk_i),
+        .rst_i   (rst_i),
+        .we_i    (bus_we),
+        .waddr_i (bus_waddr),
+        .wdata_i (bus_wdata),
+        .raddr_i (bus_rt ? 16'hF000 : bus_raddr),
+        .rdata_o (prom_rdata),
+        .hit_o   (prom_hit),
+        .idle_o  (prom_idle),
+        .sclk_o  (prom_sclk_o),
+        .mosi_o  (prom_mosi_o),
+        .cs_n_o  (prom_cs_n_o),
+        .miso_i  (prom_miso_i)
+      );
+    end else begin : g_no_prom
+      // Deselected and idle (CSn high, SCLK and MOSI low); registers 8/9 and 0x2000 read 0.
+      assign prom_rdata  = 32'd0;
+      assign prom_hit    = 1'b0;
+      assign prom_idle   = 1'b1;
+      assign prom_sclk_o = 1'b0;
+      assign prom_mosi_o = 1'b0;
+      assign prom_cs_n_o = 1'b1;
+      wire unused_prom = &{1'b0, prom_miso_i};
+    end
+  endgenerate
+
   // ---- encoders ----
   localparam integer SnapBits = $clog2(6 * NumEnc);
   localparam integer RtEncBaseInt = 4 + NumEnc;      // first ENC_DATA quadlet of the block
@@ -173,7 +218,9 @@ module board_core #(
 
   wire [31:0]         enc_rdata, enc_snap_rdata;
   wire [15:0]         rt_enc_off = bus_raddr - RtEncBase;   // used inside the encoder fields only
-  wire [SnapBits-1:0] rt_enc_idx = rt_enc_off[SnapBits-1:0];
+  wire [5:0]          hub_enc_off = hub_q - RtEncBase[5:0];
+  wire [SnapBits-1:0] rt_enc_idx = (bus_rt || !HubOn) ? rt_enc_off[SnapBits-1:0]
+                                                      : hub_enc_off[SnapBits-1:0];
   wire                enc_settled;
 
   enc_bank #(
@@ -200,8 +247,44 @@ module board_core #(
     .snap_rdata_o (enc_snap_rdata)
   );
 
-  assign settled_o = (QuietSkip != 0) & enc_settled & net_idle;
+  assign settled_o = (QuietSkip != 0) & enc_settled & net_idle & prom_idle;
   wire [26:0] skip = (QuietSkip != 0) ? skip_i : 27'd0;
+
+  // ---- the broadcast read (Rev 7 hub, docs/board.md "Broadcast read"; HubRead = 1) ----
+  // The query (a quadlet write of {seq, mask} to 0x1800; the engine strobes the snapshot in its
+  // decision cycle) samples the real-time block. The hub data at 0x1000 + k is then what a Rev 7
+  // hub returns with only this board on its bus: one 29-quadlet entry per board in the mask, in
+  // board-id order, then the timing quadlet. Ours is at 29 x (boards in the mask below us):
+  // {seq, 16'd0} (the update time: the sample is taken in the query's own cycle), then the first 28
+  // quadlets of the latest sample. The other boards' entries and the timing quadlet read 0.
+  localparam HubOn = (HubRead != 0);
+  reg  [31:0] hubq_q;      // the last query
+  reg  [8:0]  hub_first_q; // k of our entry
+  reg         hub_ours_q;  // our bit is in the mask
+  wire [10:0] hub_j   = bus_raddr[10:0] - {2'd0, hub_first_q};  // within our entry (if >= 0)
+  wire        hub_in  = HubOn && hub_ours_q && (hub_j < 11'd29) &&
+                        (bus_raddr[10:0] >= {2'd0, hub_first_q});
+  wire        hub_seq = hub_in && (hub_j[4:0] == 5'd0);
+  wire        hub_rt  = r_hub && hub_in && (hub_j[4:0] != 5'd0);  // a quadlet of the sample
+  wire [5:0]  hub_q   = hub_j[5:0] - 6'd1;                        // its block quadlet, 0..27
+
+  always @(posedge clk_i) begin : p_hub
+    reg [15:0] below_mask;
+    reg [3:0]  below;
+    integer    b;
+    below_mask = bus_wdata[15:0] & ((16'd1 << board_id_i) - 16'd1);
+    below = 4'd0;
+    for (b = 0; b < 15; b = b + 1) below = below + {3'd0, below_mask[b]};
+    if (rst_i || !HubOn) begin
+      hubq_q      <= 32'd0;
+      hub_first_q <= 9'd0;
+      hub_ours_q  <= 1'b0;
+    end else if (bus_we && w_hubq) begin
+      hubq_q      <= bus_wdata;
+      hub_first_q <= {below, 5'd0} - {4'd0, below, 1'd0} - {5'd0, below};  // 29 x below
+      hub_ours_q  <= bus_wdata[{1'b0, board_id_i}];
+    end
+  end
 
   // ---- real-time sample: timestamp and board words, taken with the encoder snapshot ----
   reg [31:0] ts_cnt_q;       // cycles since the last snapshot, saturating
@@ -236,6 +319,15 @@ module board_core #(
         else if (bus_raddr == 16'd1) other_d = status_snap_q;
         else if (bus_raddr == 16'd2) other_d = digin_snap_q;
         else if (bus_raddr >= RtEncBase && bus_raddr < RtEncEnd) use_snap_d = 1'b1;
+      end else if (hub_rt) begin  // quadlets 0..27 of the block: 3 is 0, 4..4+N-1 (ADC) are 0
+        if (hub_q == 6'd0)      other_d = ts_snap_q;
+        else if (hub_q == 6'd1) other_d = status_snap_q;
+        else if (hub_q == 6'd2) other_d = digin_snap_q;
+        else if (hub_q >= RtEncBase[5:0]) use_snap_d = 1'b1;
+      end else if (r_hub) begin
+        if (hub_seq) other_d = {hubq_q[31:16], 16'd0};
+      end else if (r_hubq && HubOn) begin
+        other_d = hubq_q;
       end else if (r_chan) begin
         use_enc_d = 1'b1;
       end else if (net_hit) begin
@@ -249,11 +341,11 @@ module board_core #(
     end
   end
 
-  assign bus_rdata = use_enc_q ? enc_rdata : use_snap_q ? enc_snap_rdata : other_q;
+  assign bus_rdata = (use_enc_q ? enc_rdata : use_snap_q ? enc_snap_rdata : other_q) | prom_rdata;
 
   // The offset's high bits (outside the encoder fields the index is not used); with 4 channels
   // the encoder lines 4..7 (board_regs reads all 8 for the 8-channel DIGIN).
-  wire unused = &{1'b0, rt_enc_off, enc_a_i, enc_b_i, enc_i_i};
+  wire unused = &{1'b0, rt_enc_off, hub_enc_off, hub_j, enc_a_i, enc_b_i, enc_i_i, prom_hit};
 
 endmodule
 

@@ -6,6 +6,11 @@
 //                 [19] supply good (= power) | [18] power | [17] relay feedback | [16] relay |
 //                 [11:8] amp status (= enables) | [3:0] amp enables
 //   STATUS write: [19]/[18] power mask/value, [17]/[16] relay, [11:8] masks of [3:0] amp enables
+//   PHYCTRL write (the 1394 PHY request, as the host's ReadFirewirePhy/WriteFirewirePhy use it):
+//                 [12] = 0: read PHY register [3:0]; [12] = 1: write [7:0] to PHY register [11:8]
+//   PHYDATA read: {20'd0, register [11:8], value [7:0]} of the last read request (register 1 at
+//                 reset): a minimal TSB41AB2 register file, reg 0 = {node = board id, 2'b00},
+//                 reg 1 = {RHB, IBR, gap count} (0x05 at reset; writable), the others 0
 `default_nettype none
 
 module board_regs #(
@@ -44,6 +49,8 @@ module board_regs #(
   reg        relay_q;
   reg [3:0]  amp_q;
   reg [31:0] phyctrl_q;
+  reg [3:0]  phy_addr_q;   // PHY register of the last read request
+  reg [7:0]  phy_reg1_q;   // PHY register 1
   reg [15:0] timeout_q;
   reg [23:0] wdog_cnt_q;   // cycles since the last write, saturating
   reg        wdog_flag_q;
@@ -74,12 +81,16 @@ module board_regs #(
     reg        pwr_d, relay_d, wdog_flag_d;
     reg [3:0]  amp_d;
     reg [31:0] phyctrl_d;
+    reg [3:0]  phy_addr_d;
+    reg [7:0]  phy_reg1_d;
     reg [15:0] timeout_d;
     reg [23:0] wdog_cnt_d;
     pwr_d       = pwr_q;
     relay_d     = relay_q;
     amp_d       = amp_q;
     phyctrl_d   = phyctrl_q;
+    phy_addr_d  = phy_addr_q;
+    phy_reg1_d  = phy_reg1_q;
     timeout_d   = timeout_q;
     wdog_flag_d = wdog_last_now;
     wdog_cnt_d  = (wdog_last == 24'hFFFFFF) ? wdog_last : wdog_last + 24'd1;
@@ -102,7 +113,11 @@ module board_regs #(
       if (wdata_i[10]) amp_d[2] = wdata_i[2] & pwr_q;
       if (wdata_i[11]) amp_d[3] = wdata_i[3] & pwr_q;
     end
-    if (we_i && waddr_i == 4'd1) phyctrl_d = wdata_i;
+    if (we_i && waddr_i == 4'd1) begin
+      phyctrl_d = wdata_i;
+      if (!wdata_i[12]) phy_addr_d = wdata_i[3:0];
+      else if (wdata_i[11:8] == 4'd1) phy_reg1_d = wdata_i[7:0];
+    end
     if (we_i && waddr_i == 4'd3) timeout_d = wdata_i[15:0];
 
     if (rst_i) begin
@@ -110,6 +125,8 @@ module board_regs #(
       relay_d     = 1'b0;
       amp_d       = 4'd0;
       phyctrl_d   = 32'd0;
+      phy_addr_d  = 4'd1;
+      phy_reg1_d  = 8'h05;
       timeout_d   = TimeoutReset;
       wdog_cnt_d  = 24'd1;   // as after a refresh: the end of reset counts as a write
       wdog_flag_d = 1'b0;
@@ -119,6 +136,8 @@ module board_regs #(
     relay_q     <= relay_d;
     amp_q       <= amp_d;
     phyctrl_q   <= phyctrl_d;
+    phy_addr_q  <= phy_addr_d;
+    phy_reg1_q  <= phy_reg1_d;
     timeout_q   <= timeout_d;
     wdog_cnt_q  <= wdog_cnt_d;
     wdog_flag_q <= wdog_flag_d;
@@ -132,11 +151,14 @@ module board_regs #(
                      4'd0, amp_q, 4'd0, amp_q};
   assign digin_o  = dig_s2_q;
 
+  wire [7:0] phy_value = (phy_addr_q == 4'd0) ? {2'b00, board_id_i, 2'b00} :
+                         (phy_addr_q == 4'd1) ? phy_reg1_q : 8'd0;
+
   always @* begin
     case (raddr_i)
       4'd0:    rdata_o = status_o;
       4'd1:    rdata_o = phyctrl_q;
-      4'd2:    rdata_o = 32'd5;           // PHYDATA: a gap count, as a PHY answers
+      4'd2:    rdata_o = {20'd0, phy_addr_q, phy_value};  // PHYDATA
       4'd3:    rdata_o = {16'd0, timeout_q};
       4'd4:    rdata_o = HwVersion;
       4'd7:    rdata_o = 32'd7;           // firmware version

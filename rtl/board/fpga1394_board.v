@@ -115,7 +115,11 @@ module fpga1394_board #(
 
   board_core #(
     .NumEnc    (NumEnc),
-    .HwVersion (HwVersion)
+    .HwVersion (HwVersion),
+    // The stock host's -br takes only 4-axis Rev 7 boards; the 8-channel build has no room for the
+    // PROM interface within its LUT budget (docs/board_top.md, "Not done").
+    .HubRead   (InterfaceBoard == 1 ? 1 : 0),
+    .PromIf    (InterfaceBoard == 1 ? 1 : 0)
   ) u_core (
     .clk_i          (clk),
     .rst_i          (rst),
@@ -136,6 +140,10 @@ module fpga1394_board #(
     .enc_b_i        (enc_b_i),
     .enc_i_i        (enc_i_i),
     .sw_i           ({sw_neg_i, sw_pos_i, sw_home_i}),
+    .prom_sclk_o    (prom_sclk_o),
+    .prom_mosi_o    (prom_mosi_o),
+    .prom_cs_n_o    (prom_cs_n_o),
+    .prom_miso_i    (prom_miso_i),
     .eth_init_ok_i  (eth_init_ok),
     .eth_link_i     (eth_link),
     .pwr_enable_o   (pwr_enable),
@@ -147,13 +155,8 @@ module fpga1394_board #(
   assign led_o     = pwr_enable;
   assign eth_8_n_o = 1'b1;  // 16-bit bus mode
 
-  // The PROM interface: deselected and idle (CSn high, SCLK and MOSI low).
-  assign prom_sclk_o = 1'b0;
-  assign prom_mosi_o = 1'b0;
-  assign prom_cs_n_o = 1'b1;
-
   // The PME pin and the outputs that drive nothing on this board (see above).
-  wire unused = &{1'b0, eth_pme_i, relay_on, amp_enable, wdog_timeout, prom_miso_i, settled, quiet};
+  wire unused = &{1'b0, eth_pme_i, relay_on, amp_enable, wdog_timeout, settled, quiet};
 
 endmodule
 

@@ -3,7 +3,9 @@
 // (docs/board.md sections 2-6). Receive buffer and reply buffer are one block RAM each.
 `default_nettype none
 
-module net_core (
+module net_core #(
+  parameter integer HubQuery = 1  // 1: a quadlet write to 0x1800 (the broadcast query) takes the snapshot
+) (
   input  wire         clk_i,
   input  wire         rst_i,
   input  wire [3:0]   board_id_i,
@@ -116,7 +118,7 @@ module net_core (
   wire [10:0] txb_waddr, txb_raddr, tx_len;
   wire [7:0]  txb_wdata, txb_rdata;
 
-  net_engine u_engine (
+  net_engine #(.HubQuery(HubQuery)) u_engine (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
     .board_id_i    (board_id_i),

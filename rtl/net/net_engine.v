@@ -17,7 +17,9 @@
 // do nothing while the engine is idle and no frame has arrived. Field offsets: net_defs.vh.
 `default_nettype none
 
-module net_engine (
+module net_engine #(
+  parameter integer HubQuery = 1  // 1: a quadlet write to 0x1800 (the broadcast query) takes the snapshot
+) (
   input  wire         clk_i,
   input  wire         rst_i,
   input  wire [3:0]   board_id_i,
@@ -132,7 +134,10 @@ module net_engine (
                             : `NET_HDR(hdr_i, EthPayload + FwQ2 + 2, 16);
       in_blen   = via_udp_i ? `NET_HDR(hdr_i, UdpPayload + FwQ3, 16)
                             : `NET_HDR(hdr_i, EthPayload + FwQ3, 16);
-      snap_o    = (action_i == ActBRead) && (in_addr == 16'd0);
+      // the real-time read, and the broadcast query (Rev 7 hub, docs/board.md) that samples the
+      // block the hub read returns
+      snap_o    = ((action_i == ActBRead) && (in_addr == 16'd0)) ||
+                  ((HubQuery != 0) && (action_i == ActQWrite) && (in_addr == 16'h1800));
       refresh_o = (action_i == ActQWrite) || (action_i == ActBWrite);
     end
   end

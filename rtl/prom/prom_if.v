@@ -5,9 +5,9 @@
 //
 // Registers (main space, board registers):
 //   0x0008 write  command {opcode[7:0], address/data[23:0]}, run when idle (else dropped, error)
-//   0x0008 read   status  [31:24] errors (sticky until the next accepted start) | [7] CSn |
-//                          [6] SCLK | [5] MISO | [4] MOSI | [3] block write streaming |
-//                          [2:0] state (0 = idle): the host waits for [3:0] = 0
+//   0x0008 read   status  [26:24] errors (sticky until the next accepted start) | [7] CSn |
+//                          [6] SCLK | [4] MOSI | [3] block write streaming | [2:0] state
+//                          (0 = idle): the host waits for [3:0] = 0
 //   0x0009 read   result  RDSR: {24'd0, status register}; RDID: {8'd0, id[23:0]}; RES: {24'd0,
 //                          signature}; READ/FAST_READ: quadlets stored so far (64 at the end);
 //                          block write: quadlets sent (command included)
@@ -18,6 +18,8 @@
 //   read  k          the k-th quadlet (k mod 64) received by the last READ/FAST_READ
 // Errors: [24] a command or block start while busy; [25] a block quadlet out of order or beyond
 // 64 (dropped); [26] an unknown opcode (nothing sent).
+// Read data comes one edge after the address: status and result as they are then, the buffer's
+// quadlet as it was at the address edge (the RAM's registered output).
 //
 // SPI mode 0, SCLK = sysclk / 2 (24.576 MHz; the M25P16 allows 75 MHz, and 33 MHz for READ on
 // the 75 MHz part), most significant bit first. Per bit: SCLK rises (the PROM samples MOSI, this
@@ -38,6 +40,7 @@ module prom_if #(
   input  wire [15:0] raddr_i,
   output wire [31:0] rdata_o,
   output wire        hit_o,      // raddr_i is one of ours (combinational)
+  output wire        idle_o,     // no transaction (the pins and the state hold until a write)
   // SPI pins (registered; MISO is sampled directly: the PROM drives it on SCLK's falling edge)
   output wire        sclk_o,
   output wire        mosi_o,
@@ -64,21 +67,23 @@ module prom_if #(
 
   // ---- opcodes: bits to send (0 = unknown), bits to receive, READ into the buffer ----
   reg [5:0]  op_tx_bits;
-  reg [11:0] op_rx_bits;
+  reg [4:0]  op_rx_bits;  // bits to receive - 1
+  reg        op_rx;
   reg        op_rx_quads;
   always @* begin
     op_tx_bits  = 6'd0;
-    op_rx_bits  = 12'd0;
+    op_rx_bits  = 5'd0;
+    op_rx       = 1'b0;
     op_rx_quads = 1'b0;
     case (wdata_i[31:24])
       8'h06, 8'h04, 8'hC7, 8'hB9: op_tx_bits = 6'd8;              // WREN WRDI BE DP
-      8'h05: begin op_tx_bits = 6'd8;  op_rx_bits = 12'd8;  end    // RDSR
-      8'h9F: begin op_tx_bits = 6'd8;  op_rx_bits = 12'd24; end    // RDID (3 bytes)
-      8'h01: op_tx_bits = 6'd16;                                   // WRSR, data in [23:16]
-      8'hD8: op_tx_bits = 6'd32;                                   // SE
-      8'hAB: begin op_tx_bits = 6'd32; op_rx_bits = 12'd8;  end    // RES, 3 dummy bytes
-      8'h03: begin op_tx_bits = 6'd32; op_rx_bits = 12'd2048; op_rx_quads = 1'b1; end  // READ
-      8'h0B: begin op_tx_bits = 6'd40; op_rx_bits = 12'd2048; op_rx_quads = 1'b1; end  // FAST_READ
+      8'h05: begin op_tx_bits = 6'd8;  op_rx = 1'b1; op_rx_bits = 5'd7;  end   // RDSR
+      8'h9F: begin op_tx_bits = 6'd8;  op_rx = 1'b1; op_rx_bits = 5'd23; end   // RDID (3 bytes)
+      8'h01: op_tx_bits = 6'd16;                                               // WRSR, data [23:16]
+      8'hD8: op_tx_bits = 6'd32;                                               // SE
+      8'hAB: begin op_tx_bits = 6'd32; op_rx = 1'b1; op_rx_bits = 5'd7;  end   // RES, 3 dummies
+      8'h03: begin op_tx_bits = 6'd32; op_rx = 1'b1; op_rx_bits = 5'd31; op_rx_quads = 1'b1; end
+      8'h0B: begin op_tx_bits = 6'd40; op_rx = 1'b1; op_rx_bits = 5'd31; op_rx_quads = 1'b1; end
       default: ;
     endcase
   end
@@ -89,18 +94,18 @@ module prom_if #(
   reg        sclk_q, sclk_d;
   reg [31:0] sh_q, sh_d;          // transmit shift register, MOSI = [31] (zeros shift in)
   reg [5:0]  tx_left_q, tx_left_d;  // bits left to send in this chunk
-  reg [11:0] rx_left_q, rx_left_d;  // bits left to receive
+  reg [4:0]  rx_bits_q, rx_bits_d;  // bits to receive - 1 (short reads), 31 (READ: per quadlet)
+  reg [4:0]  rx_bit_q, rx_bit_d;    // bits received in this quadlet
+  reg        rx_on_q, rx_on_d;      // something to receive after the bits sent
   reg        rx_quads_q, rx_quads_d;
   reg [31:0] in_q, in_d;          // receive shift register
-  reg [1:0]  res_sel_q, res_sel_d;  // result: 0 = in_q (short reads), 1 = rx_idx, 2 = sent
   reg [6:0]  rx_idx_q, rx_idx_d;  // quadlets stored by READ
   reg        stream_q, stream_d;  // block write in progress
   reg [6:0]  written_q, written_d;  // block quadlets received
   reg [6:0]  sent_q, sent_d;        // block quadlets loaded into the shift register
   reg [3:0]  gap_q, gap_d;
-  reg [7:0]  err_q, err_d;
-  reg [31:0] rdata_q, rdata_d;
-  reg        rd_buf_q;
+  reg [2:0]  err_q, err_d;
+  reg        rd_buf_q, rd_status_q, rd_result_q;  // what the last address selected
 
   wire [31:0] tx_rdata, rx_rdata;
   reg         rx_we;
@@ -117,10 +122,11 @@ module prom_if #(
     sclk_d     = sclk_q;
     sh_d       = sh_q;
     tx_left_d  = tx_left_q;
-    rx_left_d  = rx_left_q;
+    rx_bits_d  = rx_bits_q;
+    rx_bit_d   = rx_bit_q;
+    rx_on_d    = rx_on_q;
     rx_quads_d = rx_quads_q;
     in_d       = in_q;
-    res_sel_d  = res_sel_q;
     rx_idx_d   = rx_idx_q;
     stream_d   = stream_q;
     written_d  = written_q;
@@ -143,13 +149,14 @@ module prom_if #(
         if (cmd_start) begin
           sh_d       = wdata_i;
           tx_left_d  = op_tx_bits;
-          rx_left_d  = op_rx_bits;
+          rx_bits_d  = op_rx_bits;
+          rx_on_d    = op_rx;
           rx_quads_d = op_rx_quads;
           state_d    = SSelect;
         end else if (blk_start) begin
           sh_d       = wdata_i;
           tx_left_d  = 6'd32;
-          rx_left_d  = 12'd0;
+          rx_on_d    = 1'b0;
           rx_quads_d = 1'b0;
           stream_d   = 1'b1;
           written_d  = 7'd1;
@@ -157,10 +164,10 @@ module prom_if #(
           state_d    = SSelect;
         end
         if (cmd_start || blk_start) begin
-          in_d      = 32'd0;
-          res_sel_d = op_rx_quads ? 2'd1 : 2'd0;
-          rx_idx_d  = 7'd0;
-          err_d     = 8'd0;
+          in_d     = 32'd0;
+          rx_bit_d = 5'd0;
+          rx_idx_d = 7'd0;
+          err_d    = 3'd0;
         end
       end
       SSelect: begin
@@ -180,17 +187,20 @@ module prom_if #(
           tx_left_d = tx_left_q - 6'd1;
           if (tx_left_q == 6'd1) begin
             if (stream_q) state_d = (sent_q != written_q) ? SLoad : SEnd;
-            else if (rx_left_q == 12'd0) state_d = SEnd;
+            else if (!rx_on_q) state_d = SEnd;
           end
         end else begin
-          rx_left_d = rx_left_q - 12'd1;
-          if (rx_quads_q) begin
-            if (rx_left_q[4:0] == 5'd1) begin  // a quadlet is complete
+          rx_bit_d = rx_bit_q + 5'd1;
+          if (rx_bit_q == rx_bits_q) begin  // the last bit (of a quadlet, for READ)
+            rx_bit_d = 5'd0;
+            if (rx_quads_q) begin
               rx_we    = 1'b1;
               rx_idx_d = rx_idx_q + 7'd1;
+              if (rx_idx_q == 7'd63) state_d = SEnd;
+            end else begin
+              state_d = SEnd;
             end
           end
-          if (rx_left_q == 12'd1) state_d = SEnd;
         end
       end
       SLoad: begin
@@ -202,7 +212,9 @@ module prom_if #(
       SEnd: begin
         cs_n_d = 1'b1;
         sh_d   = 32'd0;  // MOSI low between transactions
-        if (stream_q) res_sel_d = 2'd2;
+        // The result register is the receive register: the count once the transaction is over.
+        if (stream_q) in_d = {25'd0, sent_q};
+        else if (rx_quads_q) in_d = {25'd0, rx_idx_q};
         stream_d = 1'b0;
         gap_d    = GapLen;
         state_d  = SGap;
@@ -233,17 +245,8 @@ module prom_if #(
     .rdata_o (rx_rdata)
   );
 
-  always @* begin
-    rdata_d = 32'd0;
-    if (rd_status) rdata_d = {err_q, 16'd0, cs_n_q, sclk_q, miso_i, sh_q[31], stream_q, state_q};
-    if (rd_result) begin
-      case (res_sel_q)
-        2'd1:    rdata_d = {25'd0, rx_idx_q};
-        2'd2:    rdata_d = {25'd0, sent_q};
-        default: rdata_d = in_q;
-      endcase
-    end
-  end
+  // Read data one edge after the address: the buffer's registered output, or the state now.
+  wire [31:0] status = {5'd0, err_q, 16'd0, cs_n_q, sclk_q, 1'b0, sh_q[31], stream_q, state_q};
 
   always @(posedge clk_i) begin
     if (rst_i) begin
@@ -252,41 +255,46 @@ module prom_if #(
       sclk_q     <= 1'b0;
       sh_q       <= 32'd0;
       tx_left_q  <= 6'd0;
-      rx_left_q  <= 12'd0;
+      rx_bits_q  <= 5'd0;
+      rx_bit_q   <= 5'd0;
+      rx_on_q    <= 1'b0;
       rx_quads_q <= 1'b0;
       in_q       <= 32'd0;
-      res_sel_q  <= 2'd0;
       rx_idx_q   <= 7'd0;
       stream_q   <= 1'b0;
       written_q  <= 7'd0;
       sent_q     <= 7'd0;
       gap_q      <= 4'd0;
-      err_q      <= 8'd0;
-      rdata_q    <= 32'd0;
+      err_q      <= 3'd0;
       rd_buf_q   <= 1'b0;
+      rd_status_q <= 1'b0;
+      rd_result_q <= 1'b0;
     end else begin
       state_q    <= state_d;
       cs_n_q     <= cs_n_d;
       sclk_q     <= sclk_d;
       sh_q       <= sh_d;
       tx_left_q  <= tx_left_d;
-      rx_left_q  <= rx_left_d;
+      rx_bits_q  <= rx_bits_d;
+      rx_bit_q   <= rx_bit_d;
+      rx_on_q    <= rx_on_d;
       rx_quads_q <= rx_quads_d;
       in_q       <= in_d;
-      res_sel_q  <= res_sel_d;
       rx_idx_q   <= rx_idx_d;
       stream_q   <= stream_d;
       written_q  <= written_d;
       sent_q     <= sent_d;
       gap_q      <= gap_d;
       err_q      <= err_d;
-      rdata_q    <= rdata_d;
       rd_buf_q   <= rd_buf;
+      rd_status_q <= rd_status;
+      rd_result_q <= rd_result;
     end
   end
 
-  assign rdata_o = rd_buf_q ? rx_rdata : rdata_q;
+  assign rdata_o = rd_buf_q ? rx_rdata : rd_status_q ? status : rd_result_q ? in_q : 32'd0;
   assign hit_o   = rd_status || rd_result || rd_buf;
+  assign idle_o  = !busy;
   assign sclk_o  = sclk_q;
   assign mosi_o  = sh_q[31];
   assign cs_n_o  = cs_n_q;

@@ -6,7 +6,8 @@ add_library(petmoco_sim_cosim STATIC src/board_stepper.cpp src/model_board.cpp
 add_library(petmoco::sim_cosim ALIAS petmoco_sim_cosim)
 target_include_directories(petmoco_sim_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_host petmoco::sim_model petmoco::sim_net
-                      petmoco::sim_plant petmoco::sim_ursim PRIVATE petmoco_options)
+                      petmoco::sim_plant petmoco::sim_ursim petmoco::sim_m25p16
+                      PRIVATE petmoco_options)
 if(PETMOCO_BUILD_RTL_SIM)
   # rtl_board.hpp: the Verilated board core (the target is defined in sim/rtl).
   target_sources(petmoco_sim_cosim PRIVATE src/rtl_board.cpp)

@@ -36,6 +36,12 @@ constexpr std::size_t kMaxPayload = 1518 - 14 - 20 - 8;
 /// every kPollInterval of wall time (a poll costs about 1 us), within these bounds.
 constexpr double kPollInterval = 20e-6;
 constexpr std::uint64_t kMinPollCycles = 16;
+
+/// Sysclk cycles a frame of `n` bytes (no FCS) occupies on the board's 100 Mb/s link: preamble
+/// and SFD 8, FCS 4 and the inter-frame gap 12 byte times, 80 ns each.
+std::uint64_t wireCycles(std::size_t n) {
+  return static_cast<std::uint64_t>(std::ceil(static_cast<double>(n + 24) * 80e-9 * kSysclkHz));
+}
 constexpr std::uint64_t kMaxPollCycles = 8192;
 
 constexpr const char* kCounterNames[22] = {
@@ -245,6 +251,7 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
   const std::uint64_t c0 = backend_->cycle();
   std::vector<cosim::CoreFrame> replies;
   replies.reserve(4);
+  std::uint64_t wire_free = 0;               // the first cycle the link is free for the next frame
   auto simTime = [&](std::uint64_t cycle) {  // pcap timestamp of a frame at a backend cycle
     return wall0 + static_cast<double>(cycle - c0) / kSysclkHz;
   };
@@ -263,7 +270,16 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
                          kHostMac, s.peer_ip, s.dst_ip, s.peer_port, proto::kUdpPort, payload));
     ++stats_.datagrams_in;
     if (s.broadcast_socket) ++stats_.broadcasts_in;
+    // Datagrams that queued up while the board was busy still arrive no faster than the link
+    // carries them (a PROM command must not land while the previous one is still shifting).
+    // Never further than 0.1 ms ahead of wall time (the pacing loop keeps board time behind it).
+    const double wall_now = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+    const auto wall_cycle = c0 + static_cast<std::uint64_t>(wall_now * kSysclkHz);
+    if (backend_->cycle() < wire_free && wire_free <= wall_cycle + kSysclkHz / 10000) {
+      backend_->advanceTo(wire_free);
+    }
     const std::uint64_t cycle_in = backend_->cycle();
+    wire_free = cycle_in + wireCycles(frame.size());
     const auto busy0 = SteadyClock::now();
     replies.clear();
     if (!backend_->exchange(frame.data(), frame.size(), replies)) ++stats_.wedged;

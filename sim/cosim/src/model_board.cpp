@@ -17,8 +17,8 @@ int checkedId(int board_id) {
 
 }  // namespace
 
-ModelBoard::ModelBoard(int board_id, plant::LineSource& lines)
-    : core_(checkedId(board_id)), bank_(kChannels), lines_(&lines) {
+ModelBoard::ModelBoard(int board_id, plant::LineSource& lines, m25p16::Timing prom_timing)
+    : core_(checkedId(board_id)), bank_(kChannels), lines_(&lines), flash_(prom_timing) {
   model::EncBankInputs in;
   in.rst = true;
   bank_.step(in);  // the reset edge; cycle 0 is the first cycle after it
@@ -37,6 +37,23 @@ void ModelBoard::step(const plant::Lines& l, bool snap, const model::EncWrite* w
     in.reg_wdata = write->data;
   }
   bank_.step(in);
+  if (promBusy()) {
+    model::PromIfInputs p;
+    p.miso = miso_;
+    if (!prom_pending_.empty()) {
+      p.we = true;
+      p.waddr = prom_pending_.front().addr;
+      p.wdata = prom_pending_.front().data;
+      prom_pending_.pop_front();
+    }
+    const model::PromIfOutputs before = prom_.outputs();
+    prom_.step(p);
+    const model::PromIfOutputs o = prom_.outputs();
+    if (o.cs_n != before.cs_n || o.sclk != before.sclk || o.mosi != before.mosi) {
+      // Picoseconds at 49.152 MHz (20 345 ps per cycle), as cosim::RtlBoard.
+      miso_ = flash_.step((cycle_ + 1) * 20345u, o.cs_n, o.sclk, o.mosi);
+    }
+  }
   sync_[1] = sync_[0];
   sync_[0] = l;
   ++cycle_;
@@ -45,7 +62,7 @@ void ModelBoard::step(const plant::Lines& l, bool snap, const model::EncWrite* w
 void ModelBoard::advanceTo(std::uint64_t target) {
   while (cycle_ < target) {
     const plant::Lines l = lines_->linesAt(cycle_);
-    if (!skipping_) {
+    if (!skipping_ || promBusy()) {
       step(l);
       continue;
     }
@@ -77,11 +94,13 @@ bool ModelBoard::exchange(const std::uint8_t* frame, std::size_t len,
   ctx.decision_cycle = decision + 1;
   ctx.rx_time = static_cast<std::uint16_t>(std::min<std::size_t>(len - 1, 0xFFFF));
   ctx.enc = &bank_;
+  ctx.prom = &prom_;
   // DIGIN: the raw lines through the two-flop synchronizer ([31:24] A, [23:16] B, [15:8] I).
   ctx.digin = static_cast<std::uint32_t>(sync_[1].a) << 24 |
               static_cast<std::uint32_t>(sync_[1].b) << 16 |
               static_cast<std::uint32_t>(sync_[1].index) << 8;
   model::CoreResult res = core_.process(frame, len, false, ctx);
+  for (const auto& w : res.prom_writes) prom_pending_.push_back(w);
   // The decision edge: snapshot strobe and the channel writes (one edge each).
   step(lines_->linesAt(cycle_), res.rt_snapshot,
        res.enc_writes.empty() ? nullptr : &res.enc_writes[0]);

@@ -17,8 +17,25 @@ int checkedId(int board_id) {
 
 }  // namespace
 
-RtlBoard::RtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed)
-    : sim_(seed, checkedId(board_id)), lines_(&lines), cycle0_(sim_.cycle()) {}
+RtlBoard::RtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed,
+                   m25p16::Timing prom_timing)
+    : sim_(seed, checkedId(board_id)), prom_(prom_timing), lines_(&lines), cycle0_(sim_.cycle()) {
+  sim_.top().prom_miso_i = 1;  // not driven by the flash while it is deselected (pulled up)
+}
+
+void RtlBoard::tick() {
+  sim_.tick();
+  auto& t = sim_.top();
+  const bool cs_n = t.prom_cs_n_o != 0, sclk = t.prom_sclk_o != 0, mosi = t.prom_mosi_o != 0;
+  if (cs_n != prom_cs_n_ || sclk != prom_sclk_ || mosi != prom_mosi_) {
+    prom_cs_n_ = cs_n;
+    prom_sclk_ = sclk;
+    prom_mosi_ = mosi;
+    // Picoseconds at 49.152 MHz (20 345 ps per cycle).
+    const std::uint64_t t_ps = sim_.cycle() * 20345u;
+    t.prom_miso_i = prom_.step(t_ps, cs_n, sclk, mosi) ? 1 : 0;
+  }
+}
 
 void RtlBoard::drive(const plant::Lines& l) {
   auto& t = sim_.top();
@@ -29,7 +46,15 @@ void RtlBoard::drive(const plant::Lines& l) {
 
 void RtlBoard::runConstant(const plant::Lines& l, std::uint64_t n) {
   drive(l);
-  sim_.runQuiet(n);  // quiet cycles in one evaluation each stretch while the core is settled
+  // The PROM's SPI transfers run cycle by cycle with the flash on the pins; once the PROM
+  // interface is idle (and nothing else is in flight), the core reports settled and the rest of
+  // the stretch runs with quiet-cycle skipping (the pins do not move while it is idle).
+  auto& t = sim_.top();
+  while (n > 0 && !t.settled_o) {
+    tick();
+    --n;
+  }
+  if (n > 0) sim_.runQuiet(n);
 }
 
 void RtlBoard::advanceTo(std::uint64_t target) {
@@ -52,7 +77,7 @@ bool RtlBoard::exchange(const std::uint8_t* frame, std::size_t len,
       drive(lines_->linesAt(now));
       hold_end = std::max(lines_->holdUntil(now), now + 1);
     }
-    sim_.tick();
+    tick();
     idle = sim_.idle();
   }
   auto& out = sim_.replies();

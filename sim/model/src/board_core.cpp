@@ -145,12 +145,16 @@ BoardCore::BoardCore(int board_id)
 void BoardCore::reset(std::uint64_t cycle) {
   ip_ = kIpUnassigned;
   phyctrl_ = 0;
+  phy_addr_ = 1;
+  phy_reg1_ = kPhyGapCountReset;
   timeout_ = kTimeoutReset;
   pwr_ = relay_ = false;
   amp_ = 0;
   wdog_latched_ = false;
   wdog_start_ = cycle;
   rt_prev_ = cycle;
+  sample_.fill(0);
+  hub_query_ = 0;
   counters_.fill(0);
   dropped_total_ = 0;
   eth_errors_ = 0;
@@ -182,6 +186,12 @@ std::uint32_t BoardCore::status(std::uint64_t cycle) const {
          (relay << 17) | (relay << 16) | (amp << 8) | amp;
 }
 
+std::uint8_t BoardCore::phyRegister(std::uint8_t reg) const {
+  if (reg == 0) return static_cast<std::uint8_t>(board_id_ << 2);  // node = board id, R = CPS = 0
+  if (reg == 1) return phy_reg1_;                                  // RHB, IBR, gap count
+  return 0;
+}
+
 std::uint32_t BoardCore::ethres(const CoreContext& ctx) const {
   std::uint32_t sum = 0;
   for (int k = 2; k < proto::kNumCounters; ++k) sum += counters_[static_cast<std::size_t>(k)];
@@ -193,6 +203,8 @@ std::uint32_t BoardCore::ethres(const CoreContext& ctx) const {
 }
 
 std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx) const {
+  if (PromIf::hit(addr)) return ctx.prom != nullptr ? ctx.prom->peek(addr) : 0u;
+  if ((addr & proto::kSpaceMask) == proto::kSpaceHub) return hubRead(addr);
   if ((addr & proto::kSpaceMask) == proto::kSpaceMain) {  // [11:8] not decoded (as Rev 7)
     const auto low = static_cast<std::uint8_t>(addr);
     if ((low >> 4) != 0) return ctx.enc != nullptr ? ctx.enc->readMux(low) : 0u;
@@ -202,7 +214,7 @@ std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx
       case board_reg::kPhyCtrl:
         return phyctrl_;
       case board_reg::kPhyData:
-        return kPhyDataValue;
+        return (static_cast<std::uint32_t>(phy_addr_) << 8) | phyRegister(phy_addr_);
       case board_reg::kTimeout:
         return timeout_;
       case board_reg::kVersion:
@@ -216,13 +228,54 @@ std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx
       case board_reg::kEthRes:
         return ethres(ctx);
       default:
-        return 0u;  // 5 TEMPSNS, 6, 8, 9, 13, 14, 15 DEBUG
+        return 0u;  // 5 TEMPSNS, 6, 13, 14, 15 DEBUG (8, 9: the PROM interface)
     }
   }
   if (addr >= proto::kCounterBase && addr < proto::kCounterBase + proto::kNumCounters) {
     return counters_[static_cast<std::size_t>(addr - proto::kCounterBase)];
   }
   return 0u;
+}
+
+void BoardCore::sample(std::uint64_t cycle, const CoreContext& ctx, CoreResult& res) {
+  proto::FeedbackRaw block;
+  const std::uint64_t dt = cycle > rt_prev_ ? cycle - rt_prev_ - 1 : 0;
+  block.timestamp = static_cast<std::uint32_t>(std::min<std::uint64_t>(dt, 0xFFFFFFFFu));
+  rt_prev_ = cycle;
+  res.rt_snapshot = true;
+  block.status = status(cycle);
+  block.digital_in = ctx.digin;
+  if (ctx.enc != nullptr) {
+    const int ne = std::min(ctx.enc->numEnc(), proto::kNumEncoders);
+    for (int k = 0; k < ne; ++k) {
+      const EncChannel& c = ctx.enc->channel(k + 1);
+      proto::ChannelRaw& raw = block.channel[static_cast<std::size_t>(k)];
+      raw.position = c.encData();
+      raw.period = c.period();
+      raw.qtr1 = c.qtr1();
+      raw.qtr5 = c.qtr5();
+      raw.run = c.run();
+      raw.index_latch = c.indexLatch();
+    }
+  }
+  std::array<std::uint8_t, 4 * kRtBlockQuadlets> data{};
+  proto::encodePetmocoBlock(data.data(), data.size(), block);
+  for (std::size_t k = 0; k < sample_.size(); ++k) sample_[k] = loadBe32(data.data() + 4 * k);
+}
+
+std::uint32_t BoardCore::hubRead(std::uint16_t addr) const {
+  if (addr == proto::kBroadcastQueryAddress) return hub_query_;
+  if ((addr & 0xF800u) != proto::kHubDataAddress) return 0u;  // 0x1801..0x1FFF read 0
+  // With only this board on the hub: our entry is at 29 x (boards in the mask below us).
+  const std::uint32_t mask = hub_query_ & 0xFFFFu;
+  if (((mask >> board_id_) & 1u) == 0) return 0u;
+  int below = 0;
+  for (int b = 0; b < board_id_; ++b) below += static_cast<int>((mask >> b) & 1u);
+  const int k = addr & 0x7FF;
+  const int j = k - kHubEntryQuadlets * below;
+  if (j < 0 || j >= kHubEntryQuadlets) return 0u;
+  if (j == 0) return hub_query_ & 0xFFFF0000u;  // {seq, 2'b00, update time 0}
+  return sample_[static_cast<std::size_t>(j - 1)];
 }
 
 void BoardCore::refreshWatchdog(std::uint64_t cycle) {
@@ -253,7 +306,14 @@ void BoardCore::writeStatus(std::uint32_t v, std::uint64_t cycle) {
 
 void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint64_t cycle,
                               CoreResult& res) {
-  // Writes go only to the main space; [11:8] not decoded.
+  // The PROM interface takes its command register and its space (prom_if decodes them itself).
+  const bool prom_cmd =
+      (addr & proto::kSpaceMask) == proto::kSpaceMain && (addr & 0xF0u) == 0 && (addr & 0xFu) == 8;
+  if (prom_cmd || (addr & proto::kSpaceMask) == proto::kSpacePromM25P16) {
+    res.prom_writes.push_back(PromWrite{addr, data});
+    return;
+  }
+  // Other writes go only to the main space; [11:8] not decoded.
   if ((addr & proto::kSpaceMask) != proto::kSpaceMain) return;
   const auto low = static_cast<std::uint8_t>(addr);
   const int ch = low >> 4;
@@ -270,6 +330,12 @@ void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint6
       break;
     case board_reg::kPhyCtrl:
       phyctrl_ = data;
+      // The PHY request: [12] = 0 reads register [3:0], [12] = 1 writes [7:0] to register [11:8].
+      if ((data & 0x1000u) == 0) {
+        phy_addr_ = static_cast<std::uint8_t>(data & 0xFu);
+      } else if (((data >> 8) & 0xFu) == 1) {
+        phy_reg1_ = static_cast<std::uint8_t>(data);
+      }
       break;
     case board_reg::kTimeout:
       timeout_ = static_cast<std::uint16_t>(data);
@@ -536,6 +602,11 @@ Drop BoardCore::receive1394(const Rx& rx, const std::uint8_t* payload, std::size
     res.applied = true;
     refreshWatchdog(cycle);
     if (tcode == 0) {
+      if (addr == proto::kBroadcastQueryAddress) {
+        // The broadcast query samples the block in the decision cycle (as a real-time read).
+        hub_query_ = q.q3;
+        sample(cycle, ctx, res);
+      }
       writeRegister(addr, q.q3, cycle, res);
     } else if (addr == 0) {
       realTimeWrite(p + 20, n, broadcast, cycle);
@@ -561,28 +632,10 @@ Drop BoardCore::receive1394(const Rx& rx, const std::uint8_t* payload, std::size
   } else if (addr == 0) {
     // The real-time block, snapshot of this cycle; a shorter read gets its first n bytes, a
     // longer one zeros after it.
-    proto::FeedbackRaw block;
-    const std::uint64_t dt = cycle > rt_prev_ ? cycle - rt_prev_ - 1 : 0;
-    block.timestamp = static_cast<std::uint32_t>(std::min<std::uint64_t>(dt, 0xFFFFFFFFu));
-    rt_prev_ = cycle;
-    res.rt_snapshot = true;
-    block.status = status(cycle);
-    block.digital_in = ctx.digin;
-    if (ctx.enc != nullptr) {
-      const int ne = std::min(ctx.enc->numEnc(), proto::kNumEncoders);
-      for (int k = 0; k < ne; ++k) {
-        const EncChannel& c = ctx.enc->channel(k + 1);
-        proto::ChannelRaw& raw = block.channel[static_cast<std::size_t>(k)];
-        raw.position = c.encData();
-        raw.period = c.period();
-        raw.qtr1 = c.qtr1();
-        raw.qtr5 = c.qtr5();
-        raw.run = c.run();
-        raw.index_latch = c.indexLatch();
-      }
-    }
+    sample(cycle, ctx, res);
     std::array<std::uint8_t, kMaxBlockReadBytes> data{};
-    proto::encodePetmocoBlock(data.data(), data.size(), block);
+    for (std::size_t k = 0; k < sample_.size(); ++k)
+      proto::storeBe32(data.data() + 4 * k, sample_[k]);
     r = proto::encodeBlockResponse(reply.data(), reply.size(), h, data.data(), n, extra,
                                    proto::CrcFill::kZero);
   } else {

@@ -9,7 +9,8 @@ namespace {
 
 struct Opcode {
   int tx_bits = 0;  ///< 0: unknown
-  int rx_bits = 0;
+  bool rx = false;
+  int rx_bits = 0;  ///< bits to receive - 1 (31 for READ: per quadlet)
   bool rx_quads = false;
 };
 
@@ -19,21 +20,21 @@ Opcode decode(std::uint8_t op) {
     case 0x04:  // WRDI
     case 0xC7:  // BE
     case 0xB9:  // DP
-      return {8, 0, false};
+      return {8, false, 0, false};
     case 0x05:  // RDSR
-      return {8, 8, false};
+      return {8, true, 7, false};
     case 0x9F:  // RDID
-      return {8, 24, false};
+      return {8, true, 23, false};
     case 0x01:  // WRSR
-      return {16, 0, false};
+      return {16, false, 0, false};
     case 0xD8:  // SE
-      return {32, 0, false};
+      return {32, false, 0, false};
     case 0xAB:  // RES
-      return {32, 8, false};
+      return {32, true, 7, false};
     case 0x03:  // READ
-      return {32, 2048, true};
+      return {32, true, 31, true};
     case 0x0B:  // FAST_READ
-      return {40, 2048, true};
+      return {40, true, 31, true};
     default:
       return {};
   }
@@ -53,9 +54,24 @@ bool PromIf::hit(std::uint16_t raddr) {
   return (main_board && (reg == 8 || reg == 9)) || (raddr & 0xF000u) == 0x2000u;
 }
 
+std::uint32_t PromIf::status() const {
+  return (static_cast<std::uint32_t>(err_) << 24) | (static_cast<std::uint32_t>(cs_n_) << 7) |
+         (static_cast<std::uint32_t>(sclk_) << 6) |
+         (static_cast<std::uint32_t>((sh_ >> 31) & 1u) << 4) |
+         (static_cast<std::uint32_t>(stream_) << 3) | static_cast<std::uint32_t>(state_);
+}
+
+std::uint32_t PromIf::peek(std::uint16_t raddr) const {
+  const bool main_board = (raddr & 0xF000u) == 0 && (raddr & 0x00F0u) == 0;
+  if (main_board && (raddr & 0xFu) == 8) return status();
+  if (main_board && (raddr & 0xFu) == 9) return in_;
+  if ((raddr & 0xF000u) == 0x2000u) return rx_ram_[raddr & 0x3Fu];
+  return 0u;
+}
+
 PromIfOutputs PromIf::outputs() const {
   PromIfOutputs o;
-  o.rdata = rd_buf_ ? rx_rdata_ : rdata_;
+  o.rdata = rd_buf_ ? rx_rdata_ : rd_status_ ? status() : rd_result_ ? in_ : 0u;
   o.sclk = sclk_;
   o.mosi = ((sh_ >> 31) & 1u) != 0;
   o.cs_n = cs_n_;
@@ -67,19 +83,8 @@ void PromIf::step(const PromIfInputs& in) {
   const std::uint32_t next_tx_rdata = tx_ram_[static_cast<std::size_t>(sent_ & 0x7F)];
   const std::uint32_t next_rx_rdata = rx_ram_[in.raddr & 0x3Fu];
   const bool main_board_r = (in.raddr & 0xF000u) == 0 && (in.raddr & 0x00F0u) == 0;
-  std::uint32_t next_rdata = 0;
-  if (main_board_r && (in.raddr & 0xFu) == 8) {
-    next_rdata =
-        (static_cast<std::uint32_t>(err_) << 24) | (static_cast<std::uint32_t>(cs_n_) << 7) |
-        (static_cast<std::uint32_t>(sclk_) << 6) | (static_cast<std::uint32_t>(in.miso) << 5) |
-        (static_cast<std::uint32_t>((sh_ >> 31) & 1u) << 4) |
-        (static_cast<std::uint32_t>(stream_) << 3) | static_cast<std::uint32_t>(state_);
-  }
-  if (main_board_r && (in.raddr & 0xFu) == 9) {
-    next_rdata = res_sel_ == 1   ? static_cast<std::uint32_t>(rx_idx_)
-                 : res_sel_ == 2 ? static_cast<std::uint32_t>(sent_)
-                                 : in_;
-  }
+  const bool next_rd_status = main_board_r && (in.raddr & 0xFu) == 8;
+  const bool next_rd_result = main_board_r && (in.raddr & 0xFu) == 9;
   const bool next_rd_buf = (in.raddr & 0xF000u) == 0x2000u;
 
   // ---- decode ----
@@ -98,10 +103,11 @@ void PromIf::step(const PromIfInputs& in) {
   State state = state_;
   bool cs_n = cs_n_, sclk = sclk_, stream = stream_, rx_quads = rx_quads_;
   std::uint32_t sh = sh_;
-  int tx_left = tx_left_, rx_left = rx_left_, rx_idx = rx_idx_, written = written_, sent = sent_;
+  int tx_left = tx_left_, rx_bits = rx_bits_, rx_bit = rx_bit_, rx_idx = rx_idx_;
+  int written = written_, sent = sent_;
+  bool rx_on = rx_on_;
   int gap = gap_;
   std::uint32_t in_sh = in_;
-  int res_sel = res_sel_;
   std::uint8_t err = err_;
   bool rx_we = false;
 
@@ -120,13 +126,14 @@ void PromIf::step(const PromIfInputs& in) {
       if (cmd_start) {
         sh = in.wdata;
         tx_left = op.tx_bits;
-        rx_left = op.rx_bits;
+        rx_bits = op.rx_bits;
+        rx_on = op.rx;
         rx_quads = op.rx_quads;
         state = kSelect;
       } else if (blk_start) {
         sh = in.wdata;
         tx_left = 32;
-        rx_left = 0;
+        rx_on = false;
         rx_quads = false;
         stream = true;
         written = 1;
@@ -135,7 +142,7 @@ void PromIf::step(const PromIfInputs& in) {
       }
       if (cmd_start || blk_start) {
         in_sh = 0;
-        res_sel = op.rx_quads ? 1 : 0;
+        rx_bit = 0;
         rx_idx = 0;
         err = 0;
       }
@@ -158,19 +165,22 @@ void PromIf::step(const PromIfInputs& in) {
         if (tx_left_ == 1) {
           if (stream_) {
             state = sent_ != written_ ? kLoad : kEnd;
-          } else if (rx_left_ == 0) {
+          } else if (!rx_on_) {
             state = kEnd;
           }
         }
       } else {
-        rx_left = (rx_left_ - 1) & 0xFFF;
-        if (rx_quads_) {
-          if ((rx_left_ & 0x1F) == 1) {
+        rx_bit = (rx_bit_ + 1) & 0x1F;
+        if (rx_bit_ == rx_bits_) {  // the last bit (of a quadlet, for READ)
+          rx_bit = 0;
+          if (rx_quads_) {
             rx_we = true;
             rx_idx = (rx_idx_ + 1) & 0x7F;
+            if (rx_idx_ == 63) state = kEnd;
+          } else {
+            state = kEnd;
           }
         }
-        if (rx_left_ == 1) state = kEnd;
       }
       break;
     case kLoad:
@@ -182,7 +192,12 @@ void PromIf::step(const PromIfInputs& in) {
     case kEnd:
       cs_n = true;
       sh = 0;
-      if (stream_) res_sel = 2;
+      // The result register is the receive register: the count once the transaction is over.
+      if (stream_) {
+        in_sh = static_cast<std::uint32_t>(sent_);
+      } else if (rx_quads_) {
+        in_sh = static_cast<std::uint32_t>(rx_idx_);
+      }
       stream = false;
       gap = gap_len_;
       state = kGap;
@@ -209,17 +224,19 @@ void PromIf::step(const PromIfInputs& in) {
     rx_rdata_ = rx_rdata;
     return;
   }
-  rdata_ = next_rdata;
   rd_buf_ = next_rd_buf;
+  rd_status_ = next_rd_status;
+  rd_result_ = next_rd_result;
   state_ = state;
   cs_n_ = cs_n;
   sclk_ = sclk;
   sh_ = sh;
   tx_left_ = tx_left;
-  rx_left_ = rx_left;
+  rx_bits_ = rx_bits;
+  rx_bit_ = rx_bit;
+  rx_on_ = rx_on;
   rx_quads_ = rx_quads;
   in_ = in_sh;
-  res_sel_ = res_sel;
   rx_idx_ = rx_idx;
   stream_ = stream;
   written_ = written;

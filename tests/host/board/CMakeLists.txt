@@ -4,11 +4,11 @@
 # built), and end to end against a petmoco-vboard child process (both backends) and petmoco-regs.
 # SERIAL: the end-to-end tests run petmoco-vboard children paced to wall time.
 set(sources encoder_velocity_test.cpp feedback_decode_test.cpp board_model_test.cpp
-            board_e2e_test.cpp mcs_test.cpp)
+            board_e2e_test.cpp mcs_test.cpp prom_model_test.cpp)
 set(libs petmoco::host petmoco::sim_cosim)
 set(definitions "")
 if(PETMOCO_BUILD_RTL_SIM)
-  list(APPEND sources board_rtl_test.cpp)  # sim_cosim carries the Verilated core then
+  list(APPEND sources board_rtl_test.cpp prom_rtl_test.cpp)  # sim_cosim carries the Verilated core then
 endif()
 if(TARGET petmoco-vboard)
   list(APPEND definitions PETMOCO_VBOARD_EXE="$<TARGET_FILE:petmoco-vboard>")

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "petmoco/board/board.hpp"
+#include "petmoco/board/mcs.hpp"
+#include "petmoco/board/prom.hpp"
 #include "petmoco/error.hpp"
 #include "support/child_process.hpp"
 
@@ -73,6 +75,82 @@ class VboardE2e : public ::testing::TestWithParam<std::string> {
   std::uint16_t port_ = 0;
 };
 
+// Flashing over UDP as pgm1394 does it (board::Prom: the stock host's sequences), into the flash
+// model behind either firmware, with the datasheet's typical times (one 64 KiB sector erase:
+// 0.6 s of board time, paced to wall time).
+TEST_P(VboardE2e, ProgramsVerifiesAndReadsBackAnImageThroughThePromPath) {
+  auto board = Board::open("127.0.0.1", port_, options());
+  ASSERT_EQ(board->setWatchdogPeriod(0.0), 0);
+  Prom prom(board->client(), board->node());
+  EXPECT_EQ(prom.readId(), kM25p16Id);
+  PromImage image;
+  image.base = 0x040010;  // one sector, three pages
+  image.bytes.resize(600);
+  for (std::size_t k = 0; k < image.bytes.size(); ++k) {
+    image.bytes[k] = static_cast<std::uint8_t>((k * 37 + 11) & 0xFFu);
+  }
+  const PromImage packed = readMcs(writeMcs(image));
+  prom.program(packed);  // erase, program, verify (throws on a mismatch)
+  const std::vector<std::uint8_t> back = prom.read(image.base, image.bytes.size());
+  EXPECT_EQ(back, image.bytes);
+  const std::vector<std::uint8_t> around = prom.read(0x040000, 16);
+  EXPECT_EQ(around, std::vector<std::uint8_t>(16, 0xFF)) << "erased, below the image";
+}
+
+// qladisp -br (the stock host's PROTOCOL_BC_QRW, written from its description: a quadlet write of
+// {seq, board mask} to node 0x3F at 0x1800, then a block read of 29 N + 1 quadlets at 0x1000 of
+// the hub board; per board in the mask, in ascending order, a sequence quadlet {seq, update time}
+// and 28 data quadlets, then one timing quadlet).
+TEST_P(VboardE2e, BroadcastQueryAndHubReadAsTheStockHostSendsThem) {
+  auto board = Board::open("127.0.0.1", port_, options());
+  net::Client& client = board->client();
+  const std::uint8_t node = board->node();
+  std::uint32_t seq = 0xFFFE;
+  for (int i = 0; i < 4; ++i) {
+    seq = seq == 0xFFFF ? 1 : seq + 1;  // 16 bits, 65535 -> 1
+    ASSERT_EQ(client.writeQuadlet(0x3F, 0x1800, seq << 16 | (1u << node)), net::Status::kOk);
+    std::this_thread::sleep_for(std::chrono::microseconds(10));
+    std::uint32_t q[30] = {};
+    ASSERT_EQ(client.readBlock(node, 0x1000, q, 30), net::Status::kOk);
+    EXPECT_EQ(q[0] >> 16, seq) << "the sequence must match";
+    EXPECT_EQ(q[0] & 0x7FFFu, 0u) << "update time: sampled in the query's own cycle";
+    const std::uint32_t* blk = q + 1;  // the first 28 quadlets of the real-time block
+    EXPECT_NE(blk[0], 0u) << "timestamp (a zero q0 is an invalid block to the host)";
+    EXPECT_EQ((blk[1] >> 24) & 0xFu, node) << "STATUS board id";
+    EXPECT_EQ(blk[1] >> 28, 8u) << "8 channels: the stock host's Rev 7 4-axis check refuses it";
+    for (int ch = 1; ch <= 8; ++ch) {
+      const std::uint32_t pos = blk[4 + 8 + ch - 1];  // ENC_DATA ch1..8 at 12..19
+      const auto counts = static_cast<std::int64_t>(pos) - 0x800000;
+      EXPECT_LE(std::abs(counts), static_cast<std::int64_t>(60.0 * kAmplitude[ch - 1] + 2)) << ch;
+    }
+    EXPECT_EQ(q[29], 0u) << "timing quadlet";
+    std::uint32_t query = 0;
+    ASSERT_EQ(client.readQuadlet(node, 0x1800, query), net::Status::kOk);
+    EXPECT_EQ(query, seq << 16 | (1u << node));
+  }
+  // Board 0 and us in the mask: board 0's entry comes first and is empty (no such board here).
+  ASSERT_EQ(client.writeQuadlet(0x3F, 0x1800, 7u << 16 | 1u | (1u << node)), net::Status::kOk);
+  std::uint32_t q[59] = {};
+  ASSERT_EQ(client.readBlock(node, 0x1000, q, 59), net::Status::kOk);
+  for (int k = 0; k < 29; ++k) EXPECT_EQ(q[k], 0u) << k;
+  EXPECT_EQ(q[29] >> 16, 7u);
+  EXPECT_EQ((q[31] >> 24) & 0xFu, node);
+  EXPECT_EQ(q[58], 0u);
+  // The time between two queries is the board time between them: the second sample's timestamp.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(client.writeQuadlet(0x3F, 0x1800, 8u << 16 | (1u << node)), net::Status::kOk);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(client.writeQuadlet(0x3F, 0x1800, 9u << 16 | (1u << node)), net::Status::kOk);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::uint32_t r[30] = {};
+  ASSERT_EQ(client.readBlock(node, 0x1000, r, 30), net::Status::kOk);
+  EXPECT_EQ(r[0] >> 16, 9u);
+  const double dt = static_cast<double>(r[1]) / 49.152e6;
+  // (board time follows wall time while the backend keeps up; the RTL backend runs slower)
+  EXPECT_GT(dt, rtl() ? 0.0 : 0.015);
+  EXPECT_LT(dt, wall + 0.05);
+}
+
 TEST_P(VboardE2e, DiscoveryRegisterAccessAndFeedbackFollowTheSine) {
   auto board = Board::open("127.0.0.1", port_, options());
   const BoardInfo& info = board->info();
@@ -85,7 +163,8 @@ TEST_P(VboardE2e, DiscoveryRegisterAccessAndFeedbackFollowTheSine) {
 
   board->writeQuadlet(BoardReg::kTimeout, 0x0ABC);
   EXPECT_EQ(board->readQuadlet(BoardReg::kTimeout), 0x0ABCu);
-  EXPECT_EQ(board->readQuadlet(BoardReg::kPhyData), 5u);
+  board->writeQuadlet(BoardReg::kPhyCtrl, 1);  // PHY register 1: {register 1, gap count 5}
+  EXPECT_EQ(board->readQuadlet(BoardReg::kPhyData), 0x105u);
   board->preloadEncoder(8, -1234);  // channel 8 does not move
   EXPECT_EQ(board->readQuadlet(8, ChannelReg::kData), 0x00800000u - 1234);
 

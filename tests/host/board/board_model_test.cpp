@@ -210,7 +210,10 @@ TEST(BoardOverFake, DiscoveryRejectsBoardsThisLibraryCannotDecode) {
 TEST(BoardOverModel, RegisterAccessByNameAndByAddress) {
   ModelRig rig;
   Board& b = *rig.board;
-  EXPECT_EQ(b.readQuadlet(BoardReg::kPhyData), 5u);
+  // Discovery's PHY request (PHYCTRL = 0) asked for PHY register 0: {register 0, node = board 0}.
+  EXPECT_EQ(b.readQuadlet(BoardReg::kPhyData), 0x000u);
+  b.writeQuadlet(BoardReg::kPhyCtrl, 1);  // PHY register 1: the gap count
+  EXPECT_EQ(b.readQuadlet(BoardReg::kPhyData), 0x105u);
   EXPECT_EQ(b.readQuadlet(BoardReg::kTimeout), 0x1680u);  // reset value (30 ms)
   b.writeQuadlet(BoardReg::kTimeout, 0x1234);
   EXPECT_EQ(b.readQuadlet(proto::board_reg::kTimeout), 0x1234u);

@@ -52,7 +52,7 @@ TEST(Mcs, RandomImagesRoundTrip) {
   std::mt19937 rng(2026);
   for (int trial = 0; trial < 20; ++trial) {
     PromImage img;
-    img.base = rng() % 0x30000;
+    img.base = static_cast<std::uint32_t>(rng() % 0x30000);
     img.bytes.resize(1 + rng() % 200000);
     for (auto& b : img.bytes) b = static_cast<std::uint8_t>(rng());
     const PromImage back = board::readMcs(board::writeMcs(img));

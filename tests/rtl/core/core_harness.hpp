@@ -15,6 +15,7 @@
 
 #include "petmoco/model/board_core.hpp"
 #include "petmoco/model/enc_bank.hpp"
+#include "petmoco/model/prom_if.hpp"
 #include "petmoco/rtl/board_core_sim.hpp"
 
 namespace petmoco::test {
@@ -36,6 +37,8 @@ class CoreHarness {
   rtl::BoardCoreSim& rtl() { return rtl_; }
   model::BoardCore& core() { return core_; }
   model::EncBank& enc() { return enc_; }
+  /// Both PROM interfaces idle, with no write for the model's pending.
+  bool promIdle() { return prom_pending_.empty() && prom_.idle() && rtl_.top().prom_cs_n_o != 0; }
 
   /// Stream behaviour of the RTL side (idle beats in, back-pressure out).
   void setGaps(double p) { rtl_.setGaps(p); }
@@ -61,6 +64,17 @@ class CoreHarness {
       pending_.pop_front();
     }
     enc_.step(in);
+    // The PROM interface in lock-step too (MISO as the RTL's: not driven, 0), its writes one edge
+    // each from the decision edge.
+    model::PromIfInputs pin;
+    pin.miso = rtl_.top().prom_miso_i != 0;
+    if (!prom_pending_.empty()) {
+      pin.we = true;
+      pin.waddr = prom_pending_.front().addr;
+      pin.wdata = prom_pending_.front().data;
+      prom_pending_.pop_front();
+    }
+    prom_.step(pin);
     ++steps_;
     (void)c;
     // A frame whose last byte the edge just took is decided now, in the next cycle.
@@ -72,11 +86,13 @@ class CoreHarness {
       const std::uint64_t rx = t.last_beat - t.first_beat;
       ctx.rx_time = static_cast<std::uint16_t>(rx > 0xFFFF ? 0xFFFF : rx);
       ctx.enc = &enc_;
+      ctx.prom = &prom_;
       ctx.digin = (a_ << 24) | (b_ << 16) | (i_ << 8);
       const Frame f = frames_.front();
       frames_.pop_front();
       auto res = core_.process(f.bytes.data(), f.bytes.size(), f.bad, ctx);
       for (const auto& w : res.enc_writes) pending_.push_back(w);
+      for (const auto& w : res.prom_writes) prom_pending_.push_back(w);
       if (res.replied) {
         expected_.push_back({res.reply, res.reply_total_time_offset, t.first_beat, ctx.rx_time,
                              freeRunningBytes(f.bytes, res.reply)});
@@ -91,7 +107,9 @@ class CoreHarness {
   bool settleAndCompare(const char* what, std::uint64_t max_cycles = 400000) {
     for (std::uint64_t n = 0; n < max_cycles; ++n) {
       tick();
-      if (n >= 2 && rtl_.idle() && pending_.empty()) break;
+      if (n >= 2 && rtl_.idle() && pending_.empty() && prom_pending_.empty() && prom_.idle() &&
+          rtl_.top().prom_cs_n_o != 0)
+        break;
     }
     if (!rtl_.idle()) {
       ADD_FAILURE() << what << ": the RTL core did not become idle";
@@ -220,6 +238,8 @@ class CoreHarness {
   std::uint32_t a_, b_, i_;
   std::deque<Frame> frames_;
   std::deque<model::EncWrite> pending_;
+  model::PromIf prom_;
+  std::deque<model::PromWrite> prom_pending_;
   std::deque<Expected> expected_;
   std::size_t processed_ = 0;
   std::uint64_t steps_ = 0;

@@ -106,7 +106,7 @@ TEST_F(CoreTest, AnswersPingWithValidChecksums) {
 TEST_F(CoreTest, QuadletReadsOfIdentificationRegisters) {
   EXPECT_EQ(readQuad(4), 0x44514C41u);     // "DQLA"
   EXPECT_EQ(readQuad(7), 7u);              // firmware version
-  EXPECT_EQ(readQuad(2), 5u);              // PHY gap count
+  EXPECT_EQ(readQuad(2), 0x105u);          // PHY register 1 (gap count 5) at reset
   EXPECT_EQ(readQuad(0) >> 24, 0x83u);     // 8 channels, board 3
   EXPECT_EQ(readQuad(3), 0x1680u);         // watchdog period 30 ms
   EXPECT_EQ(readQuad(0x15), 0x00800000u);  // ch1 ENC_DATA after reset

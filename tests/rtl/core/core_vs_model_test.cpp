@@ -140,6 +140,95 @@ TEST_F(CoreVsModel, BlockAndRealTimeWritesAgree) {
   compareAllRegisters("register dump after block writes");
 }
 
+// The broadcast read (Rev 7 hub): queries to node 0x3F with masks that hold our board first, after
+// lower boards, or not at all; hub block reads as the stock host sends them (29 N + 1 quadlets)
+// and longer; the query register; a real-time read in between (it takes a new sample too).
+TEST_F(CoreVsModel, BroadcastQueryAndHubReadsAgree) {
+  Fw bc = fw;
+  bc.node = 0x3F;
+  const std::uint32_t ours = 1u << kBoard;
+  const std::uint32_t masks[] = {ours, ours | 0x1u, ours | 0x7u | 0x8000u, 0x1u, 0xFFFFu, 0u};
+  std::uint32_t seq = 1;
+  for (std::uint32_t mask : masks) {
+    for (int rep = 0; rep < 2; ++rep) {
+      nextTl();
+      h.send(viaUdp(kBoard, quadWriteReq(bc, 0x1800, seq++ << 16 | mask)));
+      ASSERT_TRUE(settle("broadcast query"));
+      for (int k = 0; k < 200 * rep; ++k) h.tick();  // the sample stays what the query took
+      int n = 0;
+      for (int b = 0; b < 16; ++b) n += static_cast<int>((mask >> b) & 1u);
+      for (std::size_t nq : {static_cast<std::size_t>(29 * n + 1), std::size_t{100}}) {
+        nextTl();
+        h.send(viaUdp(kBoard, blockReadReq(fw, 0x1000, 4 * nq)));
+        ASSERT_TRUE(settle("hub block read")) << std::hex << mask << " " << std::dec << nq;
+      }
+      readAndCompare(0x1800, "query register");
+      readAndCompare(0x1803, "hub register 0x1803");
+    }
+  }
+  nextTl();
+  h.send(viaUdp(kBoard, blockReadReq(fw, 0, 4 * 60)));
+  ASSERT_TRUE(settle("real-time read after the queries"));
+  nextTl();
+  h.send(viaUdp(kBoard, quadWriteReq(bc, 0x1800, 0x00070000u | (1u << kBoard))));
+  ASSERT_TRUE(settle("broadcast query"));
+  nextTl();
+  h.send(viaUdp(kBoard, blockReadReq(fw, 0, 4 * 60)));
+  ASSERT_TRUE(settle("real-time read: the sample since the query"));
+  nextTl();
+  h.send(viaUdp(kBoard, blockReadReq(fw, 0x1000, 4 * 30)));
+  ASSERT_TRUE(settle("hub read after a real-time read: its sample"));
+}
+
+// The PROM interface (prom_if in the core, model::PromIf beside the frame-level model): commands,
+// a page-program block, a command while busy and an unknown opcode; once both are idle, the
+// status, the result and the READ buffer read the same.
+TEST_F(CoreVsModel, PromCommandsAndBlockWritesAgree) {
+  auto waitPromIdle = [&] {
+    for (int n = 0; n < 20000 && !h.promIdle(); ++n) h.tick();
+    ASSERT_TRUE(h.promIdle());
+  };
+  auto readProm = [&](const char* what) {
+    readAndCompare(0x0008, what);
+    readAndCompare(0x0009, what);
+    nextTl();
+    h.send(viaUdp(kBoard, blockReadReq(fw, 0x2000, 4 * 64)));
+    ASSERT_TRUE(settle(what));
+  };
+  readProm("PROM registers after reset");
+  for (std::uint32_t cmd : {0x9F000000u, 0x05000000u, 0xAB000000u, 0x03012340u, 0x0B000000u,
+                            0x06000000u, 0x77000000u, 0x00000000u}) {
+    nextTl();
+    h.send(viaUdp(kBoard, quadWriteReq(fw, 0x0008, cmd)));
+    ASSERT_TRUE(settle("PROM command"));
+    waitPromIdle();
+    readProm("PROM registers after a command");
+  }
+  // A READ, then a command while it runs (error [24]).
+  nextTl();
+  h.send(viaUdp(kBoard, quadWriteReq(fw, 0x0008, 0x03000000u)));
+  nextTl();
+  h.send(viaUdp(kBoard, quadWriteReq(fw, 0x0008, 0x05000000u)));
+  ASSERT_TRUE(settle("PROM command while busy"));
+  waitPromIdle();
+  readProm("PROM registers after a command while busy");
+  // A page-program block (command and 16 quadlets), then one out of order (error [25]).
+  std::vector<std::uint32_t> page(17);
+  page[0] = 0x02000100u;
+  for (std::size_t k = 1; k < page.size(); ++k)
+    page[k] = 0x01020304u * static_cast<std::uint32_t>(k);
+  nextTl();
+  h.send(viaUdp(kBoard, blockWriteReq(fw, 0x2000, page)));
+  ASSERT_TRUE(settle("PROM page-program block"));
+  waitPromIdle();
+  readProm("PROM registers after a page program");
+  nextTl();
+  h.send(viaUdp(kBoard, quadWriteReq(fw, 0x2005, 0x1u)));
+  ASSERT_TRUE(settle("PROM block quadlet out of order"));
+  waitPromIdle();
+  readProm("PROM registers after a quadlet out of order");
+}
+
 TEST_F(CoreVsModel, RawEthernetBusGenerationAndNodeRulesAgree) {
   nextTl();
   h.send(viaRaw(kBoard, quadReadReq(fw, 4)));

@@ -88,7 +88,7 @@ TEST_F(FwTest, QuadletReadsOfTheBoardRegisters) {
   EXPECT_EQ(qread(0), 0x83000000u);  // STATUS: 8 channels, board 3, all off
   EXPECT_EQ(qread(11), ipReg(kBoardIp));
   EXPECT_EQ(qread(11), 0x6400FEA9u);  // 169.254.0.100 as the Rev 7 firmware stores it
-  EXPECT_EQ(qread(2), 5u);            // PHYDATA
+  EXPECT_EQ(qread(2), 0x105u);        // PHYDATA: PHY register 1 (gap count 5) at reset
   EXPECT_EQ(qread(3), 0x1680u);       // TIMEOUT reset value
   EXPECT_EQ(qread(1), 0u);            // PHYCTRL reset
   for (unsigned a : {5u, 6u, 8u, 9u, 13u, 14u, 15u, 0x1000u, 0x1800u, 0x2000u, 0x4000u, 0x4116u,
@@ -129,7 +129,8 @@ TEST_F(FwTest, BlockReadAwayFromZeroReadsRegistersAndWrapsIn16Bits) {
   proto::Reply r = udpReply();
   ASSERT_EQ(r.kind, proto::ReplyKind::kBlock);
   ASSERT_EQ(r.length, 16);
-  EXPECT_EQ(Bytes(r.data, r.data + 16), be32s({0u, 5u, 0x1680u, 0x44514C41u}));
+  EXPECT_EQ(Bytes(r.data, r.data + 16),
+            be32s({0u, 0x105u, 0x1680u, 0x44514C41u}));  // PHYDATA 0x105
   sendUdp(blockRead(reqHeader(kId, 0xFFFF), 8));
   r = udpReply();
   EXPECT_EQ(Bytes(r.data, r.data + 8), be32s({0u, 0x83000000u}));
@@ -346,9 +347,9 @@ TEST_F(FwTest, TimeoutIpaddrAndPhyctrlWritesReadBack) {
   EXPECT_EQ(core_.timeout(), 0x1234);
   qwrite(1, 0xDEADBEEFu);
   EXPECT_EQ(qread(1), 0xDEADBEEFu);
-  EXPECT_EQ(qread(2), 5u);  // PHYDATA is not writable
+  EXPECT_EQ(qread(2), 0x105u);  // PHYDATA is not writable (0xDEADBEEF: a PHY write to register 14)
   qwrite(2, 9);
-  EXPECT_EQ(qread(2), 5u);
+  EXPECT_EQ(qread(2), 0x105u);
   qwrite(4, 9);  // VERSION is not writable
   EXPECT_EQ(qread(4), 0x44514C41u);
   // Block write away from 0: quadlet writes to addr, addr+1, ...
@@ -359,6 +360,30 @@ TEST_F(FwTest, TimeoutIpaddrAndPhyctrlWritesReadBack) {
   const Ip ip2{192, 168, 1, 7};
   sendUdp(blockWrite(reqHeader(kId, 11), {ipReg(ip2)}));
   EXPECT_EQ(core_.ipAddress(), ipReg(ip2));
+}
+
+// fpgatest 'f' and discovery (mechatronics-software FpgaIO::ReadFirewirePhy/WriteFirewirePhy):
+// PHYCTRL = addr requests a read of PHY register addr, PHYDATA returns {addr in [11:8], value};
+// PHYCTRL = 0x1000 | addr << 8 | data writes it.
+TEST_F(FwTest, PhyRegisterReadsEchoTheAddressAsTheStockHostChecks) {
+  assignIp();
+  for (unsigned addr = 0; addr < 16; ++addr) {
+    qwrite(1, addr);
+    const std::uint32_t r = qread(2);
+    EXPECT_EQ((r >> 8) & 0xFu, addr) << "ReadFirewirePhy: read addr, expected " << addr;
+    EXPECT_EQ(r >> 12, 0u);
+    const std::uint32_t want = addr == 0   ? static_cast<std::uint32_t>(kId) << 2
+                               : addr == 1 ? 5u
+                                           : 0u;
+    EXPECT_EQ(r & 0xFFu, want) << "PHY register " << addr;
+  }
+  qwrite(1, 0x1100u | 0x3Fu);  // the host's gap-count write (OptimizeFirewireGapCount)
+  qwrite(1, 1);
+  EXPECT_EQ(qread(2), 0x13Fu);
+  qwrite(1, 0x1205u);  // a write to another register changes nothing it reads
+  qwrite(1, 2);
+  EXPECT_EQ(qread(2), 0x200u);
+  EXPECT_EQ(qread(1), 2u);  // PHYCTRL reads back as written
 }
 
 TEST_F(FwTest, RealTimeWriteUnicastFollowsTheStatusRule) {

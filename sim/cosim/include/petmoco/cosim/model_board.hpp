@@ -6,10 +6,13 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 
 #include "petmoco/cosim/board_stepper.hpp"
+#include "petmoco/m25p16/m25p16.hpp"
 #include "petmoco/model/board_core.hpp"
 #include "petmoco/model/enc_bank.hpp"
+#include "petmoco/model/prom_if.hpp"
 
 namespace petmoco::cosim {
 
@@ -24,12 +27,17 @@ namespace petmoco::cosim {
 /// 14 cycles after a change of its lines), and after that its edges change nothing but RUN, which
 /// is advanced in closed form (model::EncBank::stepConstant). The result is identical to stepping
 /// every cycle (tests/cosim: every register at every read, on random stimulus).
+///
+/// The PROM interface (model::PromIf, cycle-accurate) takes the frame's PROM writes one edge each
+/// from the decision edge, and runs edge by edge, with the M25P16 flash model on its pins, while a
+/// transaction is in progress; idle, it changes nothing and is skipped with the bank.
 class ModelBoard final : public BoardStepper {
  public:
   static constexpr std::uint64_t kTurnaround = 16;
 
+  /// `prom_timing`: the flash's (the datasheet's typical program/erase times by default).
   /// @throws ConfigError if board_id is not 0..15.
-  ModelBoard(int board_id, plant::LineSource& lines);
+  ModelBoard(int board_id, plant::LineSource& lines, m25p16::Timing prom_timing = {});
 
   const char* name() const noexcept override { return "model"; }
   std::uint64_t cycle() const noexcept override { return cycle_; }
@@ -46,9 +54,12 @@ class ModelBoard final : public BoardStepper {
 
   const model::BoardCore& core() const noexcept { return core_; }
   const model::EncBank& bank() const noexcept { return bank_; }
+  /// The configuration flash on the PROM interface's pins (erased at construction).
+  m25p16::M25p16& prom() noexcept { return flash_; }
 
  private:
   void step(const plant::Lines& l, bool snap = false, const model::EncWrite* write = nullptr);
+  bool promBusy() const noexcept { return !prom_pending_.empty() || !prom_.idle(); }
 
   model::BoardCore core_;
   model::EncBank bank_;
@@ -57,6 +68,10 @@ class ModelBoard final : public BoardStepper {
   std::array<plant::Lines, 2>
       sync_{};  // the raw lines one and two cycles ago (DIGIN's synchronizer)
   bool skipping_ = true;
+  model::PromIf prom_;
+  std::deque<model::PromWrite> prom_pending_;
+  m25p16::M25p16 flash_;
+  bool miso_ = true;  ///< not driven by the flash while it is deselected (pulled up)
 };
 
 }  // namespace petmoco::cosim

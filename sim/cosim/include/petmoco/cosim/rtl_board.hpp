@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "petmoco/cosim/board_stepper.hpp"
+#include "petmoco/m25p16/m25p16.hpp"
 #include "petmoco/rtl/board_core_sim.hpp"
 
 namespace petmoco::cosim {
 
-/// rtl::BoardCoreSim (the Verilated board_core) with its encoder inputs driven from the lines.
+/// rtl::BoardCoreSim (the Verilated board_core) with its encoder inputs driven from the lines and
+/// an M25P16 flash model on its PROM pins (docs/prom.md).
 /// advanceTo() asks the source how long the lines hold and runs each stretch of constant lines
 /// with runConstant(): the place for a harness that can advance quiet cycles in one evaluation.
 class RtlBoard final : public BoardStepper {
@@ -20,9 +22,11 @@ class RtlBoard final : public BoardStepper {
   /// about 3100 cycles).
   static constexpr std::uint64_t kExchangeBound = 200000;
 
-  /// `seed` randomizes the RTL's power-up register state. @throws ConfigError if board_id is not
+  /// `seed` randomizes the RTL's power-up register state; `prom_timing` is the flash's (the
+  /// datasheet's typical program/erase times by default). @throws ConfigError if board_id is not
   /// 0..15.
-  RtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed = 1);
+  RtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed = 1,
+           m25p16::Timing prom_timing = {});
 
   const char* name() const noexcept override { return "rtl"; }
   std::uint64_t cycle() const noexcept override { return sim_.cycle() - cycle0_; }
@@ -32,13 +36,19 @@ class RtlBoard final : public BoardStepper {
                 std::vector<CoreFrame>& replies) override;
 
   rtl::BoardCoreSim& sim() noexcept { return sim_; }
+  /// The configuration flash on the core's PROM pins (erased at construction).
+  m25p16::M25p16& prom() noexcept { return prom_; }
 
  private:
   void drive(const plant::Lines& l);
   /// `n` cycles with the lines `l` and no frame in flight.
   void runConstant(const plant::Lines& l, std::uint64_t n);
+  /// One core cycle, then the flash sees the PROM pins (when they changed) and drives MISO.
+  void tick();
 
   rtl::BoardCoreSim sim_;
+  m25p16::M25p16 prom_;
+  bool prom_cs_n_ = true, prom_sclk_ = false, prom_mosi_ = false;
   plant::LineSource* lines_;
   std::uint64_t cycle0_;
 };

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "petmoco/model/enc_bank.hpp"
+#include "petmoco/model/prom_if.hpp"
 #include "petmoco/proto/registers.hpp"
 
 namespace petmoco::model {
@@ -69,7 +70,9 @@ inline constexpr std::size_t kMaxFrameBytes = 1518;      ///< longer frames are 
 inline constexpr std::size_t kMaxBlockReadBytes = 1440;  ///< longer BREADs are kFwTooLong
 inline constexpr std::uint32_t kIpUnassigned = 0xFFFFFFFFu;
 inline constexpr std::uint16_t kTimeoutReset = 0x1680;  ///< TIMEOUT reset value (30 ms)
-inline constexpr std::uint32_t kPhyDataValue = 5;       ///< PHYDATA: a gap count
+inline constexpr std::uint8_t kPhyGapCountReset = 5;    ///< PHY register 1 at reset
+inline constexpr std::size_t kRtBlockQuadlets = 60;     ///< the real-time block (8 channels)
+inline constexpr int kHubEntryQuadlets = 29;            ///< Rev 7 hub entry: seq + 28 quadlets
 
 /// What the harness knows about the cycle in which a frame is decided.
 struct CoreContext {
@@ -79,6 +82,9 @@ struct CoreContext {
   /// nullptr: channel registers and the encoder fields of the real-time block read 0.
   EncBank* enc = nullptr;
   std::uint32_t digin = 0;  ///< DIGIN value in the decision cycle (returned as given)
+  /// The PROM interface model in the decision cycle's state; only read (registers 8/9 and the PROM
+  /// space 0x2000 show PromIf::peek). nullptr: they read 0.
+  const PromIf* prom = nullptr;
   bool eth_init_ok = true;  ///< eth_init_ok_i (ETHRES [29])
   bool eth_link = true;     ///< eth_link_i (ETHRES [19])
 };
@@ -86,6 +92,13 @@ struct CoreContext {
 /// One channel-register write for the encoder bank (reg_waddr_i, reg_wdata_i).
 struct EncWrite {
   std::uint8_t addr = 0;  ///< [7:4] channel 1..15, [3:0] offset
+  std::uint32_t data = 0;
+};
+
+/// One register-bus write for the PROM interface (prom_if's we_i, waddr_i, wdata_i): the command
+/// register (main space, channel 0, offset 8) or the PROM space 0x2000 + k.
+struct PromWrite {
+  std::uint16_t addr = 0;
   std::uint32_t data = 0;
 };
 
@@ -98,7 +111,11 @@ struct CoreResult {
   int reply_total_time_offset = -1;  ///< index of extra byte 6 in `reply`, or -1 (no extra data)
   bool applied = false;              ///< an accepted write frame (QWRITE/BWRITE): applied
   std::vector<EncWrite> enc_writes;  ///< channel-register writes, in request order
-  bool rt_snapshot = false;          ///< a real-time block read took a snapshot
+  /// PROM interface writes, in request order: the caller gives them to its PromIf, one edge each
+  /// from the decision edge on (as the RTL's bus writes them, a few cycles apart; the interface's
+  /// block buffer makes the outcome the same).
+  std::vector<PromWrite> prom_writes;
+  bool rt_snapshot = false;  ///< a real-time block read took a snapshot
 };
 
 /// One bank edge carrying a channel-register write, with the raw lines at the given levels.
@@ -150,6 +167,10 @@ class BoardCore {
   void refreshWatchdog(std::uint64_t cycle);
   std::uint32_t status(std::uint64_t cycle) const;
   std::uint32_t ethres(const CoreContext& ctx) const;
+  std::uint8_t phyRegister(std::uint8_t reg) const;  ///< the PHY register file PHYDATA shows
+  /// Takes the real-time sample at `cycle` (a real-time read or the broadcast query).
+  void sample(std::uint64_t cycle, const CoreContext& ctx, CoreResult& res);
+  std::uint32_t hubRead(std::uint16_t addr) const;  ///< the hub space 0x1000..0x1FFF
   std::uint8_t droppedMod256() const { return static_cast<std::uint8_t>(dropped_total_); }
   /// Wraps the 1394 reply `payload` (ending in its extra data) in the frame back to the sender.
   void finishReply(const Rx& rx, const std::uint8_t* payload, std::size_t size, CoreResult& res);
@@ -158,13 +179,17 @@ class BoardCore {
   std::array<std::uint8_t, 6> mac_;
   std::uint32_t ip_ = kIpUnassigned;
   std::uint32_t phyctrl_ = 0;
+  std::uint8_t phy_addr_ = 1;  ///< PHY register of the last read request (PHYCTRL [12] = 0)
+  std::uint8_t phy_reg1_ = kPhyGapCountReset;
   std::uint16_t timeout_ = kTimeoutReset;
   bool pwr_ = false;
   bool relay_ = false;
   std::uint8_t amp_ = 0;
   bool wdog_latched_ = false;     ///< STATUS [23] as of the last update
   std::uint64_t wdog_start_ = 0;  ///< r: the cycle the watchdog counter last restarted
-  std::uint64_t rt_prev_ = 0;     ///< decision cycle of the previous real-time read (or reset)
+  std::uint64_t rt_prev_ = 0;     ///< decision cycle of the previous real-time sample (or reset)
+  std::array<std::uint32_t, kRtBlockQuadlets> sample_{};  ///< the latest real-time sample
+  std::uint32_t hub_query_ = 0;  ///< the last broadcast query {seq, board mask}
   std::array<std::uint16_t, proto::kNumCounters> counters_{};
   std::uint64_t dropped_total_ = 0;  ///< every dropped frame (extra byte 3 = this mod 256)
   std::uint8_t eth_errors_ = 0;      ///< ETHRES [28:25] as bits [3:0]

@@ -37,7 +37,12 @@ class PromIf {
   static bool hit(std::uint16_t raddr);
 
   bool idle() const { return state_ == kIdle; }
-  std::uint8_t errors() const { return err_; }
+  std::uint8_t errors() const { return err_; }  ///< status [26:24]
+  std::uint32_t status() const;                 ///< the status register now
+  /// What a read of `raddr` shows in the current state: status (0x0008), result (0x0009), the
+  /// buffer's quadlet raddr mod 64 (0x2000..0x2FFF), 0 elsewhere (the frame-level core's view; the
+  /// RTL's data comes one edge after the address, from the state then).
+  std::uint32_t peek(std::uint16_t raddr) const;
 
  private:
   enum State : std::uint8_t { kIdle = 0, kSelect, kRise, kFall, kLoad, kEnd, kGap };
@@ -48,18 +53,18 @@ class PromIf {
   bool sclk_ = false;
   std::uint32_t sh_ = 0;  ///< MOSI = bit 31
   int tx_left_ = 0;
-  int rx_left_ = 0;
+  int rx_bits_ = 0;  ///< bits to receive - 1 (per quadlet for READ)
+  int rx_bit_ = 0;
+  bool rx_on_ = false;
   bool rx_quads_ = false;
   std::uint32_t in_ = 0;
-  int res_sel_ = 0;  ///< result register: 0 in_, 1 rx_idx_, 2 sent_
-  int rx_idx_ = 0;   ///< 7 bits
+  int rx_idx_ = 0;  ///< 7 bits
   bool stream_ = false;
   int written_ = 0;
   int sent_ = 0;
   int gap_ = 0;
   std::uint8_t err_ = 0;
-  std::uint32_t rdata_ = 0;
-  bool rd_buf_ = false;
+  bool rd_buf_ = false, rd_status_ = false, rd_result_ = false;  ///< what the last address selected
   std::array<std::uint32_t, 128> tx_ram_{};
   std::array<std::uint32_t, 64> rx_ram_{};
   std::uint32_t tx_rdata_ = 0;  ///< the RAMs' registered outputs
