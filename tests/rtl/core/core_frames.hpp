@@ -86,7 +86,13 @@ inline bool freeRunning(std::uint16_t addr) {
 /// One random frame to board `board_id`: a valid request of some kind, often mutated (bit flips,
 /// truncation, junk tails, wrong length fields and tcodes, huge lengths, junk, a bad FCS in `bad`).
 /// Writes stay away from TIMEOUT (3).
-inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, Fw fw, bool& bad) {
+/// With `since_freeze` false, the requests leave out the registers whose behaviour changed on
+/// purpose after the frozen copy of the core was taken (tests/rtl/frozen): PHYDATA (2, the PHY
+/// register echo), the PROM registers (8, 9), the broadcast query and hub space (0x1800, 0x1000)
+/// and the PROM space (0x2000).
+/// Mutated bytes may still reach them by chance; the frozen comparison's fixed seed does not.
+inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, Fw fw, bool& bad,
+                                           bool since_freeze = true) {
   auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
   fw.tl = static_cast<std::uint8_t>(pick(64));
   if (pick(8) == 0) fw.node = static_cast<std::uint8_t>(pick(64));
@@ -95,7 +101,11 @@ inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, F
   static constexpr std::uint16_t kAddrs[] = {0,    1,    2,    4,      7,      10,     11,
                                              12,   15,   0x14, 0x15,   0x16,   0x1C,   0x24,
                                              0x4C, 0x8C, 0x8A, 0x4100, 0x4105, 0x1800, 0x2000};
-  const std::uint16_t addr = kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])];
+  static constexpr std::uint16_t kFrozenAddrs[] = {
+      0, 1, 4, 7, 10, 11, 12, 15, 0x14, 0x15, 0x16, 0x1C, 0x24, 0x4C, 0x8C, 0x8A, 0x4100, 0x4105};
+  const std::uint16_t addr = since_freeze
+                                 ? kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])]
+                                 : kFrozenAddrs[pick(sizeof kFrozenAddrs / sizeof kFrozenAddrs[0])];
   std::vector<std::uint8_t> req;
   switch (pick(6)) {
     case 0:
@@ -104,9 +114,12 @@ inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, F
     case 1:
       req = quadWriteReq(fw, addr == 3 ? 4 : addr, static_cast<std::uint32_t>(rng()));
       break;
-    case 2:
-      req = blockReadReq(fw, pick(2) ? 0 : addr, 4 * static_cast<std::size_t>(1 + pick(80)));
-      break;
+    case 2: {
+      std::uint16_t from = pick(2) ? 0 : addr;
+      // From below register 10, a block would cover PHYDATA and the PROM registers 8/9.
+      if (!since_freeze && from > 0 && from < 10) from = 10;
+      req = blockReadReq(fw, from, 4 * static_cast<std::size_t>(1 + pick(80)));
+    } break;
     case 3: {
       std::vector<std::uint32_t> q(static_cast<std::size_t>(1 + pick(20)));
       for (auto& v : q) v = static_cast<std::uint32_t>(rng());

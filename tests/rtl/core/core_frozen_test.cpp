@@ -3,7 +3,9 @@
 // simulation-speed restructuring (tests/rtl/frozen), every output compared at every cycle: random
 // and mutated frames with idle beats, transmit back-pressure, moving encoder lines with glitches,
 // watchdog periods short enough to fire, link changes and resets. The restructuring must not
-// change one bit of behaviour.
+// change one bit of behaviour. Features added after the freeze (the PHY register echo, the PROM
+// interface, the broadcast read) are compared against the model in core_vs_model_test.cpp instead:
+// the frames here leave their registers out.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -119,7 +121,8 @@ class CoreStimulus {
         frame_ = viaUdp(kBoard, blockReadReq(fw_, 0, 4 * (1 + rng_() % 64)));
         break;
       default:
-        frame_ = fuzzFrame(rng_, kBoard, fw_, bad_);
+        // The registers changed on purpose since the freeze are left out (see fuzzFrame).
+        frame_ = fuzzFrame(rng_, kBoard, fw_, bad_, /*since_freeze=*/false);
         break;
     }
   }
