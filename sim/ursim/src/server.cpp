@@ -73,6 +73,7 @@ struct UrSimServer::Client {
   std::uint64_t sent = 0;          // packets handed to this client
   std::vector<std::uint8_t> pair;  // coalesce: the packet waiting for its partner
   bool closed = false;
+  bool input_ended = false;  // the peer closed its side: its complete lines are still handled
 
   ~Client() {
     if (fd >= 0) ::close(fd);
@@ -172,7 +173,7 @@ void UrSimServer::readInput(Client& cl) {
   const ServerLimits& lim = config_.limits;
   char buf[4096];
   std::size_t budget = lim.max_read_bytes_per_cycle;
-  while (budget > 0 && !cl.closed) {
+  while (budget > 0 && !cl.closed && !cl.input_ended) {
     if (cl.in_head == cl.in.size()) {
       cl.in.clear();
       cl.in_head = 0;
@@ -191,7 +192,11 @@ void UrSimServer::readInput(Client& cl) {
       continue;
     }
     if (k < 0 && errno == EINTR) continue;
-    if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) cl.closed = true;
+    if (k == 0) {
+      cl.input_ended = true;  // a script sent and the socket closed: run what was sent
+    } else if (errno != EAGAIN && errno != EWOULDBLOCK) {
+      cl.closed = true;
+    }
     break;
   }
 }
@@ -239,6 +244,13 @@ void UrSimServer::handleLines(Client& cl) {
       controller_.submitScript(cl.line);
     }
     cl.line.clear();
+  }
+  // Once the peer has closed its side and every complete line it sent is handled (a partial last
+  // line without its newline is dropped, as a controller would), the connection is closed.
+  if (cl.input_ended &&
+      (cl.in_head == cl.in.size() ||
+       std::memchr(cl.in.data() + cl.in_head, '\n', cl.in.size() - cl.in_head) == nullptr)) {
+    cl.closed = true;
   }
 }
 
