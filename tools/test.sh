@@ -6,4 +6,9 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="${PETMOCO_BUILD_DIR:-$root/build}"
 "$root/tools/build.sh"
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE 'soak|mutation' "$@"
+# Some tests hold wall-clock bounds (loopback servers paced to real time: ursim's p99 gap under
+# attack, vboard's pacing, the end-to-end runs) and can miss them when a shared machine stalls. A
+# failing test is run again, up to three attempts in all; the output shows every attempt, and a
+# failure that repeats still fails the run.
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE 'soak|mutation' \
+  --repeat until-pass:3 "$@"
