@@ -101,11 +101,11 @@ inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, F
   static constexpr std::uint16_t kAddrs[] = {0,    1,    2,    4,      7,      10,     11,
                                              12,   15,   0x14, 0x15,   0x16,   0x1C,   0x24,
                                              0x4C, 0x8C, 0x8A, 0x4100, 0x4105, 0x1800, 0x2000};
-  static constexpr std::uint16_t kFrozenAddrs[] = {
-      0, 1, 4, 7, 10, 11, 12, 15, 0x14, 0x15, 0x16, 0x1C, 0x24, 0x4C, 0x8C, 0x8A, 0x4100, 0x4105};
-  const std::uint16_t addr = since_freeze
-                                 ? kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])]
-                                 : kFrozenAddrs[pick(sizeof kFrozenAddrs / sizeof kFrozenAddrs[0])];
+  // Registers whose behaviour changed on purpose after the freeze (see above).
+  auto changed_since_freeze = [](std::uint16_t a) { return a == 2 || a == 0x1800 || a == 0x2000; };
+  std::uint16_t addr = kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])];
+  while (!since_freeze && changed_since_freeze(addr))
+    addr = kAddrs[pick(sizeof kAddrs / sizeof kAddrs[0])];
   std::vector<std::uint8_t> req;
   switch (pick(6)) {
     case 0:
