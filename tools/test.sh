@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Build, then run every test (ctest), except the long soak runs (label "soak") and the mutation
-# run (label "mutation", tools/mutate.sh).
+# run (label "mutation", tools/mutate.sh) and the wall-clock goals (label "timing": ursim's p99 gap
+# under attack, `ctest --test-dir build -L timing`).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="${PETMOCO_BUILD_DIR:-$root/build}"
@@ -10,5 +11,5 @@ build="${PETMOCO_BUILD_DIR:-$root/build}"
 # attack, vboard's pacing, the end-to-end runs) and can miss them when a shared machine stalls. A
 # failing test is run again, up to three attempts in all; the output shows every attempt, and a
 # failure that repeats still fails the run.
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE 'soak|mutation' \
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE 'soak|mutation|timing' \
   --repeat until-pass:3 "$@"
