@@ -101,15 +101,19 @@ class StreamedLog {
   }
   void drain() {
     bool ok = true;
+    // The rows carry the steady clock's times; the files count from the run's start.
     EncoderRow e;
     while (encoder_q_.pop(e)) {
-      ok = app::logEncoder(encoder_, e.t_ns, e.ok, e.sample, e.measurement, cpm_) && ok;
+      ok = app::logEncoder(encoder_, e.t_ns - t0_, e.ok, e.sample, e.measurement, cpm_) && ok;
     }
     Ur5Row u;
-    while (ur5_q_.pop(u)) ok = app::logUr5(ur5_, u.cycle, u.robot, true) && ok;
+    while (ur5_q_.pop(u)) {
+      u.cycle.t_ns -= t0_;
+      ok = app::logUr5(ur5_, u.cycle, u.robot, true) && ok;
+    }
     RobotRow r;
     while (ur3_q_.pop(r)) {
-      if (ur3_) ok = app::logRobot(*ur3_, r.t_ns, r.robot) && ok;
+      if (ur3_) ok = app::logRobot(*ur3_, r.t_ns - t0_, r.robot) && ok;
     }
     if (!ok) write_failed_ = true;
   }
@@ -174,12 +178,14 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   std::fprintf(stderr, "petmoco-track: UR controller at %s:%u streaming\n", o.robot_ip.c_str(),
                o.robot_port);
 
-  // The log exists before anything moves.
+  // The log exists before anything moves. Its times, and those of the stop messages, count from
+  // here: the run's start.
+  const std::int64_t run_start = clock.nowNs();
   std::unique_ptr<StreamedLog> log;
   if (!o.log_dir.empty()) {
     std::filesystem::create_directories(o.log_dir);
     log = std::make_unique<StreamedLog>(o.log_dir, !o.head_robot_ip.empty(), platform.countsPerMm(),
-                                        clock.nowNs());
+                                        run_start);
   }
   // The UR3's stream, read only, for the log.
   std::unique_ptr<ur::RtClient> head;
@@ -299,7 +305,7 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
     ++cycles;
     if (log) log->ur5().push(Ur5Row{loop.last(), loop.robot()});
     control::SafetyEvent e;
-    while (loop.safety().log().pop(e)) printEvent(e, start);
+    while (loop.safety().log().pop(e)) printEvent(e, run_start);
     if (!was_stopped && loop.stopped() &&
         loop.safety().firstStop().reason != control::SafetyReason::kOperatorStop) {
       ++safety_stops;
