@@ -27,9 +27,9 @@ inline void addRobotSimOptions(CLI::App& app, RobotSimValues& v) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   app.add_option("--robot-interface", v.robot_interface,
-                 "How the UR5 loop reaches the simulated UR5: rt (the real-time interface, 125 Hz "
-                 "CB3, the paper) or rtde (RTDE and the register-driven control program, 500 Hz "
-                 "e-Series; docs/ur.md)")
+                 "How the UR5 loop reaches the UR5: rt (the real-time interface, 125 Hz CB3, the "
+                 "paper) or rtde (RTDE and the register-driven control program, 500 Hz e-Series; "
+                 "docs/ur.md)")
       ->check(CLI::IsMember({"rt", "rtde"}))
       ->capture_default_str();
 }

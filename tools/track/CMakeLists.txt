@@ -2,7 +2,8 @@
 # petmoco-track: the compensation app (encoder interface 1 kHz + UR5 loop 125 Hz) against a real
 # board and UR5, or in a lock-step simulation (--simulate).
 include(GNUInstallDirs)
-add_executable(petmoco-track main.cpp simulation.cpp hardware.cpp operator_console.cpp)
+add_executable(petmoco-track main.cpp simulation.cpp hardware.cpp robot_link.cpp
+               operator_console.cpp)
 target_link_libraries(petmoco-track PRIVATE petmoco::sim_cosim petmoco::host petmoco::tool_common
                       CLI11::CLI11
                       petmoco::options)
@@ -13,17 +14,12 @@ if(PETMOCO_BUILD_TESTS)
   # The same with the UR5 on RTDE at 500 Hz (client, session, control program).
   add_test(NAME petmoco_track.simulate_rtde
            COMMAND petmoco-track --simulate --duration 3 --robot-interface rtde)
-  # rtde is a simulation choice: against a robot the tool speaks the real-time interface.
-  add_test(NAME petmoco_track.rtde_needs_simulate
-           COMMAND petmoco-track --board 127.0.0.2 --robot 127.0.0.2 --robot-interface rtde)
   add_test(NAME petmoco_track.usage_error COMMAND petmoco-track --board 127.0.0.1)
   # Nothing answers on 127.0.0.2: discovery times out, a runtime failure (exit 1), no motion.
   add_test(NAME petmoco_track.hardware_mode_fails_cleanly_without_a_board
            COMMAND petmoco-track --board 127.0.0.2 --robot 127.0.0.2 --yes)
   set_tests_properties(petmoco_track.simulate petmoco_track.simulate_rtde PROPERTIES
                        LABELS "tools;tools/track")
-  set_tests_properties(petmoco_track.rtde_needs_simulate PROPERTIES LABELS "tools;tools/track"
-                       WILL_FAIL TRUE)
   set_tests_properties(petmoco_track.usage_error PROPERTIES LABELS "tools;tools/track" WILL_FAIL TRUE)
   set_tests_properties(petmoco_track.hardware_mode_fails_cleanly_without_a_board PROPERTIES
                        LABELS "tools;tools/track" PASS_REGULAR_EXPRESSION "^petmoco-track: ")
@@ -48,6 +44,16 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
                      $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
                      ${CMAKE_CURRENT_BINARY_DIR}/stop_${mode} ${mode})
     set_tests_properties(${name} PROPERTIES LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE)
+  endforeach()
+  # The UR5 over RTDE at 500 Hz (petmoco-ursim --rtde-port --period-ms 2, separate processes):
+  # tracks and ends the control program; a lost stream stops at once; refused set-ups exit 1.
+  foreach(mode track lost refused)
+    add_test(NAME petmoco_track.rtde_${mode}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rtde_test.sh $<TARGET_FILE:petmoco-track>
+                     $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
+                     ${CMAKE_CURRENT_BINARY_DIR}/rtde_${mode} ${mode})
+    set_tests_properties(petmoco_track.rtde_${mode} PROPERTIES LABELS "tools;tools/track"
+                         TIMEOUT 60 RUN_SERIAL TRUE)
   endforeach()
 endif()
 if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TARGET petmoco-replay)

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
-// Adapters (board -> MeasurementSource, UR client -> RobotIo) and the two loops of petmoco-track.
+// Adapters (board -> MeasurementSource, UR link -> RobotIo) and the two loops of petmoco-track.
 #include "hardware.hpp"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -24,6 +26,7 @@
 #include "petmoco/rt/periodic_task.hpp"
 #include "petmoco/rt/spsc_queue.hpp"
 #include "petmoco/ur/rt_client.hpp"
+#include "robot_link.hpp"
 
 namespace petmoco::track {
 namespace {
@@ -162,21 +165,23 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
     for (int ch = 1; ch <= kin::kNumStrings; ++ch) b->preloadEncoder(ch, 0);
   }
 
-  ur::RtClientConfig rc;
-  rc.host = o.robot_ip;
-  rc.port = o.robot_port;
+  RobotLinkOptions lo;
+  lo.host = o.robot_ip;
+  lo.script_port = o.robot_port;
+  lo.rtde = o.rtde;
+  lo.rtde_port = o.rtde_port;
+  lo.rtde_frequency_hz = 1.0 / o.ur5.nominal_period_s;
+  lo.rtde_watchdog_hz = o.rtde_watchdog_hz;
   // The client's own clamps match the loop's limits (the loop limits first).
-  rc.limits.max_linear_speed = o.ur5.safety.max_tcp_speed_m_s;
-  rc.limits.max_angular_speed = o.ur5.safety.max_tcp_rot_speed_rad_s;
-  rc.limits.max_linear_acceleration = o.ur5.safety.max_tcp_accel_m_s2;
-  rc.limits.max_angular_acceleration = o.ur5.safety.max_tcp_rot_accel_rad_s2;
-  ur::RtClient client(rc);
-  client.connect();
-  if (!client.waitForState(std::chrono::microseconds(1'000'000))) {
-    throw TimeoutError("no real-time packet from " + o.robot_ip + " within 1 s");
-  }
-  std::fprintf(stderr, "petmoco-track: UR controller at %s:%u streaming\n", o.robot_ip.c_str(),
-               o.robot_port);
+  lo.limits.max_linear_speed = o.ur5.safety.max_tcp_speed_m_s;
+  lo.limits.max_angular_speed = o.ur5.safety.max_tcp_rot_speed_rad_s;
+  lo.limits.max_linear_acceleration = o.ur5.safety.max_tcp_accel_m_s2;
+  lo.limits.max_angular_acceleration = o.ur5.safety.max_tcp_rot_accel_rad_s2;
+  lo.stop_deceleration_m_s2 = o.ur5.stop_acceleration_m_s2;
+  RobotLink link(lo);
+  link.connect();
+  std::fprintf(stderr, "petmoco-track: UR controller: %s%s\n", link.describe().c_str(),
+               o.rtde ? "" : " streaming");
 
   // The log exists before anything moves. Its times, and those of the stop messages, count from
   // here: the run's start.
@@ -198,7 +203,7 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   }
 
   app::BoardMeasurementSource source(*b, clock);
-  app::UrRobotIo robot(client, clock);
+  app::UrRobotIo robot(link.connection(), clock);
   app::EncoderInterface encoder(platform, o.encoder);
   rt::LatestValue<control::HeadMeasurement> box;
   control::EncoderSample last_sample;
@@ -258,11 +263,27 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
     if (head_thread.joinable()) head_thread.join();
   };
 
+  // 0.1 s of measurements fill the filters; on a loaded host the thread may take longer to get
+  // there (a fixed 0.1 s sleep let the first UR5 cycle find no measurement): up to 2 s more.
+  const auto fill_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  while (box.published() < 100 && std::chrono::steady_clock::now() < fill_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   if (!confirm(o)) {
     stop_encoder();
     return 2;
   }
+  // RTDE: the control program starts now (its watchdog needs the loop's register writes).
+  try {
+    link.arm();
+  } catch (...) {
+    std::string why;
+    link.disarm(why);
+    stop_encoder();
+    throw;
+  }
+  if (o.rtde) std::fprintf(stderr, "petmoco-track: the RTDE control program plays\n");
 
   app::Ur5Loop loop(o.ur5);
   OperatorConsole console;
@@ -273,7 +294,9 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
   const auto end = static_cast<std::int64_t>(o.duration_s * 1e9);
   int stop_cycles = 0;  // stop commands sent since the stop latched
   bool operator_stop = false;
-  // After a stop: 25 more stop commands (0.2 s), then leave, unless an operator can clear it.
+  // After a stop: 0.2 s of stop commands (25 at 125 Hz, 100 at 500 Hz), then leave, unless an
+  // operator can clear it.
+  const int hold_cycles = std::max(1, static_cast<int>(std::lround(0.2 / o.ur5.nominal_period_s)));
   while (true) {
     const std::int64_t now = clock.nowNs();
     if (!operator_stop &&
@@ -315,14 +338,21 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
       }
     }
     // The robot stream stopped or a command could not be sent: nothing more to command.
-    if (!ok || !client.connected()) break;
+    if (!ok || !link.open()) break;
     if (loop.stopped()) {
       ++stop_cycles;
       const bool hold = !operator_stop && console.open();
-      if (!hold && stop_cycles >= 25) break;
+      if (!hold && stop_cycles >= hold_cycles) break;
     }
   }
   stop_encoder();
+  // RTDE: the control program ends with a stopl (the real-time path: the last speedl runs out).
+  std::string stop_failed;
+  const bool disarmed = link.disarm(stop_failed);
+  if (!disarmed) std::fprintf(stderr, "petmoco-track: %s\n", stop_failed.c_str());
+  if (o.rtde && disarmed) {
+    std::fprintf(stderr, "petmoco-track: the RTDE control program was ended by stopl\n");
+  }
 
   const auto enc = rt::summarize(encoder_task.stats().compute);
   const auto per = rt::summarize(encoder_task.stats().period);
@@ -341,7 +371,7 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
                static_cast<unsigned long long>(loop.missedPackets()),
                static_cast<unsigned long long>(safety_stops));
   if (log) log->finish();
-  return safety_stops == 0 &&
+  return disarmed && safety_stops == 0 &&
                  loop.safety().firstStop().reason == control::SafetyReason::kOperatorStop
              ? 0
              : 1;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // petmoco-track against a board and a UR5: adapters from petmoco::board::Board and
-// petmoco::ur::RtClient to the control interfaces, and the two real-time loops.
+// the UR5 link (real-time interface or RTDE, robot_link.hpp) to the control interfaces, and the two
+// real-time loops.
 #pragma once
 
 #include <atomic>
@@ -18,11 +19,17 @@ struct HardwareOptions {
   std::string board_ip;
   std::string robot_ip;
   std::uint16_t board_port = 1394;
+  /// The real-time interface; with rtde the URScript port the control program goes to.
   std::uint16_t robot_port = 30003;
-  bool yes = false;           ///< Do not ask before moving.
-  bool preload_zero = false;  ///< Preload channels 1-6 to 0 (the helmet is at nominal now).
-  bool realtime = false;      ///< Try SCHED_FIFO for the 1 kHz thread.
-  double duration_s = 0.0;    ///< 0: until Ctrl-C or a stop.
+  /// The UR5 over RTDE (port rtde_port) and petmoco's register-driven control program, one loop
+  /// cycle per data package at 1 / ur5.nominal_period_s (500 Hz: an e-Series).
+  bool rtde = false;
+  std::uint16_t rtde_port = 30004;
+  double rtde_watchdog_hz = 10.0;  ///< The control program's watchdog (docs/ur.md).
+  bool yes = false;                ///< Do not ask before moving.
+  bool preload_zero = false;       ///< Preload channels 1-6 to 0 (the helmet is at nominal now).
+  bool realtime = false;           ///< Try SCHED_FIFO for the 1 kHz thread.
+  double duration_s = 0.0;         ///< 0: until Ctrl-C or a stop.
   /// Log folder (created before anything moves; rows streamed while running): encoder.csv,
   /// ur5.csv and, with a head robot, ur3.csv (app/run_log.hpp). Empty: no logs.
   std::string log_dir;

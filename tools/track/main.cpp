@@ -80,7 +80,22 @@ int main(int argc, char** argv) {
   app.add_option("--board", board_ip, "Board IP address (real board or petmoco-vboard)");
   app.add_option("--board-port", board_port, "Board UDP port")->capture_default_str();
   app.add_option("--robot", robot_ip, "UR5 controller IP address (real UR5 or petmoco-ursim)");
-  app.add_option("--robot-port", robot_port, "UR5 real-time interface port")->capture_default_str();
+  app.add_option("--robot-port", robot_port,
+                 "UR5 real-time interface port (with --robot-interface rtde: the URScript port "
+                 "the control program is sent to)")
+      ->capture_default_str();
+  std::uint16_t rtde_port = 30004;
+  app.add_option("--rtde-port", rtde_port,
+                 "--robot-interface rtde: the UR5's RTDE port (a real e-Series or petmoco-ursim "
+                 "--rtde-port)")
+      ->capture_default_str();
+  double rtde_watchdog_hz = 10.0;
+  app.add_option("--rtde-watchdog-hz", rtde_watchdog_hz,
+                 "--robot-interface rtde: the control program's watchdog: no command for 1 / this "
+                 "s stops the program and the robot (10 Hz = 100 ms, the --robot-timeout-ms "
+                 "default, and ur_rtde's setWatchdog default; docs/ur.md)")
+      ->check(CLI::Range(1.0, 500.0))
+      ->capture_default_str();
   app.add_option("--head-robot", head_robot,
                  "The UR3's real-time stream as IP[:PORT], read only for the log (ur3.csv)");
   app.add_flag("--simulate", simulate, "Run the in-process lock-step lab (no network)");
@@ -160,11 +175,6 @@ int main(int argc, char** argv) {
         printSummary(s, sim.lab, sim.skip_s);
         return s.stopped && !g_stop.load() ? 1 : 0;
       }
-      if (robots.robot_interface != "rt") {
-        std::cerr << "petmoco-track: --robot-interface rtde is for --simulate (against a robot "
-                     "this tool speaks the real-time interface)\n";
-        return 2;
-      }
       if (board_ip.empty() || robot_ip.empty()) {
         std::cerr << "petmoco-track: give --board IP and --robot IP (or --simulate)\n"
                   << app.help();
@@ -175,6 +185,9 @@ int main(int argc, char** argv) {
       hw.robot_ip = robot_ip;
       hw.board_port = board_port;
       hw.robot_port = robot_port;
+      hw.rtde = robots.robot_interface == "rtde";
+      hw.rtde_port = rtde_port;
+      hw.rtde_watchdog_hz = rtde_watchdog_hz;
       if (!head_robot.empty()) {
         const auto colon = head_robot.find(':');
         hw.head_robot_ip = head_robot.substr(0, colon);

@@ -129,6 +129,11 @@ rtde::PackageView RtdeClient::awaitReply(PackageType type) {
 }
 
 void RtdeClient::setup() {
+  configure();
+  start();
+}
+
+void RtdeClient::configure() {
   started_ = false;
   // 'V': protocol 2.
   writeAll(out_.data(),
@@ -143,6 +148,17 @@ void RtdeClient::setup() {
   writeAll(out_.data(), rtde::encodeGetUrControlVersion(out_.data(), out_.size()));
   if (!rtde::decodeUrControlVersion(awaitReply(PackageType::kGetUrControlVersion), version_)) {
     throw ProtocolError("rtde: malformed controller version reply");
+  }
+  // A CB3 (URControl 3.x) runs its control loop at 125 Hz, an e-Series (5.x) at 500 Hz; RTDE sends
+  // at most the control rate, so a faster output frequency is a mismatch of robot and settings.
+  const double control_hz = version_.major >= 5 ? 500.0 : 125.0;
+  if (config_.frequency_hz > control_hz + 1e-9) {
+    throw ProtocolError("rtde: the controller (URControl " + std::to_string(version_.major) + "." +
+                        std::to_string(version_.minor) + ") runs at " +
+                        std::to_string(static_cast<int>(control_hz)) +
+                        " Hz, below the output frequency asked for (" +
+                        std::to_string(static_cast<int>(std::lround(config_.frequency_hz))) +
+                        " Hz; 500 Hz needs an e-Series, 5.x)");
   }
 
   // 'O': output recipe at the frequency.
@@ -181,9 +197,13 @@ void RtdeClient::setup() {
     throw ProtocolError("rtde: input recipe size mismatch");
   }
   input_.id = id;
+}
 
+void RtdeClient::start() {
+  if (output_.count == 0 || input_.id == 0) throw ProtocolError("rtde: start before configure");
   // 'S': start.
   writeAll(out_.data(), rtde::encodeStart(out_.data(), out_.size()));
+  bool accepted = false;
   if (!rtde::decodeAcceptReply(awaitReply(PackageType::kStart), accepted)) {
     throw ProtocolError("rtde: malformed start reply");
   }

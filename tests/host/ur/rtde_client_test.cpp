@@ -33,6 +33,7 @@ struct Script {
   std::string input_types = kInputTypes;
   std::uint8_t input_id = 5;
   bool answer_start = true;
+  std::uint32_t major = 5, minor = 10;
   std::vector<Bytes> requests;
 };
 
@@ -42,7 +43,7 @@ FakeRtdeStream::Package answer(Script& s, const FakeRtdeStream::Package& p) {
     case ref::kV:
       return ref::acceptReply(ref::kV, s.accept_version);
     case ref::kv:
-      return ref::urControlVersion(5, 10, 3, 123);
+      return ref::urControlVersion(s.major, s.minor, 3, 123);
     case ref::kO: {
       Bytes b = ref::textMessage("setting up outputs", "controller", 3);  // noise in between
       const Bytes r = ref::setupReply(ref::kO, 1, s.output_types);
@@ -94,6 +95,48 @@ TEST(RtdeClient, HandshakeSendsTheGuidesPackagesInOrder) {
   EXPECT_EQ(client.controllerVersion().build, 123u);
   EXPECT_STREQ(client.lastText(), "setting up outputs");
   EXPECT_EQ(client.rtdeStats().text_messages, 1u);
+}
+
+TEST(RtdeClient, ConfigureStopsBeforeTheStartAndACb3IsNotAskedFor500Hz) {
+  FakeRtdeStream stream;
+  Script s;
+  stream.responder = [&](const FakeRtdeStream::Package& p) { return answer(s, p); };
+  petmoco::ur::RtdeClientConfig cfg;
+  cfg.frequency_hz = 500.0;
+  {
+    RtdeClient client(stream, cfg);
+    ASSERT_NO_THROW(client.configure());
+    ASSERT_EQ(s.requests.size(), 4u);  // V, v, O, I: nothing started
+    EXPECT_FALSE(client.waitForState(std::chrono::microseconds(0)));
+    ASSERT_NO_THROW(client.start());
+    ASSERT_EQ(s.requests.size(), 5u);
+    EXPECT_EQ(s.requests[4], ref::start());
+  }
+  // URControl 3.14 (CB3) runs at 125 Hz: 500 Hz is refused before the output setup, 125 Hz is not.
+  FakeRtdeStream cb3;
+  Script s3;
+  s3.major = 3;
+  s3.minor = 14;
+  cb3.responder = [&](const FakeRtdeStream::Package& p) { return answer(s3, p); };
+  RtdeClient fast(cb3, cfg);
+  try {
+    fast.configure();
+    FAIL() << "no error";
+  } catch (const petmoco::ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("(URControl 3.14) runs at 125 Hz, below the output "
+                                         "frequency asked for (500 Hz"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(s3.requests.size(), 2u);  // V, v: no output setup
+  FakeRtdeStream cb3b;
+  Script s4;
+  s4.major = 3;
+  cb3b.responder = [&](const FakeRtdeStream::Package& p) { return answer(s4, p); };
+  cfg.frequency_hz = 125.0;
+  RtdeClient slow(cb3b, cfg);
+  EXPECT_NO_THROW(slow.setup());
+  EXPECT_THROW(RtdeClient(cb3b, cfg).start(), petmoco::ProtocolError);  // not configured
 }
 
 TEST(RtdeClient, DecodesDataPackagesIntoRobotState) {

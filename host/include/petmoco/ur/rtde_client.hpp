@@ -55,6 +55,12 @@ class RtdeClient final : public RobotConnection {
   /// @throws TimeoutError when a reply does not come within config.reply_timeout.
   /// @throws NetworkError when the stream closes.
   void setup();
+  /// The set-up without the start: protocol, controller version (an output frequency above the
+  /// controller's control rate, 125 Hz for 3.x and 500 Hz for 5.x, is a ProtocolError), recipes.
+  /// @throws as setup().
+  void configure();
+  /// Starts synchronisation after configure() (or a pause()). @throws as setup().
+  void start();
   /// Pauses synchronisation ('P'); set-up path. @throws as setup().
   void pause();
 
