@@ -103,11 +103,14 @@ function(petmoco_add_rtl_lint)
 endfunction()
 
 # petmoco_add_rtl_synth(NAME <test> TOP <module> FILELIST <file.f> [ARGS ...]): yosys synthesis
-# for the Spartan-6, printing the cell counts (tools/rtl/synth.sh does the work).
+# for the Spartan-6, printing the cell counts (tools/rtl/synth.sh does the work). A synthesis takes
+# 10-90 s, far longer than most tests: the high COST makes a parallel ctest start it first (on a
+# fresh clone there is no CTestCostData.txt yet), so that it overlaps the short tests instead of
+# running alone at the end.
 function(petmoco_add_rtl_synth)
   cmake_parse_arguments(PS "" "NAME;TOP;FILELIST" "ARGS" ${ARGN})
   add_test(NAME ${PS_NAME}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/rtl/synth.sh --top ${PS_TOP} --filelist ${PS_FILELIST}
             --out ${CMAKE_CURRENT_BINARY_DIR}/${PS_NAME} ${PS_ARGS})
-  set_tests_properties(${PS_NAME} PROPERTIES LABELS "rtl;synth" TIMEOUT 900)
+  set_tests_properties(${PS_NAME} PROPERTIES LABELS "rtl;synth" TIMEOUT 900 COST 1000)
 endfunction()

@@ -9,7 +9,8 @@ if(TARGET petmoco-experiment)
   # The command line: `all` in a very short version writes the report and the side-by-side table.
   add_test(NAME petmoco_experiment.all_short
            COMMAND petmoco-experiment all --duration 1.2 --out ${CMAKE_CURRENT_BINARY_DIR}/all -q)
-  set_tests_properties(petmoco_experiment.all_short PROPERTIES LABELS "tools;tools/experiment"
+  # About a minute (the imaging stage): COST starts it early in a parallel run (see PetmocoRtl.cmake).
+  set_tests_properties(petmoco_experiment.all_short PROPERTIES LABELS "tools;tools/experiment" COST 500
                        PASS_REGULAR_EXPRESSION "coarse \\| x-y tracking error, max")
   add_test(NAME petmoco_experiment.unknown_name_is_a_usage_error
            COMMAND petmoco-experiment nosuch --out ${CMAKE_CURRENT_BINARY_DIR}/x)
