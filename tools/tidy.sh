@@ -30,13 +30,23 @@ if [[ ${#files[@]} -eq 0 ]]; then
   mapfile -t files < <(find host/src -name '*.cpp' | sort)
 fi
 out=$(mktemp)
-trap 'rm -f "$out"' EXIT
-# One clang-tidy per file, N at a time; --quiet leaves only the findings.
+trap 'rm -f "$out" "$out.err"' EXIT
+# One clang-tidy per file, N at a time; --quiet leaves only the findings. The standard is given
+# explicitly: GCC's default is C++17, so CMake writes no -std flag into compile_commands.json, and
+# clang would parse the sources as C++14 (every std::optional and std::string_view an error).
+# clang-tidy exits non-zero on a compile error or a crash: that fails the run as well.
 printf '%s\n' "${files[@]}" |
-  xargs -P "$jobs" -I{} clang-tidy -p "$build" --quiet {} >"$out" 2>/dev/null
-if grep -qE ': (warning|error):' "$out"; then
-  grep -E ': (warning|error):' "$out" | sort -u
-  echo "tidy.sh: $(grep -cE ': (warning|error):' "$out" | head -1) findings in ${#files[@]} files" >&2
+  xargs -P "$jobs" -I{} clang-tidy -p "$build" --quiet --extra-arg=-std=gnu++17 {} >"$out" 2>"$out.err"
+rc=$?
+findings=$(grep -E ': (warning|error):' "$out" | sort -u)
+if [[ -n "$findings" ]]; then
+  printf '%s\n' "$findings" | sed "s|^$root/||"
+  echo "tidy.sh: $(printf '%s\n' "$findings" | wc -l) findings in ${#files[@]} files" >&2
+  exit 1
+fi
+if [[ $rc -ne 0 ]]; then
+  grep -vE 'warnings? generated|Suppressed|Use -header-filter|^$' "$out.err" | tail -20 >&2
+  echo "tidy.sh: clang-tidy failed (exit $rc) without a finding" >&2
   exit 1
 fi
 echo "tidy.sh: ${#files[@]} files, no findings"

@@ -107,9 +107,9 @@ const std::string& truthLogHeader() {
 std::string sixColumns(const std::string& prefix, const char* linear_unit, const char* angular_unit,
                        bool rotation_vector) {
   std::string s;
-  static const char* const kLinear[3] = {"x", "y", "z"};
-  static const char* const kRotation[3] = {"rx", "ry", "rz"};
-  static const char* const kAngular[3] = {"wx", "wy", "wz"};
+  static constexpr const char* kLinear[3] = {"x", "y", "z"};
+  static constexpr const char* kRotation[3] = {"rx", "ry", "rz"};
+  static constexpr const char* kAngular[3] = {"wx", "wy", "wz"};
   for (const char* a : kLinear) s += "," + prefix + "_" + a + "_" + linear_unit;
   for (const char* a : rotation_vector ? kRotation : kAngular) {
     s += "," + prefix + "_" + a + "_" + angular_unit;

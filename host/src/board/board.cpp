@@ -132,14 +132,14 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
                 static_cast<double>(options.discovery_timeout.count()) / 1000.0);
   const int attempts = options.discovery_attempts;
   // "no reply from node N in X ms after K attempts" (the reason, with what was asked).
-  const auto noReply = [&](int node, const std::string& what) {
+  const auto no_reply = [&](int node, const std::string& what) {
     return where + ": no reply from node " + std::to_string(node) + " in " + timeout_ms +
            " ms after " + std::to_string(attempts) + (attempts == 1 ? " attempt" : " attempts") +
            " (" + what + ")";
   };
   // A read tried `attempts` times while it times out; any other failure ends it.
-  const auto readWithRetries = [&](net::Client& client, int node, std::uint16_t address,
-                                   Destination dest, std::uint32_t& value) {
+  const auto read_with_retries = [&](net::Client& client, int node, std::uint16_t address,
+                                     Destination dest, std::uint32_t& value) {
     Status s = Status::kTimeout;
     for (int k = 0; k < attempts && s == Status::kTimeout; ++k) {
       s = client.readQuadlet(static_cast<std::uint8_t>(node), address, value, dest);
@@ -153,16 +153,16 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
   bc_config.fw_flags = proto::kFwCtrlNoForward;
   bc_config.tl_quarantine = options.tl_quarantine;
   net::Client bc(transport, bc_config);
-  const auto broadcastRead = [&](std::uint16_t address) {
+  const auto broadcast_read = [&](std::uint16_t address) {
     std::uint32_t value = 0;
     const Status s =
-        readWithRetries(bc, proto::kBroadcastNode, address, Destination::kBroadcast, value);
+        read_with_retries(bc, proto::kBroadcastNode, address, Destination::kBroadcast, value);
     if (s == Status::kTimeout) {
-      throw TimeoutError(noReply(proto::kBroadcastNode,
-                                 std::string("broadcast read of ") + boardRegName(address) +
-                                     ", register " + std::to_string(address) +
-                                     "; is the board powered and on this network? a board "
-                                     "simulator must also listen on the broadcast address"));
+      throw TimeoutError(no_reply(proto::kBroadcastNode,
+                                  std::string("broadcast read of ") + boardRegName(address) +
+                                      ", register " + std::to_string(address) +
+                                      "; is the board powered and on this network? a board "
+                                      "simulator must also listen on the broadcast address"));
     }
     if (s != Status::kOk) {
       throwFor(s, where + ", broadcast read of " + boardRegName(address),
@@ -177,12 +177,12 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
     if (s != Status::kOk) throwFor(s, where + ", broadcast write of IPADDR", options.timeout);
     if (options.ip_settle.count() > 0) std::this_thread::sleep_for(options.ip_settle);
   }
-  const std::uint32_t version_bc = broadcastRead(reg::kVersion);
+  const std::uint32_t version_bc = broadcast_read(reg::kVersion);
   // Row 3 of the stock sequence: a PHY request (the board keeps the value, nothing else).
   bc.writeQuadlet(proto::kBroadcastNode, reg::kPhyCtrl, 0, Destination::kBroadcast);
-  const std::uint32_t status_bc = broadcastRead(reg::kStatus);
-  broadcastRead(reg::kFVersion);
-  broadcastRead(reg::kEthRes);
+  const std::uint32_t status_bc = broadcast_read(reg::kStatus);
+  broadcast_read(reg::kFVersion);
+  broadcast_read(reg::kEthRes);
   if (!acceptedHardware(version_bc)) {
     throw ProtocolError(where + ": hardware version " + hex(version_bc) + " (\"" +
                         hardwareName(version_bc) +
@@ -197,9 +197,9 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
   net::ClientConfig uc_config = bc_config;
   uc_config.fw_flags = 0;
   net::Client uc(transport, uc_config);
-  const auto unicastRead = [&](std::uint16_t address) {
+  const auto unicast_read = [&](std::uint16_t address) {
     std::uint32_t value = 0;
-    const Status s = readWithRetries(uc, info.board_id, address, Destination::kUnicast, value);
+    const Status s = read_with_retries(uc, info.board_id, address, Destination::kUnicast, value);
     if (s == Status::kTimeout) {
       // The rotary-switch hint only when the asked id differs from the one that answered the
       // broadcast; otherwise the board is there, just slow (or its replies are lost).
@@ -210,7 +210,7 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
               : "; the board answered the broadcasts, so it is slow or losing replies: raise the "
                 "discovery timeout";
       throw TimeoutError(
-          noReply(info.board_id, std::string("read of ") + boardRegName(address) + hint));
+          no_reply(info.board_id, std::string("read of ") + boardRegName(address) + hint));
     }
     if (s != Status::kOk) {
       throwFor(s,
@@ -220,13 +220,13 @@ BoardInfo discover(net::Transport& transport, std::uint32_t board_ip, const Boar
     }
     return value;
   };
-  info.hardware = unicastRead(reg::kVersion);
+  info.hardware = unicast_read(reg::kVersion);
   info.hardware_name = hardwareName(info.hardware);
-  info.firmware = unicastRead(reg::kFVersion);
-  info.ethres = unicastRead(reg::kEthRes);
-  info.status = unicastRead(reg::kStatus);
-  info.debug = unicastRead(reg::kDebug);
-  info.ip_register = unicastRead(reg::kIpAddr);
+  info.firmware = unicast_read(reg::kFVersion);
+  info.ethres = unicast_read(reg::kEthRes);
+  info.status = unicast_read(reg::kStatus);
+  info.debug = unicast_read(reg::kDebug);
+  info.ip_register = unicast_read(reg::kIpAddr);
   const std::uint32_t fpga_bits = info.ethres >> 30;
   info.fpga_version = fpga_bits == 2u ? 2 : (fpga_bits == 1u ? 3 : 1);
   info.num_channels = static_cast<int>(info.status >> 28);

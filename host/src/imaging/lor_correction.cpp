@@ -120,7 +120,7 @@ LorCorrectionStats LorCorrector::correct(const LorEvent* events, std::size_t n,
     const float* dm = &delta_[12 * k];
     float m[12];
     for (int i = 0; i < 12; ++i) m[i] = m0[i] + s * dm[i];
-    for (int r = 0; r < 3; ++r) {
+    for (std::size_t r = 0; r < 3; ++r) {
       lor.a[r] = m[4 * r] * a[0] + m[4 * r + 1] * a[1] + m[4 * r + 2] * a[2] + m[4 * r + 3];
       lor.b[r] = m[4 * r] * b[0] + m[4 * r + 1] * b[1] + m[4 * r + 2] * b[2] + m[4 * r + 3];
     }

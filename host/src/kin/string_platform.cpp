@@ -90,7 +90,7 @@ std::string checkPoints(const std::array<StringSpec, kNumStrings>& strings,
   const Eigen::Vector3d centre = points.rowwise().mean();
   const Eigen::Matrix<double, 3, 2 * kNumStrings> centred = points.colwise() - centre;
   const Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2 * kNumStrings>> svd(centred);
-  const Eigen::Vector3d sv = svd.singularValues();
+  const Eigen::Vector3d& sv = svd.singularValues();
   if (!(sv(2) > 1e-6 * sv(0))) {
     return "all ring and helmet points lie in one plane (the strings cannot hold the helmet out "
            "of it)";

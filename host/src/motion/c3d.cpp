@@ -357,7 +357,7 @@ MarkerData readC3d(const std::string& path) {
   double unit_scale = 1.0;
   const std::vector<std::string> units = f.strings("POINT:UNITS");
   if (!units.empty() && !units[0].empty()) {
-    const std::string u = units[0];
+    const std::string& u = units[0];
     if (u == "mm") {
       unit_scale = 1.0;
     } else if (u == "cm") {

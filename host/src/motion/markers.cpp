@@ -75,7 +75,7 @@ MarkerData readTrc(const std::string& path) {
   for (std::size_t i = 0; i < keys.size() && i < values.size(); ++i) {
     meta[trim(keys[i])] = trim(values[i]);
   }
-  auto metaNumber = [&](const std::string& key) {
+  auto meta_number = [&](const std::string& key) {
     const auto it = meta.find(key);
     double v = 0.0;
     if (it == meta.end()) {
@@ -86,18 +86,18 @@ MarkerData readTrc(const std::string& path) {
     }
     return v;
   };
-  const double rate = metaNumber("DataRate");
+  const double rate = meta_number("DataRate");
   if (rate <= 0.0) {
     fail(3, "DataRate", "must be > 0");
   }
   std::size_t num_frames = 0;
-  if (!toIntegral(metaNumber("NumFrames"), std::size_t{0}, detail::kMaxFrames, num_frames)) {
+  if (!toIntegral(meta_number("NumFrames"), std::size_t{0}, detail::kMaxFrames, num_frames)) {
     fail(3, "NumFrames",
          "'" + meta["NumFrames"] + "' is not a whole number 0.." +
              std::to_string(detail::kMaxFrames));
   }
   std::size_t m = 0;
-  if (!toIntegral(metaNumber("NumMarkers"), std::size_t{1}, detail::kMaxMarkers, m)) {
+  if (!toIntegral(meta_number("NumMarkers"), std::size_t{1}, detail::kMaxMarkers, m)) {
     fail(3, "NumMarkers",
          "'" + meta["NumMarkers"] + "' is not a whole number 1.." +
              std::to_string(detail::kMaxMarkers));

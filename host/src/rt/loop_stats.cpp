@@ -25,7 +25,7 @@ int highestBit(std::uint64_t v) noexcept {
 int DurationHistogram::bucketOf(std::int64_t value_ns) noexcept {
   if (value_ns < 0) value_ns = 0;
   const auto v = static_cast<std::uint64_t>(value_ns);
-  if (v < 2u * kSub) return static_cast<int>(v);
+  if (v < std::uint64_t{2} * kSub) return static_cast<int>(v);
   int e = highestBit(v);
   if (e >= kMaxExponent) return kBuckets - 1;
   const int sub = static_cast<int>((v >> (e - kSubBits)) & (kSub - 1));

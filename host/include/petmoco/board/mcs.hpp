@@ -28,6 +28,6 @@ std::string writeMcs(const PromImage& image);
 /// @throws ProtocolError naming the line: not a record, bad hex, a length that does not match, a
 /// bad checksum, an unknown record type, a byte written twice, data after the end-of-file record,
 /// no end-of-file record, or an image over `max_bytes` (default 2 MiB, the M25P16).
-PromImage readMcs(const std::string& text, std::size_t max_bytes = 2u * 1024u * 1024u);
+PromImage readMcs(const std::string& text, std::size_t max_bytes = std::size_t{2} * 1024u * 1024u);
 
 }  // namespace petmoco::board

@@ -20,8 +20,8 @@ inline constexpr std::uint16_t kPromResult = 0x0009;
 inline constexpr std::uint16_t kPromBuffer = 0x2000;
 inline constexpr std::uint32_t kM25p16Id = 0x202015;
 inline constexpr std::size_t kPromPage = 256;
-inline constexpr std::size_t kPromSector = 64u * 1024u;
-inline constexpr std::size_t kPromSize = 2u * 1024u * 1024u;
+inline constexpr std::size_t kPromSector = std::size_t{64} * 1024u;
+inline constexpr std::size_t kPromSize = std::size_t{2} * 1024u * 1024u;
 
 /// Progress of program(): phase ("erase", "program", "verify"), bytes done, bytes in the phase.
 using PromProgress = std::function<void(const char* phase, std::size_t done, std::size_t total)>;
