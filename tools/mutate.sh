@@ -35,6 +35,7 @@ min_score=95
 # Wall-clock end-to-end tests (child processes paced to real time) are left out: they are slow,
 # can fail under load, and the same code paths have in-process tests in the same folders.
 exclude='E2e|e2e'
+quick_s=5  # run_tests: tests faster than this (s) go first
 baseline=1
 check=0
 
@@ -102,9 +103,21 @@ rebuild() {
 }
 
 # Run the tests of a label regex (not soak, not synthesis, not --exclude); 0 if all pass.
+# The quick ones first: the tests that took less than $quick_s s in an earlier run (ctest's cost
+# data), so that a mutant a quick test kills is not held up by the long comparisons (ctest starts
+# the longest first); only if they all pass, every test of the label. The verdict is the same.
 run_tests() {
   local -a ex=()
   [[ -n "$exclude" ]] && ex=(-E "$exclude")
+  local costs="$build/Testing/Temporary/CTestCostData.txt" quick_re=""
+  if [[ -f "$costs" ]]; then
+    quick_re=$(awk -v limit="$quick_s" '/^---/ { exit } NF == 3 && $3 + 0 < limit { print $1 }' \
+      "$costs" | sed 's/[][\.*^$+?(){}|]/\\&/g' | paste -sd '|' -)
+  fi
+  if [[ -n "$quick_re" ]]; then
+    ctest --test-dir "$build" -L "$1" -LE 'soak|synth|mutation' -R "^($quick_re)\$" "${ex[@]}" \
+      --timeout "$timeout" -j "$jobs" --stop-on-failure --no-tests=ignore >>"$log" 2>&1 || return 1
+  fi
   ctest --test-dir "$build" -L "$1" -LE 'soak|synth|mutation' "${ex[@]}" --timeout "$timeout" \
     -j "$jobs" --stop-on-failure >>"$log" 2>&1
 }

@@ -463,6 +463,36 @@ TEST(EncChannel, ClosedFormRunIsExactAtTheSaturationBoundary) {
   EXPECT_EQ(slow.run(), fast.run());
 }
 
+// PERIOD is the sum q1..q4 while it fits in 26 bits (docs/rtl.md section 5): a sum of exactly
+// 0x3FFFFFF fits, one more sets the overflow bit [31] and saturates. Random motion never lands on
+// the boundary, so the four intervals are placed by hand (the same derivation as the RTL's
+// EncChannel.PeriodAtExactlyMax26FitsAndOneMoreOverflows in tests/rtl/enc): a position held for
+// n edges puts n - 1 into the next event's queue entry.
+TEST(EncChannel, PeriodAtExactlyMax26FitsAndOneMoreOverflows) {
+  constexpr std::uint32_t kQa = 99;  // the oldest of the four, replaced by the fifth
+  constexpr std::uint32_t kQb = 0x1000000;
+  constexpr std::uint32_t kQc = 0x1000000;
+  constexpr std::uint32_t kQd = kMax26 - kQa - kQb - kQc;
+  ChannelDriver d = armedDriver();
+  std::int64_t p = 0;
+  d.moveTo(++p, static_cast<int>(kQa + 1));  // event 0 (its entry, RUN since reset, is q5 later)
+  std::uint32_t sum = 0;
+  for (std::uint32_t q : {kQb, kQc, kQd}) {
+    d.moveTo(++p, static_cast<int>(q + 1));
+    sum += d.ch().qtr1() & kMax26;
+  }
+  d.moveTo(++p, 50);  // event 4: q1..q4 = kQd, kQc, kQb, kQa
+  sum += d.ch().qtr1() & kMax26;
+  ASSERT_EQ(sum, kMax26) << "the intervals did not land as placed";
+  // ovf 0 | dir 1 | no reversal | no error | not partial | 0 | 0x3FFFFFF
+  EXPECT_EQ(d.ch().period(), 0x40000000u | kMax26);
+  // Event 5 comes kQa + 2 edges after event 4: q1..q4 = kQa + 1, kQd, kQc, kQb, one over.
+  d.step(static_cast<int>(kQa + 2) - 50);
+  d.moveTo(++p, 50);
+  ASSERT_EQ(d.ch().qtr1() & kMax26, kQa + 1);
+  EXPECT_EQ(d.ch().period(), 0x80000000u | 0x40000000u | kMax26);
+}
+
 // Forward edges D = 100 cycles apart, the first sampled at step 20 after reset (arming is done by
 // then). Event i is at step 20 + 100 i + (N+3); the first entry holds run since reset: the event
 // edge is step number 20 + 12 + 1 = 33 (steps counted from 1), run_q before it = 32.
