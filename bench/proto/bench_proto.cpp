@@ -2,15 +2,8 @@
 // petmoco::proto / ::net benchmarks: 60-quadlet feedback encode/decode (goal < 200 ns), the CRC,
 // reply decode, and a whole block read over the in-process transport and loopback UDP, with heap
 // allocations per call counted by the tests' counting operator new (tests/support, goal 0).
-#include <arpa/inet.h>
 #include <benchmark/benchmark.h>
 #include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
-#include <thread>
-#include <vector>
 
 #include "petmoco/net/client.hpp"
 #include "petmoco/net/udp_transport.hpp"
@@ -18,6 +11,7 @@
 #include "petmoco/proto/packet.hpp"
 #include "petmoco/proto/rt_block.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/udp_responder.hpp"
 
 namespace {
 
@@ -184,58 +178,13 @@ void BM_ClientReadFeedbackInProcess(benchmark::State& state) {
 }
 BENCHMARK(BM_ClientReadFeedbackInProcess);
 
-// The same board on a loopback UDP socket, served by a thread.
-class UdpFeedbackBoard {
- public:
-  UdpFeedbackBoard() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a));
-    socklen_t len = sizeof(a);
-    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
-    port_ = ntohs(a.sin_port);
-    thread_ = std::thread([this] { loop(); });
-  }
-  ~UdpFeedbackBoard() {
-    stop_ = true;
-    thread_.join();
-    ::close(fd_);
-  }
-  std::uint16_t port() const { return port_; }
-
- private:
-  void loop() {
-    std::vector<std::uint8_t> in(4096), out(4096);
-    while (!stop_) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 10) <= 0) continue;
-      sockaddr_in from{};
-      socklen_t len = sizeof(from);
-      const ssize_t n =
-          ::recvfrom(fd_, in.data(), in.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
-      if (n <= 0) continue;
-      net::ReplyBuffer reply{out.data(), out.size(), 0};
-      board_.handle(in.data(), static_cast<std::size_t>(n), net::Destination::kUnicast, reply);
-      if (reply.size > 0) {
-        ::sendto(fd_, out.data(), reply.size, 0, reinterpret_cast<sockaddr*>(&from), len);
-      }
-    }
-  }
-  FeedbackBoard board_;
-  int fd_ = -1;
-  std::uint16_t port_ = 0;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
 // Real-time read over loopback UDP (two processes' worth of syscalls, thread wake-ups included).
 void BM_ClientReadFeedbackUdpLoopback(benchmark::State& state) {
-  UdpFeedbackBoard board;
+  FeedbackBoard board;  // on a loopback UDP socket, served by a thread
+  test::UdpServer server(board, INADDR_LOOPBACK);
   net::UdpConfig config;
   config.server_ip = "127.0.0.1";
-  config.server_port = board.port();
+  config.server_port = server.port();
   config.local_ip = "127.0.0.1";
   net::UdpTransport transport(config);
   net::ClientConfig cc;
