@@ -8,12 +8,25 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <ctime>
+#include <limits>
 
 #include "petmoco/error.hpp"
 
 namespace petmoco::ursim {
+namespace {
+
+std::int64_t threadCpuNs() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+}  // namespace
 
 struct RtdeServer::Client {
   int fd = -1;
@@ -60,7 +73,8 @@ void RtdeServer::listen() {
     ::close(fd);
     throw NetworkError("ursim: not an IPv4 address: '" + config_.bind_address + "'");
   }
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 || ::listen(fd, 8) != 0) {
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
+      ::listen(fd, SOMAXCONN) != 0) {
     const int e = errno;
     ::close(fd);
     throw NetworkError("ursim: cannot listen on " + config_.bind_address + ":" +
@@ -72,8 +86,37 @@ void RtdeServer::listen() {
   listen_fd_ = fd;
 }
 
+std::int64_t RtdeServer::cycleWorkQuantileNs(double q) const noexcept {
+  const std::uint64_t n = cyclesMeasured();
+  if (n == 0) return 0;
+  const double clamped = q < 0.0 ? 0.0 : (q > 1.0 ? 1.0 : q);
+  const auto rank = static_cast<std::uint64_t>(std::ceil(clamped * static_cast<double>(n)));
+  std::uint64_t seen = 0;
+  for (std::size_t i = 0; i < kWorkBins; ++i) {
+    seen += work_[i].load(std::memory_order_relaxed);
+    if (seen >= rank && seen > 0) return static_cast<std::int64_t>(i + 1) * kWorkBinNs;
+  }
+  return static_cast<std::int64_t>(kWorkBins) * kWorkBinNs;
+}
+
+std::uint64_t RtdeServer::cyclesMeasured() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& b : work_) n += b.load(std::memory_order_relaxed);
+  return n;
+}
+
+void RtdeServer::resetWorkStats() noexcept {
+  for (auto& b : work_) b.store(0, std::memory_order_relaxed);
+}
+
 void RtdeServer::beforeStep(UrController& controller) {
   if (listen_fd_ < 0) return;
+  const std::int64_t cpu0 = threadCpuNs();
+  struct Add {
+    std::int64_t& total;
+    std::int64_t t0;
+    ~Add() { total = threadCpuNs() - t0; }
+  } add{cycle_cpu_ns_, cpu0};
   for (int i = 0; i < 64; ++i) {
     const int c = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (c < 0) break;
@@ -90,24 +133,33 @@ void RtdeServer::beforeStep(UrController& controller) {
     clients_.push_back(std::move(cl));
     ++accepted_;
   }
+  const double now = std::numeric_limits<double>::quiet_NaN();
   for (auto& cl : clients_) {
+    // Bounded work per client and cycle: what it sent beyond that waits (first in the session,
+    // then in the kernel), so that no client can take the cycle from the others.
+    std::size_t spent = cl->session->process(config_.max_work_per_cycle, now);
     std::uint8_t buf[8192];
-    for (int reads = 0; reads < 8 && !cl->closed; ++reads) {
-      const ssize_t k = ::recv(cl->fd, buf, sizeof buf, MSG_DONTWAIT);
+    for (int reads = 0; reads < 8 && !cl->closed && spent < config_.max_work_per_cycle; ++reads) {
+      const std::size_t room = std::min(sizeof buf, cl->session->room());
+      if (room == 0) break;
+      const ssize_t k = ::recv(cl->fd, buf, room, MSG_DONTWAIT);
       if (k > 0) {
-        cl->session->receive(buf, static_cast<std::size_t>(k),
-                             std::numeric_limits<double>::quiet_NaN());
+        cl->session->feed(buf, static_cast<std::size_t>(k));
+        spent += cl->session->process(config_.max_work_per_cycle - spent, now);
         if (cl->session->broken()) cl->closed = true;
         continue;
       }
       if (k == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) cl->closed = true;
       break;
     }
+    if (cl->session->broken()) cl->closed = true;
     cl->flush(config_.max_output);
   }
 }
 
 void RtdeServer::afterStep(UrController& /*controller*/) {
+  if (listen_fd_ < 0) return;
+  const std::int64_t cpu0 = threadCpuNs();
   for (auto& cl : clients_) {
     if (cl->closed) continue;
     const std::uint64_t before = cl->session->stats().data_packages_out;
@@ -122,6 +174,11 @@ void RtdeServer::afterStep(UrController& /*controller*/) {
       ++i;
     }
   }
+  const std::int64_t work = cycle_cpu_ns_ + (threadCpuNs() - cpu0);
+  cycle_cpu_ns_ = 0;
+  const auto bin = static_cast<std::size_t>(
+      std::min<std::int64_t>(work / kWorkBinNs, static_cast<std::int64_t>(kWorkBins) - 1));
+  work_[bin].fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace petmoco::ursim

@@ -97,6 +97,18 @@ void RtdeSession::receive(const std::uint8_t* data, std::size_t n, double arriva
   }
 }
 
+std::size_t RtdeSession::process(std::size_t budget, double arrival_s) {
+  std::size_t spent = 0;
+  ur::rtde::PackageView p;
+  while (spent < budget && framer_.next(p)) {
+    const auto type = static_cast<PackageType>(p.type);
+    spent +=
+        type == PackageType::kSetupOutputs || type == PackageType::kSetupInputs ? kSetupCost : 1;
+    handle(p, arrival_s);
+  }
+  return spent;
+}
+
 void RtdeSession::handle(const ur::rtde::PackageView& p, double arrival_s) {
   ++stats_.packages_in;
   switch (static_cast<PackageType>(p.type)) {

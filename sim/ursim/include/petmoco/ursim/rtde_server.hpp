@@ -3,6 +3,7 @@
 // controller cycle by UrSimServer (a CycleService).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -19,6 +20,9 @@ struct RtdeServerConfig {
   std::uint16_t port = 30004;         ///< 0 = an ephemeral port (see port()).
   std::size_t max_clients = 8;        ///< Further connections are closed at once.
   std::size_t max_output = 1u << 20;  ///< A client that stops reading is closed.
+  /// Work per client and cycle (RtdeSession::process units: a package 1, a setup 16); the rest
+  /// waits in the session and the kernel, which slows the sender. A control loop needs 1-2.
+  std::size_t max_work_per_cycle = 64;
 };
 
 class RtdeServer final : public CycleService {
@@ -39,6 +43,13 @@ class RtdeServer final : public CycleService {
   std::uint64_t clientsRefused() const noexcept { return refused_.load(); }
   std::uint64_t dataPackagesSent() const noexcept { return packages_.load(); }
 
+  /// The RTDE work of each cycle (beforeStep + afterStep, the server thread's own CPU time, so
+  /// preemption by other processes is not counted) since resetWorkStats(): the `q` quantile
+  /// (0..1) in ns, in 10 us bins (the last bin holds everything from 10 ms up), and the count.
+  std::int64_t cycleWorkQuantileNs(double q) const noexcept;
+  std::uint64_t cyclesMeasured() const noexcept;
+  void resetWorkStats() noexcept;
+
  private:
   struct Client;
   RtdeServerConfig config_;
@@ -49,6 +60,10 @@ class RtdeServer final : public CycleService {
   std::atomic<std::uint64_t> accepted_{0};
   std::atomic<std::uint64_t> refused_{0};
   std::atomic<std::uint64_t> packages_{0};
+  static constexpr std::size_t kWorkBins = 1001;
+  static constexpr std::int64_t kWorkBinNs = 10'000;
+  std::array<std::atomic<std::uint64_t>, kWorkBins> work_{};
+  std::int64_t cycle_cpu_ns_ = 0;  ///< This cycle's work so far (the server thread only).
 };
 
 }  // namespace petmoco::ursim

@@ -49,6 +49,17 @@ class RtdeSession {
   /// Bytes from the client; replies are queued in output(). `arrival_s` is the controller time
   /// the bytes arrived (NaN: now), used for the register writes of input packages.
   void receive(const std::uint8_t* data, std::size_t n, double arrival_s);
+  /// The bounded form of receive() for a server that must not let one client take its cycle:
+  /// room() bytes fit now; feed() takes at most that many (returns how many it took);
+  /// process() handles the complete packages fed so far until `budget` work units are spent (a
+  /// setup package costs kSetupCost, any other 1) and returns the units spent. What is left is
+  /// handled by the next process().
+  static constexpr std::size_t kSetupCost = 16;
+  std::size_t room() noexcept { return framer_.writable(); }
+  std::size_t feed(const std::uint8_t* data, std::size_t n) noexcept {
+    return framer_.push(data, n);
+  }
+  std::size_t process(std::size_t budget, double arrival_s);
   /// Call after every controller cycle: queues a data package when synchronising and the output
   /// frequency's turn has come.
   void onCycle();
