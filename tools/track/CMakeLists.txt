@@ -46,8 +46,8 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
     set_tests_properties(${name} PROPERTIES LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE)
   endforeach()
   # The UR5 over RTDE at 500 Hz (petmoco-ursim --rtde-port --period-ms 2, separate processes):
-  # tracks and ends the control program; a lost stream stops at once; refused set-ups exit 1.
-  foreach(mode track lost refused)
+  # tracks and ends the control program; refused set-ups exit 1; a lost stream stops at once.
+  foreach(mode track refused)
     add_test(NAME petmoco_track.rtde_${mode}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rtde_test.sh $<TARGET_FILE:petmoco-track>
                      $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
@@ -55,6 +55,12 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
     set_tests_properties(petmoco_track.rtde_${mode} PROPERTIES LABELS "tools;tools/track"
                          TIMEOUT 60 RUN_SERIAL TRUE)
   endforeach()
+  add_test(NAME petmoco_track.rtde_lost
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_test.sh $<TARGET_FILE:petmoco-track>
+                   $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/stop_rtde_lost lost rtde)
+  set_tests_properties(petmoco_track.rtde_lost PROPERTIES LABELS "tools;tools/track" TIMEOUT 60
+                       RUN_SERIAL TRUE)
 endif()
 if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TARGET petmoco-replay)
   # The closed virtual lab: two petmoco-ursim, petmoco-vboard --robots, petmoco-replay and

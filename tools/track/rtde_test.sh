@@ -6,12 +6,11 @@
 #                                                loop cycle per data package), the last row a stop,
 #                                                the control program ended by a stopl one-liner
 #                                                (ursim ran two scripts: the program and the stopl).
-#   rtde_test.sh TRACK VBOARD URSIM DIR lost     the RTDE stream stops (ursim SIGSTOP): one stop
-#                                                row, the last, and petmoco-track exits 1 at once.
 #   rtde_test.sh TRACK VBOARD URSIM DIR refused  set-ups the controller refuses, each a clear error
 #                                                and exit 1 before any motion: the input registers
 #                                                IN_USE by another RTDE client, a CB3 (125 Hz) asked
 #                                                for 500 Hz, no RTDE server on the port.
+# A lost RTDE stream: stop_test.sh ... lost rtde.
 set -euo pipefail
 track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5
 rm -rf "$dir"
@@ -86,29 +85,7 @@ if [ "$mode" = track ]; then
   exit 0
 fi
 
-if [ "$mode" = lost ]; then
-  "$track" "${args[@]}" --duration 20 --log "$dir/log" </dev/null >"$dir/track.out" 2>&1 &
-  tr=$!
-  wait_for 10 moving 100 || { cat "$dir/track.out"; exit 1; }
-  kill -STOP $us
-  t0=$(date +%s%N)
-  rc=0
-  wait "$tr" || rc=$?
-  tr=
-  ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-  cat "$dir/track.out"
-  echo "exit $rc after $ms ms"
-  [ "$rc" = 1 ]
-  # One stop for the lost stream, printed once, logged as the last row (a stop command).
-  [ "$(grep -c 'STOP robot state stale' "$dir/track.out")" = 1 ]
-  [ "$(grep -c ',robot state stale$' "$dir/log/ur5.csv")" = 1 ]
-  tail -1 "$dir/log/ur5.csv" | grep -q ',stop,.*,robot state stale$'
-  # Within one wait of 250 ms (the writer's flush and the final stopl's send), not 100 more cycles.
-  [ "$ms" -lt 2000 ]
-  exit 0
-fi
-
-[ "$mode" = refused ] || { echo "mode: track, lost or refused" >&2; exit 2; }
+[ "$mode" = refused ] || { echo "mode: track or refused" >&2; exit 2; }
 # This petmoco-ursim is a CB3 (125 Hz, URControl 3.14).
 # 1. 500 Hz asked of a 125 Hz controller: refused before anything is started.
 rc=0

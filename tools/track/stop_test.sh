@@ -10,13 +10,17 @@
 #                                              motion (exit 1, no script reaches the robot); a log
 #                                              that fills up during the run (a file size limit)
 #                                              stops the robot ("log write failed", exit 1).
+#   stop_test.sh ... MODE rtde                 the same with the UR5 over RTDE at 500 Hz
+#                                              (petmoco-ursim --rtde-port, --robot-interface rtde).
 set -euo pipefail
-track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5
+track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5 interface=${6:-rt}
+ursim_rtde=()
+[ "$interface" = rtde ] && ursim_rtde=(--rtde-port 0 --period-ms 2)
 rm -rf "$dir"
 mkdir -p "$dir"
 "$vboard" --firmware model --port 0 --amplitudes 1,1,1,1,1,1,0,0 --frequency 0.5 --duration 30 >"$dir/vboard.out" 2>&1 &
 vb=$!
-"$ursim" --robot-type ur5 --rt-port 0 --dashboard-port 0 --duration 30 >"$dir/ursim.out" 2>&1 &
+"$ursim" --robot-type ur5 --rt-port 0 --dashboard-port 0 "${ursim_rtde[@]}" --duration 30 >"$dir/ursim.out" 2>&1 &
 us=$!
 tr=
 cleanup() {
@@ -38,6 +42,12 @@ timeout_ms=250
 [ "$mode" = clear ] && timeout_ms=1000
 args=(--board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes
       --preload-zero --stale-ms 200 --robot-timeout-ms "$timeout_ms" --log "$dir/log")
+if [ "$interface" = rtde ]; then
+  dport=$(sed -n 's/^petmoco-ursim: rt .* rtde 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
+  [ -n "$dport" ] || { cat "$dir/ursim.out"; exit 1; }
+  # The control program's watchdog as long as the wait for the robot (250 ms).
+  args=(--robot-interface rtde --rtde-port "$dport" --rtde-watchdog-hz 4 "${args[@]}")
+fi
 speedl() { grep -c ",speedl," "$dir/log/ur5.csv" || true; }
 wait_for() {  # wait_for SECONDS COMMAND...: poll until the command succeeds
   local n=$(( $1 * 10 )); shift

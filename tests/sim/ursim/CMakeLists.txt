@@ -12,15 +12,21 @@ petmoco_add_test(petmoco_test_sim_ursim
           server_test.cpp rtde_test.cpp
   LIBS petmoco::sim_ursim petmoco::host
   DEFINITIONS ${definitions} SERIAL)
+# ursim's RTDE server (500 Hz) under attack, bounds relative to a baseline window measured in the
+# same test (docs/safety.md section 7): about 15 s of wall-clock measurement, so label "timing",
+# outside tools/test.sh's default run (`ctest --test-dir build -L timing`).
+petmoco_add_test(petmoco_test_sim_ursim_rtde_attack
+  SOURCES rtde_attack_test.cpp
+  LIBS petmoco::sim_ursim petmoco::host
+  LABELS timing SERIAL)
 if(TARGET petmoco-ursim AND TARGET petmoco-ur)
   add_dependencies(petmoco_test_sim_ursim petmoco-ursim petmoco-ur)
 endif()
 # ursim under attack: the p99 packet gap to a well-behaved client must stay within 10 ms. A wall-clock
 # bound that a loaded or stalling machine breaks (it failed three attempts in a row inside the full
 # suite while passing alone), so it carries the label "timing", outside tools/test.sh's default run:
-# `ctest --test-dir build -L timing` (docs/safety.md, docs/testing.md). rtde_attack_test.cpp: the
-# RTDE server at 500 Hz, bounds relative to a baseline measured in the same test.
+# `ctest --test-dir build -L timing` (docs/safety.md, docs/testing.md).
 petmoco_add_test(petmoco_test_sim_ursim_attack
-  SOURCES attack_test.cpp rtde_attack_test.cpp
+  SOURCES attack_test.cpp
   LIBS petmoco::sim_ursim petmoco::host
   LABELS timing SERIAL)
