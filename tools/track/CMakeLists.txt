@@ -55,12 +55,14 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim)
     set_tests_properties(petmoco_track.rtde_${mode} PROPERTIES LABELS "tools;tools/track"
                          TIMEOUT 60 RUN_SERIAL TRUE)
   endforeach()
-  add_test(NAME petmoco_track.rtde_lost
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_test.sh $<TARGET_FILE:petmoco-track>
-                   $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
-                   ${CMAKE_CURRENT_BINARY_DIR}/stop_rtde_lost lost rtde)
-  set_tests_properties(petmoco_track.rtde_lost PROPERTIES LABELS "tools;tools/track" TIMEOUT 60
-                       RUN_SERIAL TRUE)
+  foreach(mode lost clear)
+    add_test(NAME petmoco_track.rtde_${mode}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_test.sh $<TARGET_FILE:petmoco-track>
+                     $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-ursim>
+                     ${CMAKE_CURRENT_BINARY_DIR}/stop_rtde_${mode} ${mode} rtde)
+    set_tests_properties(petmoco_track.rtde_${mode} PROPERTIES LABELS "tools;tools/track"
+                         TIMEOUT 60 RUN_SERIAL TRUE)
+  endforeach()
 endif()
 if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TARGET petmoco-replay)
   # The closed virtual lab: two petmoco-ursim, petmoco-vboard --robots, petmoco-replay and

@@ -306,7 +306,17 @@ int runHardware(const HardwareOptions& o, const std::atomic<bool>& stop) {
     }
     if (!operator_stop && console.takeClear()) {
       const control::SafetyReason cleared = loop.safety().firstStop().reason;
-      if (loop.operatorClear(now)) {
+      // RTDE: the controller ended the control program (its watchdog saw the stall, or a
+      // protective stop): it is sent again before the clear (a few cycles of stopl meanwhile).
+      std::string why;
+      const int restarts = link.restarts();
+      const bool ready = !loop.stopped() || link.rearm(why);
+      if (link.restarts() > restarts) {
+        std::fprintf(stderr, "petmoco-track: the RTDE control program had stopped; sent again\n");
+      }
+      if (!ready) {
+        std::fprintf(stderr, "petmoco-track: clear refused: %s\n", why.c_str());
+      } else if (loop.operatorClear(clock.nowNs())) {
         std::fprintf(stderr, "petmoco-track: operator cleared the stop (%s); resuming\n",
                      control::toString(cleared));
         stop_cycles = 0;

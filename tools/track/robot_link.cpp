@@ -55,6 +55,10 @@ void RobotLink::connect() {
 void RobotLink::arm() {
   if (!rtde_) return;
   rtde_->start();
+  startProgram();
+}
+
+void RobotLink::startProgram() {
   ur::StopL hold;
   hold.deceleration = o_.stop_deceleration_m_s2;
   // The registers hold a stop before the program reads them first, and the watchdog's register
@@ -95,6 +99,21 @@ void RobotLink::arm() {
           (text.empty() ? "" : ", last controller message '") + text + (text.empty() ? "" : "'") +
           "; an e-Series obeys URScript only in Remote Control mode)");
     }
+  }
+}
+
+bool RobotLink::rearm(std::string& why) noexcept {
+  if (!rtde_ || !armed_) return true;
+  if (rtde_->hasState() && rtde_->latest().runtime_state == ur::rtde::runtime_state::kPlaying) {
+    return true;
+  }
+  try {
+    startProgram();
+    ++restarts_;
+    return true;
+  } catch (const std::exception& e) {
+    why = std::string("the control program could not be started again: ") + e.what();
+    return false;
   }
 }
 

@@ -57,6 +57,13 @@ class RobotLink {
   void connect();
   /// @throws petmoco::Error; the program is then not running (or stopped by its watchdog).
   void arm();
+  /// Before an operator's clear resumes motion: with RTDE, a control program that no longer plays
+  /// (its watchdog after a stall of the host, a protective stop: the controller ends it) is sent
+  /// again and awaited as in arm(), a stop in the registers meanwhile. Real-time path, or the
+  /// program still playing: nothing. Never throws; false (and `why`) if it does not play again.
+  bool rearm(std::string& why) noexcept;
+  /// How often rearm() sent the program again.
+  int restarts() const noexcept { return restarts_; }
   /// Never throws; false (and `why`) if the stop could not be sent.
   bool disarm(std::string& why) noexcept;
 
@@ -68,11 +75,13 @@ class RobotLink {
   std::string describe() const;
 
  private:
+  void startProgram();
   RobotLinkOptions o_;
   std::unique_ptr<ur::RtClient> rt_;
   std::unique_ptr<ur::TcpStream> stream_;
   std::unique_ptr<ur::RtdeClient> rtde_;
   bool armed_ = false;
+  int restarts_ = 0;
 };
 
 }  // namespace petmoco::track

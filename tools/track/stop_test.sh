@@ -11,7 +11,9 @@
 #                                              that fills up during the run (a file size limit)
 #                                              stops the robot ("log write failed", exit 1).
 #   stop_test.sh ... MODE rtde                 the same with the UR5 over RTDE at 500 Hz
-#                                              (petmoco-ursim --rtde-port, --robot-interface rtde).
+#                                              (petmoco-ursim --rtde-port, --robot-interface rtde);
+#                                              with clear, the stall also ended the control program
+#                                              (its watchdog), and the clear sends it again.
 set -euo pipefail
 track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5 interface=${6:-rt}
 ursim_rtde=()
@@ -132,6 +134,12 @@ kill -0 "$tr" || { cat "$dir/track.out"; echo "petmoco-track ended while stopped
 echo clear >&3
 wait_for 5 grep -q 'operator cleared the stop (loop stalled)' "$dir/track.out" \
   || { cat "$dir/track.out"; exit 1; }
+# RTDE: the control program's watchdog (250 ms) ended the program during the stall; the clear
+# sent it again.
+if [ "$interface" = rtde ]; then
+  grep -q 'the RTDE control program had stopped; sent again' "$dir/track.out" \
+    || { cat "$dir/track.out"; exit 1; }
+fi
 wait_for 5 moving $(( held + 50 )) || { cat "$dir/track.out"; exit 1; }
 echo stop >&3
 rc=0
