@@ -109,7 +109,8 @@ struct Window {
   double rtde_work_p50_ms = 0.0;  ///< the RTDE server's work per cycle (its CPU time), median
   double rtde_work_p99_ms = 0.0;
   double rtde_work_max_ms = 0.0;
-  double rate_hz = 0.0;  ///< packages per second over the gaps not left out
+  std::uint64_t missed = 0;  ///< controller cycles without a package (from the timestamps)
+  double delivered = 0.0;    ///< packages / (packages + missed)
   bool connected = true;
 };
 
@@ -122,6 +123,7 @@ Window measure(Rig& rig, petmoco::ur::RtdeClient& client, petmoco::ur::TcpStream
   rig.rtde.resetWorkStats();
   petmoco::test::StallProbes probes;
   const std::uint64_t start_packages = client.rtdeStats().data_packages;
+  const std::uint64_t start_missed = client.stats().missed_cycles;
   std::vector<std::tuple<Clock::time_point, Clock::time_point, std::uint64_t>> ends;
   ends.reserve(4096);
   const auto t0 = Clock::now();
@@ -138,8 +140,6 @@ Window measure(Rig& rig, petmoco::ur::RtdeClient& client, petmoco::ur::TcpStream
   }
   w.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   w.connected = stream.isOpen();
-  double counted_s = 0.0;
-  std::uint64_t counted = 0;
   for (const auto& [from, to, got] : ends) {
     if (probes.stalled(from - 1ms, to)) {
       ++w.excluded;
@@ -148,15 +148,16 @@ Window measure(Rig& rig, petmoco::ur::RtdeClient& client, petmoco::ur::TcpStream
     const double gap_ms = std::chrono::duration<double, std::milli>(to - from).count();
     w.gaps_ms.push_back(gap_ms);
     for (std::uint64_t k = 1; k < got; ++k) w.gaps_ms.push_back(0.0);  // arrived together
-    counted_s += gap_ms * 1e-3;
-    counted += got;
   }
-  w.rate_hz = counted_s > 0.0 ? static_cast<double>(counted) / counted_s : 0.0;
   w.rtde_work_p50_ms = static_cast<double>(rig.rtde.cycleWorkQuantileNs(0.5)) * 1e-6;
   w.rtde_work_p99_ms = static_cast<double>(rig.rtde.cycleWorkQuantileNs(0.99)) * 1e-6;
   w.rtde_work_max_ms = static_cast<double>(rig.rtde.cycleWorkQuantileNs(1.0)) * 1e-6;
   w.stalled_ms = std::chrono::duration<double, std::milli>(probes.total()).count();
   w.packages = client.rtdeStats().data_packages - start_packages;
+  w.missed = client.stats().missed_cycles - start_missed;
+  w.delivered = w.packages + w.missed > 0
+                    ? static_cast<double>(w.packages) / static_cast<double>(w.packages + w.missed)
+                    : 0.0;
   w.max_cycle_cpu_ms = static_cast<double>(rig.server.maxCycleCpuNs()) * 1e-6;
   std::vector<double> sorted = w.gaps_ms;
   std::sort(sorted.begin(), sorted.end());
@@ -169,12 +170,12 @@ Window measure(Rig& rig, petmoco::ur::RtdeClient& client, petmoco::ur::TcpStream
 
 void print(const char* what, const Window& w) {
   std::printf(
-      "%s: p99 gap %.2f ms, max %.2f ms, %llu packages in %.2f s (%.0f Hz outside stalls), RTDE "
+      "%s: p99 gap %.2f ms, max %.2f ms, %llu packages in %.2f s (%llu cycles missed), RTDE "
       "work per cycle p50 %.2f / p99 %.2f / max %.2f ms (server cycle CPU max %.3f ms), %zu gaps "
       "left out (the machine stalled %.0f ms)\n",
-      what, w.p99_ms, w.max_ms, static_cast<unsigned long long>(w.packages), w.seconds, w.rate_hz,
-      w.rtde_work_p50_ms, w.rtde_work_p99_ms, w.rtde_work_max_ms, w.max_cycle_cpu_ms, w.excluded,
-      w.stalled_ms);
+      what, w.p99_ms, w.max_ms, static_cast<unsigned long long>(w.packages), w.seconds,
+      static_cast<unsigned long long>(w.missed), w.rtde_work_p50_ms, w.rtde_work_p99_ms,
+      w.rtde_work_max_ms, w.max_cycle_cpu_ms, w.excluded, w.stalled_ms);
 }
 
 /// A baseline window, then the attack (in another thread, after a short lead-in) and a window
@@ -209,8 +210,9 @@ void expectSteadyUnderAttack(const char* attack,
     GTEST_SKIP() << attack << ": the machine stalled too often to measure the stream ("
                  << base.excluded << " and " << hit.excluded << " gaps overlap a stall)";
   }
-  // The rate outside the machine's stalls: the attack costs at most 10 % of the baseline's.
-  EXPECT_GE(hit.rate_hz, 0.9 * base.rate_hz) << attack;
+  // Every controller cycle's package (missed ones show as steps of the timestamp; the server
+  // catches up after a short stall of the machine): the attack loses at most 10 % more.
+  EXPECT_GE(hit.delivered, base.delivered - 0.1) << attack;
   // The period: the p99 gap grows by at most one period (2 ms) over the baseline's.
   EXPECT_LE(hit.p99_ms, std::max(base.p99_ms, 2.0) + 2.0)
       << attack << ": p99 gap " << hit.p99_ms << " ms against " << base.p99_ms
