@@ -70,12 +70,12 @@ if(PETMOCO_BUILD_TESTS AND TARGET petmoco-vboard AND TARGET petmoco-ursim AND TA
   add_test(NAME petmoco_track.virtual_lab_closed_loop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/virtual_lab_test.sh $<TARGET_FILE:petmoco-ursim>
                    $<TARGET_FILE:petmoco-vboard> $<TARGET_FILE:petmoco-replay>
-                   $<TARGET_FILE:petmoco-track> ${CMAKE_CURRENT_BINARY_DIR}/virtual_lab 4)
-  # Alone (RUN_SERIAL): five processes pacing to wall time. docs/vboard.md says what it checks and
-  # why it failed before (the virtual board's first knots; knots from the newest packet).
-  # DISABLED until it passes reliably: on the shared machine some runs still stop by the
-  # count-rate monitor ("encoder velocity disagrees with counts", 52 against 37 counts) or by
-  # load stalls; others pass (docs/vboard.md).
+                   $<TARGET_FILE:petmoco-track> ${CMAKE_CURRENT_BINARY_DIR}/virtual_lab 4
+                   ${PROJECT_SOURCE_DIR}/data/trajectories/opensim_walk1_treadmill_head.csv)
+  # Alone (RUN_SERIAL): five processes pacing to wall time. Under the label "timing", outside
+  # tools/test.sh's default run: on a loaded machine the processes stall together for up to
+  # 100 ms and the safety stops (frozen or stale measurement, clearance) end the run, as they
+  # should (docs/vboard.md, "The virtual lab, closed"). ctest --test-dir build -L timing
   set_tests_properties(petmoco_track.virtual_lab_closed_loop PROPERTIES
-                       LABELS "tools;tools/track" TIMEOUT 60 RUN_SERIAL TRUE DISABLED TRUE)
+                       LABELS "tools;tools/track;timing" TIMEOUT 60 RUN_SERIAL TRUE)
 endif()

@@ -6,10 +6,23 @@
 # compensating with the UR5. Passes if the track run ends without a safety stop (exit 0), logged
 # speedl cycles, the strings saw the head move (the ring-frame x-y of the helmet left 1 mm), and
 # the residual stayed within the loop's lag times the head's speed (below).
-# Usage: virtual_lab_test.sh URSIM VBOARD REPLAY TRACK DIR [SECONDS]
+# Usage: virtual_lab_test.sh URSIM VBOARD REPLAY TRACK DIR SECONDS TRAJECTORY
 set -euo pipefail
-ursim=$1 vboard=$2 replay=$3 track=$4 dir=$5 seconds=${6:-4}
+ursim=$1 vboard=$2 replay=$3 track=$4 dir=$5 seconds=$6 trajectory=$7
 mkdir -p "$dir"
+# The head starts from rest: the shipped trial starts in mid-stride at 278 mm/s, and a UR3 that
+# jumps into it at its 10 m/s^2 speedl ramp leaves the resting UR5 behind by more than the 15.5 mm
+# between the nominal clearance and its stop (the lock-step experiments start so too; their
+# statistics leave out the first second). Here the trial's motion (relative to its first frame)
+# is faded in over the first second, x(t) w(t) with w = 3u^2 - 2u^3 (u = t / 1 s), and its
+# velocity and acceleration columns with it (product rule), as a subject at rest who starts to walk.
+awk -F, -v OFS=, '/^#/ { print; next }
+  !h { h = 1; print; next }
+  { t = $1; u = t < 1 ? t : 1; w = 3 * u * u - 2 * u * u * u; w1 = t < 1 ? 6 * u - 6 * u * u : 0
+    w2 = t < 1 ? 6 - 12 * u : 0
+    for (i = 2; i <= 7; i++) { x = $i; v = $(i + 6); a = $(i + 12)
+      $i = w * x; $(i + 6) = w * v + w1 * x; $(i + 12) = w * a + 2 * w1 * v + w2 * x }
+    print }' "$trajectory" >"$dir/trajectory.csv"
 "$ursim" --robot-type ur3 --lab-scene --rt-port 0 --dashboard-port 0 --duration 60 >"$dir/ur3.out" 2>&1 &
 p3=$!
 "$ursim" --robot-type ur5 --lab-scene --rt-port 0 --dashboard-port 0 --duration 60 >"$dir/ur5.out" 2>&1 &
@@ -38,7 +51,7 @@ bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.ou
 pt=$!
 sleep 0.3
 "$replay" --robot 127.0.0.1 --robot-port "$r3" --yes --duration "$seconds" --robot-timeout-ms 200 \
-  --log "$dir/replay" -q &
+  --trajectory "$dir/trajectory.csv" --log "$dir/replay" -q &
 pr=$!
 wait $pt
 wait $pr || true

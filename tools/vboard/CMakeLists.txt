@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # petmoco-vboard: the virtual FPGA1394 board (Verilated board core or C++ model) on UDP.
 include(GNUInstallDirs)
-add_library(petmoco_vboard STATIC vboard.cpp stimulus.cpp robot_lines.cpp)
+add_library(petmoco_vboard STATIC vboard.cpp stimulus.cpp robot_lines.cpp robot_motion.cpp)
 add_library(petmoco::vboard ALIAS petmoco_vboard)
 target_include_directories(petmoco_vboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(petmoco_vboard

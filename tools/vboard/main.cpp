@@ -141,13 +141,15 @@ int main(int argc, char** argv) {
                                         : petmoco::vboard::PcapClock::kSimulated;
 
   return petmoco::tools::guardedMain("petmoco-vboard", [&] {
+    std::shared_ptr<petmoco::vboard::RobotLines> robot_lines;
     if (!robots.empty()) {
       petmoco::vboard::RobotAddress ur3, ur5;
       petmoco::vboard::parseRobots(robots, ur3, ur5);
       const petmoco::kin::StringPlatform platform =
           geometry.empty() ? petmoco::kin::StringPlatform::proposedGeometry()
                            : petmoco::kin::StringPlatform::load(geometry);
-      cfg.lines = std::make_shared<petmoco::vboard::RobotLines>(ur3, ur5, platform, cfg.encoder);
+      robot_lines = std::make_shared<petmoco::vboard::RobotLines>(ur3, ur5, platform, cfg.encoder);
+      cfg.lines = robot_lines;
     } else if (!trajectory.empty()) {
       cfg.stimulus =
           std::make_shared<petmoco::vboard::TrajectoryStimulus>(trajectory, string_range);
@@ -172,6 +174,14 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     vb.run(g_stop);
     printSummary(vb);
+    if (robot_lines) {
+      std::printf(
+          "petmoco-vboard: robots: %llu packets; %llu knots past the newest packet, "
+          "the strings at most %.1f ms further behind the robots than the %.0f ms delay\n",
+          static_cast<unsigned long long>(robot_lines->packets()),
+          static_cast<unsigned long long>(robot_lines->extrapolatedKnots()),
+          1e3 * robot_lines->longestLag(), 1e3 * petmoco::vboard::RobotLines::kDelayS);
+    }
     return 0;
   });
 }

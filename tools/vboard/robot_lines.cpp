@@ -58,57 +58,19 @@ void parseRobots(const std::string& text, RobotAddress& ur3, RobotAddress& ur5) 
 
 void RobotLines::Stream::take(double wall_s) {
   const ur::RobotState& p = client->latest();
-  if (!history.empty() && !(p.time_s > history.back().time_s)) return;  // not a newer packet
   control::RobotState s;
   app::UrRobotIo::convert(p, s);
-  Sample x;
-  x.time_s = p.time_s;
-  x.offset_s = wall_s - p.time_s;
-  x.T.linear() = s.tcp.rotation;
-  x.T.translation() = s.tcp.p_m;
-  x.twist = s.tcp_twist;
-  history.push_back(x);
-  while (history.size() > 2 && history.front().time_s < x.time_s - 1.0) history.pop_front();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = s.tcp.rotation;
+  T.translation() = s.tcp.p_m;
+  motion.add(wall_s, p.time_s, T, s.tcp_twist);
 }
 
 void RobotLines::Stream::drain(double wall_s) {
-  if (history.empty() && client->hasState()) take(wall_s);  // the constructor's packet
+  if (motion.empty() && client->hasState()) take(wall_s);  // the constructor's packet
   while (client->waitForState(std::chrono::microseconds(0))) {
     if (client->hasState()) take(wall_s);
   }
-  if (history.empty()) return;
-  offset_s = history.back().offset_s;
-  for (const Sample& h : history) offset_s = std::min(offset_s, h.offset_s);
-}
-
-void RobotLines::Stream::at(double wall_s, Eigen::Isometry3d& T_out,
-                            kin::Vector6& twist_out) const {
-  const double t = wall_s - offset_s;  // on the controller's clock
-  auto it = std::upper_bound(history.begin(), history.end(), t,
-                             [](double v, const Sample& h) { return v < h.time_s; });
-  const std::size_t i =
-      it == history.begin() ? 0 : static_cast<std::size_t>(it - history.begin()) - 1;
-  const Sample& s = history[i];
-  const double dt = std::clamp(t - s.time_s, 0.0, 0.05);
-  // The twist's rate of change: towards the next packet when t lies between two packets, from the
-  // previous one past the newest packet (held for one 8 ms period at most, then constant speed),
-  // so that the knots do not jump by the speed change of a period when the next packet comes in.
-  kin::Vector6 accel = kin::Vector6::Zero();
-  double dt_a = 0.0;
-  if (i + 1 < history.size()) {
-    const Sample& n = history[i + 1];
-    accel = (n.twist - s.twist) / (n.time_s - s.time_s);
-    dt_a = std::min(dt, n.time_s - s.time_s);
-  } else if (i > 0) {
-    const Sample& p = history[i - 1];
-    accel = (s.twist - p.twist) / (s.time_s - p.time_s);
-    dt_a = std::min(dt, 0.008);
-  }
-  const kin::Vector6 moved = dt * s.twist + accel * (dt_a * (dt - 0.5 * dt_a));
-  T_out = s.T;
-  T_out.translation() += moved.head<3>();
-  T_out.linear() = kin::expSo3(moved.tail<3>()) * s.T.linear();
-  twist_out = s.twist + dt_a * accel;
 }
 
 RobotLines::RobotLines(const RobotAddress& ur3, const RobotAddress& ur5,
@@ -148,8 +110,8 @@ double RobotLines::wallNow() const {
 void RobotLines::knot(double when, plant::ChannelValues& l, plant::ChannelValues& v) {
   Eigen::Isometry3d T3, T5;
   kin::Vector6 v3, v5;
-  ur3_.at(when, T3, v3);
-  ur5_.at(when, T5, v5);
+  ur3_.motion.at(when, shown_.lag(), T3, v3);
+  ur5_.motion.at(when, shown_.lag(), T5, v5);
   const Eigen::Isometry3d Th = frames_.T_world_ur3 * T3;
   const Eigen::Matrix3d& R3 = frames_.T_world_ur3.linear();
   const Eigen::Vector3d vh = R3 * v3.head<3>(), wh = R3 * v3.tail<3>();
@@ -164,7 +126,7 @@ void RobotLines::knot(double when, plant::ChannelValues& l, plant::ChannelValues
   kin::Vector6 lengths;
   kin::Matrix6 J;
   platform_.lengthsAndJacobian(rel, lengths, J);
-  const kin::Vector6 rates = J * tw;
+  const kin::Vector6 rates = shown_.rate() * (J * tw);  // per second of board time
   l.fill(100.0);
   v.fill(0.0);
   for (int i = 0; i < kin::kNumStrings; ++i) {
@@ -183,8 +145,16 @@ void RobotLines::extend(std::uint64_t cycle) {
   ur5_.drain(now);
   while (lines_.horizon() <= cycle) {
     const std::uint64_t next = (lines_.horizon() / kKnotCycles + 1) * kKnotCycles;
+    const double when = t0_s_ + static_cast<double>(next) / kSysclkHz;
+    ur3_.motion.advance(when);
+    ur5_.motion.advance(when);
+    const double lag = shown_.step(
+        static_cast<double>(kKnotCycles) / kSysclkHz,
+        std::min(ur3_.motion.reach(when, shown_.lag()), ur5_.motion.reach(when, shown_.lag())));
+    if (std::min(ur3_.motion.reach(when, lag), ur5_.motion.reach(when, lag)) < 0.0) ++extrapolated_;
+    longest_lag_s_ = std::max(longest_lag_s_, lag);
     plant::ChannelValues l{}, v{};
-    knot(t0_s_ + static_cast<double>(next) / kSysclkHz, l, v);
+    knot(when, l, v);
     lines_.extendTo(next, l, v);
   }
 }

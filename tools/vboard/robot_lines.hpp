@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <string>
 
@@ -15,6 +14,7 @@
 #include "petmoco/plant/lines.hpp"
 #include "petmoco/plant/string_lines.hpp"
 #include "petmoco/ur/rt_client.hpp"
+#include "robot_motion.hpp"
 
 namespace petmoco::vboard {
 
@@ -28,12 +28,19 @@ void parseRobots(const std::string& text, RobotAddress& ur3, RobotAddress& ur5);
 
 /// Lines of the six strings between the two robots' TCPs (UR3 = helmet, UR5 = ring; channels 7
 /// and 8 still). The board's time is wall time since the first query (the virtual board paces to
-/// it); knots every kKnotCycles, each from each robot's packet before the knot's instant (on the
-/// robot's clock) moved on with its reported speed and that speed's rate of change (at most
-/// 50 ms), cubic Hermite between knots.
+/// it); knots every kKnotCycles, each from both robots' poses at that instant kDelayS earlier
+/// (RobotMotion: interpolated between the packets around it), cubic Hermite between knots. When a
+/// packet is later than that, the shown instant slows down rather than run past it (ShownTime)
+/// and catches up afterwards: a knot past the newest packet would be moved by the next packet,
+/// the strings would jump, and the board's edge-timing velocity would disagree with its counts.
 class RobotLines final : public plant::LineSource {
  public:
   static constexpr std::uint64_t kKnotCycles = 49152;  // 1 ms
+  /// How far the strings lag the robots' packets: one 8 ms packet period plus 4 ms of lateness,
+  /// so that the packets on both sides of a knot's instant have normally arrived.
+  static constexpr double kDelayS = 0.008;
+  /// How far the shown instant may run past the newest packet.
+  static constexpr double kLeadS = 0.004;
 
   /// Connects to both streams and waits for their first packets.
   /// @throws NetworkError, TimeoutError (no packet within 2 s).
@@ -43,30 +50,20 @@ class RobotLines final : public plant::LineSource {
   plant::Lines linesAt(std::uint64_t cycle) override { return lines_.linesAt(cycle); }
   std::uint64_t holdUntil(std::uint64_t cycle) override { return lines_.holdUntil(cycle); }
   std::uint64_t packets() const noexcept;
+  /// Knots whose instant lay past some robot's newest packet (extrapolated), and the largest lag
+  /// of the shown instant behind the nominal one (s).
+  std::uint64_t extrapolatedKnots() const noexcept { return extrapolated_; }
+  double longestLag() const noexcept { return longest_lag_s_; }
 
  private:
-  /// One robot's stream and its recent motion. The knots are placed on the robot's own clock
-  /// (the packets' controller time), mapped to wall time by the smallest receive-minus-controller
-  /// time seen over the last second (the packet cannot arrive before it was sent): so a knot for
-  /// an instant in the past (the board running behind wall time) uses the packets around that
-  /// instant, not the newest one.
+  /// One robot's stream and its recent motion.
   struct Stream {
-    struct Sample {
-      double time_s = 0.0;    ///< controller time
-      double offset_s = 0.0;  ///< wall time of receipt (since wall0) minus controller time
-      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      kin::Vector6 twist = kin::Vector6::Zero();
-    };
     std::unique_ptr<ur::RtClient> client;
-    std::deque<Sample> history;  ///< oldest first, the last second
-    double offset_s = 0.0;       ///< the wall-minus-controller time used
+    RobotMotion motion{kDelayS};
     /// Takes every packet that arrived (and, on the first call, the one the constructor waited
     /// for). `wall_s`: now, in seconds since the lines' wall-clock origin.
     void drain(double wall_s);
-    void take(double wall_s);  ///< appends the newest packet if it is newer than the history
-    /// The TCP pose and twist at `wall_s`: from the packet before that instant, moved on with its
-    /// reported speed and the speed's rate of change (at most 50 ms past the newest packet).
-    void at(double wall_s, Eigen::Isometry3d& T_out, kin::Vector6& twist_out) const;
+    void take(double wall_s);  ///< hands the newest packet to the motion
   };
   void extend(std::uint64_t cycle);
   void knot(double wall_s, plant::ChannelValues& l, plant::ChannelValues& v);
@@ -78,6 +75,9 @@ class RobotLines final : public plant::LineSource {
   std::chrono::steady_clock::time_point wall0_;  ///< origin of the streams' wall times
   double t0_s_ = 0.0;  ///< wall time (since wall0_) of board cycle 0: the first query
   bool started_ = false;
+  std::uint64_t extrapolated_ = 0;
+  double longest_lag_s_ = 0.0;
+  ShownTime shown_{kLeadS};
   double wallNow() const;
 };
 

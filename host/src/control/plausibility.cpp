@@ -146,12 +146,14 @@ MeasurementFault CountRateMonitor::update(const EncoderSample& s) noexcept {
     dt = s.board_time_s - previous_.board_time_s;
     // A reply lost after the board took its snapshot leaves that interval out of the board's
     // time but not out of the counts: restart the window rather than call it a mismatch.
-    if (!(dt > 0.0) || dt < host_dt - kLostSnapshotS) {
-      reset();
-      previous_ = s;
-      have_previous_ = true;
-      return MeasurementFault{};
-    }
+    if (!(dt > 0.0) || dt < host_dt - kLostSnapshotS) dt = -1.0;
+  }
+  // Too long to integrate the velocity across (CountRateConfig::max_interval_s): restart too.
+  if (!(dt > 0.0) || dt > config_.max_interval_s) {
+    reset();
+    previous_ = s;
+    have_previous_ = true;
+    return MeasurementFault{};
   }
   auto& dc = d_counts_[static_cast<std::size_t>(head_)];
   auto& dr = d_rate_[static_cast<std::size_t>(head_)];

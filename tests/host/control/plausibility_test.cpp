@@ -242,6 +242,45 @@ TEST(CountRate, UsesTheBoardsClockAndSkipsALostSnapshot) {
   }
 }
 
+// A host stalled for 116 ms while the string moved on (seen in the virtual lab on a loaded
+// machine: -44.6 mm/s before and -17.8 mm/s after the gap, but only 43 counts in between, so it
+// slowed down and came back meanwhile): the velocities on both sides of the gap say nothing about
+// the motion in between, so the interval restarts the window instead of being checked
+// (CountRateConfig::max_interval_s). Stuck counts after the stall are still found in one window.
+TEST(CountRate, AnIntervalTooLongToIntegrateRestartsTheWindow) {
+  auto run = [](const CountRateConfig& config) {
+    CountRateMonitor monitor(config);
+    MeasurementFault first;
+    const double v = -2676.0;  // counts/s, at both ends of the gap
+    double pos = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      if (k > 100 && k < 216) continue;  // no sample for 116 ms
+      pos += k == 216 ? -43.0 : v * 1e-3;
+      EncoderSample s = sample(k * kMs, pos, v);
+      s.board_time_s = 1e-3 * k;
+      const MeasurementFault f = monitor.update(s);
+      if (first.reason == SafetyReason::kNone) first = f;
+    }
+    return first;
+  };
+  EXPECT_EQ(run(CountRateConfig{}).reason, SafetyReason::kNone);
+  CountRateConfig unlimited;
+  unlimited.max_interval_s = 1.0;  // the stall's interval integrated like any other
+  EXPECT_EQ(run(unlimited).reason, SafetyReason::kCountRateMismatch);
+  // After a stall the check works again: counts stuck at 3000 counts/s trip within a window.
+  CountRateMonitor stuck;
+  MeasurementFault f;
+  int k = 0;
+  for (; k < 200 && f.reason == SafetyReason::kNone; ++k) {
+    const std::int64_t t = (k < 10 ? k : k + 116) * kMs;
+    EncoderSample s = sample(t, 1000.0, 3000.0);
+    s.board_time_s = static_cast<double>(t) * 1e-9;
+    f = stuck.update(s);
+  }
+  EXPECT_EQ(f.reason, SafetyReason::kCountRateMismatch);
+  EXPECT_LE(k, 10 + 32);
+}
+
 TEST(SafetyMonitorFaults, AMeasurementFaultStopsWithItsReasonValueAndLimit) {
   SafetyMonitor monitor;
   HeadMeasurement m;

@@ -83,10 +83,18 @@ class PlausibilityMonitor {
 /// needs up to 13.5 counts at 7 m/s^2 and 14.9 at 12.6 m/s^2 (it grows with the acceleration of
 /// the turn; tests/host/app/count_rate_firmware_test.cpp), so 16 counts (0.27 mm of a
 /// 60 counts/mm string) is the default.
+///
+/// The trapezoid integrates the velocity between two samples; over a longer interval the string
+/// can change its speed unseen (a turn in the middle of it is missed by up to a h² / 4), so an
+/// interval longer than max_interval_s restarts the window instead of being checked: with the
+/// 12.6 m/s² of the tolerance above (756 000 counts/s² at 60 counts/mm), a h² / 4 reaches the
+/// 16 counts at h = 9.2 ms. A host stalled that long is the stall monitors' case (stale
+/// measurement, loop stalled), not a disagreement of the board's counts with its velocity.
 struct CountRateConfig {
   int window = 30;
   double tolerance_counts = 16.0;
   double tolerance_rel = 0.25;
+  double max_interval_s = 0.009;
 };
 
 /// The 1 kHz count-versus-velocity check of every string. Allocation-free, never throws.
@@ -97,9 +105,9 @@ class CountRateMonitor {
 
   /// One sample (with rates_valid; others restart the window). The interval between two samples
   /// is the board's own time when both carry it (board_time_s), else the host's; a board
-  /// interval 0.5 ms shorter than the host's (a reply lost after its snapshot) restarts the
-  /// window. Returns kNone or kCountRateMismatch with the disagreement (counts), its limit and
-  /// the string.
+  /// interval 0.5 ms shorter than the host's (a reply lost after its snapshot), or one longer than
+  /// max_interval_s, restarts the window. Returns kNone or kCountRateMismatch with the disagreement
+  /// (counts), its limit and the string.
   MeasurementFault update(const EncoderSample& sample) noexcept;
   void reset() noexcept;
 
