@@ -177,10 +177,10 @@ int main(int argc, char** argv) {
     if (robot_lines) {
       std::printf(
           "petmoco-vboard: robots: %llu packets; %llu knots past the newest packet, "
-          "the strings at most %.1f ms further behind the robots than the %.0f ms delay\n",
+          "the strings at most %.1f ms further behind the robots than the packets\n",
           static_cast<unsigned long long>(robot_lines->packets()),
           static_cast<unsigned long long>(robot_lines->extrapolatedKnots()),
-          1e3 * robot_lines->longestLag(), 1e3 * petmoco::vboard::RobotLines::kDelayS);
+          1e3 * robot_lines->longestLag());
     }
     return 0;
   });

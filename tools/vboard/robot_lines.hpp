@@ -28,19 +28,22 @@ void parseRobots(const std::string& text, RobotAddress& ur3, RobotAddress& ur5);
 
 /// Lines of the six strings between the two robots' TCPs (UR3 = helmet, UR5 = ring; channels 7
 /// and 8 still). The board's time is wall time since the first query (the virtual board paces to
-/// it); knots every kKnotCycles, each from both robots' poses at that instant kDelayS earlier
-/// (RobotMotion: interpolated between the packets around it), cubic Hermite between knots. When a
-/// packet is later than that, the shown instant slows down rather than run past it (ShownTime)
-/// and catches up afterwards: a knot past the newest packet would be moved by the next packet,
-/// the strings would jump, and the board's edge-timing velocity would disagree with its counts.
+/// it); knots every kKnotCycles, each from both robots' poses at that instant (RobotMotion:
+/// interpolated between the packets around it, or extrapolated past the newest), cubic Hermite
+/// between knots. When a packet is late, the shown instant slows down rather than run more than
+/// kLeadS past the newest packet (ShownTime) and catches up afterwards: a knot far past the newest
+/// packet would be moved by the next one, the strings would jump, and the board's edge-timing
+/// velocity would disagree with its counts.
 class RobotLines final : public plant::LineSource {
  public:
   static constexpr std::uint64_t kKnotCycles = 49152;  // 1 ms
-  /// How far the strings lag the robots' packets: one 8 ms packet period plus 4 ms of lateness,
-  /// so that the packets on both sides of a knot's instant have normally arrived.
-  static constexpr double kDelayS = 0.008;
-  /// How far the shown instant may run past the newest packet.
-  static constexpr double kLeadS = 0.004;
+  /// How far the strings lag the robots' packets: none, so that the virtual lab adds no
+  /// measurement latency of its own. A knot past the newest packet is extrapolated (for up to one
+  /// 8 ms period when the packets are on time); the next packet then moves the curve by the speed
+  /// change it missed, a fraction of a count's worth of the check (VboardRobotMotion tests).
+  static constexpr double kDelayS = 0.0;
+  /// How far the shown instant may run past the newest packet: one 8 ms period plus 2 ms.
+  static constexpr double kLeadS = 0.010;
 
   /// Connects to both streams and waits for their first packets.
   /// @throws NetworkError, TimeoutError (no packet within 2 s).

@@ -37,6 +37,7 @@ struct KnotRun {
   double max_accel = 0.0;
   int extrapolated = 0;
   double max_lag = 0.0;            ///< the shown instant's largest lag behind the nominal one (s)
+  double max_past = 0.0;           ///< the furthest a knot lay past the newest packet (s)
   std::vector<Eigen::Vector3d> p;  ///< the knots' TCP positions (m), 1 ms apart
   std::vector<Eigen::Vector3d> v;  ///< and velocities (m/s)
 };
@@ -105,6 +106,7 @@ KnotRun run(double delay_s, int late_every = 0, bool warp = true, double seconds
     motion.advance(w);
     const double lag = warp ? shown.step(1e-3, motion.reach(w, shown.lag())) : 0.0;
     if (motion.reach(w, lag) < 0.0) ++out.extrapolated;
+    out.max_past = std::max(out.max_past, -motion.reach(w, lag));
     out.max_lag = std::max(out.max_lag, lag);
     Eigen::Isometry3d T;
     kin::Vector6 tw;
@@ -129,38 +131,45 @@ double robotMaxAccel() {
   return kSpeedlA * c.period_s / c.servo_time_constant_s;
 }
 
-TEST(VboardRobotMotion, KnotsChangeSpeedNoFasterThanTheRobot) {
-  const KnotRun r = run(vboard::RobotLines::kDelayS);
+TEST(VboardRobotMotion, InterpolatedKnotsChangeSpeedNoFasterThanTheRobot) {
+  // One packet period behind the packets, the knots lie between two packets (the Hermite curve
+  // through both): their speed changes no faster than the robot's own. The virtual board does
+  // not add this latency (kDelayS = 0); this checks RobotMotion's interpolation.
+  const KnotRun r = run(0.008);
   std::printf(
-      "knots with a %.0f ms delay: max acceleration %.2f m/s^2 (the robot's bound %.1f), "
-      "%d extrapolated\n",
-      1e3 * vboard::RobotLines::kDelayS, r.max_accel, robotMaxAccel(), r.extrapolated);
-  // Packets up to 1.7 ms late leave some knots up to that far past the newest packet: harmless.
+      "knots 8 ms behind: max acceleration %.2f m/s^2 (the robot's bound %.1f), %d past "
+      "the newest packet by at most %.1f ms\n",
+      r.max_accel, robotMaxAccel(), r.extrapolated, 1e3 * r.max_past);
   EXPECT_LE(r.max_accel, robotMaxAccel());
+  EXPECT_LE(r.max_past, 1.7e-3);  // no more than the packets' jitter
 }
 
-TEST(VboardRobotMotion, KnotsPastTheNewestPacketJumpWhenItArrives) {
-  // Without the delay (the virtual board before the fix) every knot lies past the newest packet;
-  // each packet then moves the curve by the speed change of its period.
-  const KnotRun r = run(0.0, 0, false);
-  std::printf("knots without a delay: max acceleration %.1f m/s^2, %d extrapolated\n", r.max_accel,
-              r.extrapolated);
-  EXPECT_GT(r.extrapolated, 1000);
-  EXPECT_GT(r.max_accel, 5.0 * robotMaxAccel());
+TEST(VboardRobotMotion, OnTimePacketsLeaveTheShownInstantOnTime) {
+  // The virtual board's setting: the knots at the packets' instant, extrapolated from the newest
+  // packet for up to one period plus the jitter, and the shown instant never slowed.
+  const KnotRun r = run(vboard::RobotLines::kDelayS);
+  std::printf(
+      "knots at the packets' instant: %d past the newest packet by at most %.1f ms, lag "
+      "%.1f ms, max acceleration %.0f m/s^2\n",
+      r.extrapolated, 1e3 * r.max_past, 1e3 * r.max_lag, r.max_accel);
+  EXPECT_LE(r.max_past, 0.008 + 1.7e-3);
+  EXPECT_LT(r.max_lag, 1.7e-3);  // a jitter past kLeadS - kBrakeS slows it by no more than that
 }
 
 TEST(VboardRobotMotion, LatePacketsSlowTheShownInstantInsteadOfMovingTheStrings) {
-  // Every 20th packet 30 ms late (a loaded machine): the shown instant slows down before the
-  // newest packet and catches up afterwards. The knots' acceleration then holds the robot's own
-  // plus what the slowing adds (speed x kRateSlew, at most 0.3 m/s x 100 /s here).
+  // Every 20th packet 30 ms late (a loaded machine): the shown instant slows down before it runs
+  // kLeadS past the newest packet, and catches up afterwards; knots that ran on would be moved
+  // by up to 0.5 a (30 ms)^2 when the late packet arrives.
   const KnotRun r = run(vboard::RobotLines::kDelayS, 20);
   const KnotRun jumping = run(vboard::RobotLines::kDelayS, 20, false);
   std::printf(
-      "30 ms late packets: max acceleration %.1f m/s^2 (%.1f if the knots ran past the "
-      "newest packet), %d extrapolated, lag up to %.1f ms\n",
-      r.max_accel, jumping.max_accel, r.extrapolated, 1e3 * r.max_lag);
-  EXPECT_LE(r.max_accel, robotMaxAccel() + 0.3 * vboard::ShownTime::kRateSlew);
-  EXPECT_GT(jumping.max_accel, 5.0 * robotMaxAccel());
+      "30 ms late packets: knots at most %.1f ms past the newest packet (%.1f if they ran "
+      "on), max acceleration %.0f m/s^2 (%.0f), lag up to %.1f ms\n",
+      1e3 * r.max_past, 1e3 * jumping.max_past, r.max_accel, jumping.max_accel, 1e3 * r.max_lag);
+  // The rate falls at kRateSlew: from 1 to 0 it covers 0.5 / kRateSlew of controller time.
+  EXPECT_LE(r.max_past, vboard::RobotLines::kLeadS + 0.5 / vboard::ShownTime::kRateSlew);
+  EXPECT_GT(jumping.max_past, 0.030);
+  EXPECT_LT(r.max_accel, 0.25 * jumping.max_accel);
   EXPECT_GT(r.max_lag, 0.015);  // it did slow down
   EXPECT_LT(r.max_lag, 0.035);
 }
