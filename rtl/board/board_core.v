@@ -7,6 +7,8 @@
 //   4.. ADC (N, 0) | ENC_DATA (N) | PERIOD | QTR1 | QTR5 | RUN | INDEX_LATCH | then 0.
 //   N = 8: ENC_DATA at 12, INDEX_LATCH 52-59 (60 quadlets); N = 4: ENC_DATA at 8, RUN 24-27 (the
 //   Rev 7 QLA block of 28 quadlets), INDEX_LATCH 28-31.
+// Real-time write (block write at 0): groups of N DAC quadlets and the control quadlet (Rev 7: 9
+//   quadlets for 8 channels, 5 for the QLA's 4), the control quadlet applied as a STATUS write.
 //
 // Quiet cycles (docs/rtl.md, "Skipping quiet cycles"): settled_o says that no frame is in flight
 // or being sent, no PROM transaction is running and the encoder bank is settled; then, with every input as at the last edge and
@@ -77,7 +79,7 @@ module board_core #(
   wire [4:0]  stat_drop;
   wire [7:0]  drops;
 
-  net_core #(.HubQuery(HubRead)) u_net (
+  net_core #(.HubQuery(HubRead), .RtWriteQuads(NumEnc + 1)) u_net (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
     .board_id_i    (board_id_q),

@@ -4,7 +4,8 @@
 `default_nettype none
 
 module net_core #(
-  parameter integer HubQuery = 1  // 1: a quadlet write to 0x1800 (the broadcast query) takes the snapshot
+  parameter integer HubQuery = 1,  // 1: a quadlet write to 0x1800 (the broadcast query) takes the snapshot
+  parameter integer RtWriteQuads = 9  // real-time write group: NumEnc DAC quadlets + control (9 or 5)
 ) (
   input  wire         clk_i,
   input  wire         rst_i,
@@ -118,7 +119,7 @@ module net_core #(
   wire [10:0] txb_waddr, txb_raddr, tx_len;
   wire [7:0]  txb_wdata, txb_rdata;
 
-  net_engine #(.HubQuery(HubQuery)) u_engine (
+  net_engine #(.HubQuery(HubQuery), .RtWriteQuads(RtWriteQuads)) u_engine (
     .clk_i         (clk_i),
     .rst_i         (rst_i),
     .board_id_i    (board_id_i),

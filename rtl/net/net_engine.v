@@ -18,7 +18,8 @@
 `default_nettype none
 
 module net_engine #(
-  parameter integer HubQuery = 1  // 1: a quadlet write to 0x1800 (the broadcast query) takes the snapshot
+  parameter integer HubQuery = 1,  // 1: a quadlet write to 0x1800 (the broadcast query) takes the snapshot
+  parameter integer RtWriteQuads = 9  // real-time write group: NumEnc DAC quadlets + control (9 or 5)
 ) (
   input  wire         clk_i,
   input  wire         rst_i,
@@ -85,7 +86,17 @@ module net_engine #(
   reg [31:0] word_q;         // fetched or read quadlet
   reg [8:0]  qidx_q;         // quadlet index (block write, reads)
   reg [8:0]  nq_q;           // quadlets in the block
-  reg [3:0]  grp_j_q;        // real-time write: quadlet within the 9-quadlet group
+  reg [3:0]  grp_j_q;        // real-time write: quadlet within the group of RtWriteQuads
+
+  // The real-time write group (Rev 7: a DAC quadlet per channel, then the control quadlet).
+  localparam integer RtGroupInt  = RtWriteQuads;
+  localparam integer RtGroup2Int = 2 * RtWriteQuads;
+  localparam integer RtSkipInt   = 4 * (RtWriteQuads - 1);  // the group's bytes after quadlet 0
+  localparam integer RtLastInt   = RtWriteQuads - 1;
+  localparam [8:0]   RtGroup     = RtGroupInt[8:0];
+  localparam [8:0]   RtGroup2    = RtGroup2Int[8:0];
+  localparam [10:0]  RtSkipBytes = RtSkipInt[10:0];
+  localparam [3:0]   RtLast      = RtLastInt[3:0];
   reg        any_valid_q;
   reg [10:0] b_q;            // reply byte index
   reg [10:0] hdr_end_q;      // reply bytes produced by the header function
@@ -387,17 +398,17 @@ module net_engine #(
         SRtWrite: begin
           fcnt_d  = 3'd0;
           state_d = SFetch;
-          if (nq_q < 9'd9) begin
+          if (nq_q < RtGroup) begin
             state_d = SIdle;                      // too short: nothing to apply
           end else if (grp_j_q == 4'd0 && bcast_q && word_q[27:24] != board_id_i) begin
             // not our group: skip to the next one
-            if (qidx_q + 9'd18 > nq_q) begin
+            if (qidx_q + RtGroup2 > nq_q) begin
               state_d = SIdle;
             end else begin
-              qidx_d = qidx_q + 9'd9;
-              ptr_d  = ptr_q + 11'd32;
+              qidx_d = qidx_q + RtGroup;
+              ptr_d  = ptr_q + RtSkipBytes;
             end
-          end else if (grp_j_q == 4'd8) begin
+          end else if (grp_j_q == RtLast) begin
             if (word_q[19:0] != 20'd0 || !any_valid_q) begin
               bus_we_o    = 1'b1;
               bus_waddr_o = 16'h0000;             // STATUS

@@ -9,8 +9,8 @@ target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_host petmoco::sim_model p
                       petmoco::sim_plant petmoco::sim_ursim petmoco::sim_m25p16
                       PRIVATE petmoco_options)
 if(PETMOCO_BUILD_RTL_SIM)
-  # rtl_board.hpp: the Verilated board core (the target is defined in sim/rtl).
+  # rtl_board.hpp: the Verilated board cores of both builds (the targets are defined in sim/rtl).
   target_sources(petmoco_sim_cosim PRIVATE src/rtl_board.cpp)
   target_compile_definitions(petmoco_sim_cosim PRIVATE PETMOCO_HAVE_RTL_SIM)
-  target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_rtl_board_core)
+  target_link_libraries(petmoco_sim_cosim PUBLIC petmoco_rtl_board_core petmoco_rtl_board_core_qla)
 endif()

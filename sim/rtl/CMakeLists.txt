@@ -12,6 +12,11 @@ target_link_libraries(petmoco_rtl_enc_bank PUBLIC petmoco_rtl_harness)
 petmoco_verilate(TARGET petmoco_rtl_board_core TOP board_core
                  FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f ARGS -GQuietSkip=1)
 target_link_libraries(petmoco_rtl_board_core PUBLIC petmoco_rtl_harness)
+# The core of the QLA build (docs/board_top.md, "Interface board"): 4 channels, "QLA1".
+petmoco_verilate(TARGET petmoco_rtl_board_core_qla TOP board_core PREFIX Vboard_core_qla
+                 FILELIST ${PROJECT_SOURCE_DIR}/rtl/core.f
+                 ARGS -GQuietSkip=1 -GNumEnc=4 -GHwVersion=32'h514C4131)
+target_link_libraries(petmoco_rtl_board_core_qla PUBLIC petmoco_rtl_harness)
 petmoco_verilate(TARGET petmoco_rtl_prom_if TOP prom_if FILELIST ${PROJECT_SOURCE_DIR}/rtl/prom.f)
 target_link_libraries(petmoco_rtl_prom_if PUBLIC petmoco_rtl_harness)
 add_subdirectory(board)

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,9 +50,10 @@ void printSummary(const petmoco::vboard::VirtualBoard& vb) {
 int main(int argc, char** argv) {
   using petmoco::vboard::VboardConfig;
   CLI::App app{
-      "petmoco-vboard: a virtual FPGA1394 Rev 7 board (8 encoder channels) answering the dVRK "
-      "1394-over-UDP protocol, with the Verilated board core (or the C++ model) inside, paced to "
-      "wall time. Prints its real-time factor and counters on exit (Ctrl-C)."};
+      "petmoco-vboard: a virtual FPGA1394 Rev 7 board (the 8-channel build, or the QLA build with "
+      "4 channels) answering the dVRK 1394-over-UDP protocol, with the Verilated board core (or "
+      "the C++ model) inside, paced to wall time. Prints its real-time factor and counters on "
+      "exit (Ctrl-C)."};
   app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("petmoco-vboard ") + petmoco::versionString());
 
@@ -66,6 +68,28 @@ int main(int argc, char** argv) {
                  "Firmware: rtl (Verilated board core) or model (the C++ reference model; 'ref' "
                  "is the same)")
       ->check(CLI::IsMember({"rtl", "model", "ref"}))
+      ->capture_default_str();
+  std::string interface_board = "8ch";
+  app.add_option("--interface-board", interface_board,
+                 "Firmware build for the interface board: 8ch (petmoco's 8-channel board, answers "
+                 "\"DQLA\") or qla (a dVRK QLA: 4 channels, answers \"QLA1\", the switches in DIGIN)")
+      ->check(CLI::IsMember({"8ch", "qla"}))
+      ->capture_default_str();
+  std::string switches = "0x000";
+  app.add_option("--switches", switches,
+                 "QLA build: home/limit switch levels, hex: [3:0] home, [7:4] positive, [11:8] "
+                 "negative limit of axes 1-4 (DIGIN [11:0])")
+      ->check([](const std::string& v) -> std::string {
+        std::size_t used = 0;
+        unsigned long x = 0;
+        try {
+          x = std::stoul(v, &used, 16);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        return (used == v.size() && x <= 0xFFF) ? std::string{}
+                                                : std::string("expected hex 0x000 .. 0xFFF");
+      })
       ->capture_default_str();
   app.add_option("--bind", cfg.bind_ip, "Unicast address to bind (0.0.0.0: every interface)")
       ->capture_default_str();
@@ -136,6 +160,8 @@ int main(int argc, char** argv) {
     return petmoco::tools::exitAfterParse("petmoco-vboard", app, e);
   }
   cfg.port = static_cast<std::uint16_t>(port);
+  petmoco::model::parseInterfaceBoard(interface_board, cfg.interface_board);
+  cfg.switches = static_cast<std::uint16_t>(std::stoul(switches, nullptr, 16));
   petmoco::cosim::parseFirmware(model, cfg.backend);
   cfg.pcap_clock = pcap_clock == "wall" ? petmoco::vboard::PcapClock::kWall
                                         : petmoco::vboard::PcapClock::kSimulated;
@@ -164,12 +190,14 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     if (vb.broadcastIp().empty()) {
-      std::printf("petmoco-vboard: board %d (%s) listening on %s:%u\n", cfg.board_id,
-                  vb.backendName(), vb.bindIp().c_str(), vb.port());
+      std::printf("petmoco-vboard: board %d (%s, %s) listening on %s:%u\n", cfg.board_id,
+                  vb.backendName(), petmoco::model::interfaceBoardName(cfg.interface_board),
+                  vb.bindIp().c_str(), vb.port());
     } else {
-      std::printf("petmoco-vboard: board %d (%s) listening on %s:%u and %s:%u\n", cfg.board_id,
-                  vb.backendName(), vb.bindIp().c_str(), vb.port(), vb.broadcastIp().c_str(),
-                  vb.port());
+      std::printf("petmoco-vboard: board %d (%s, %s) listening on %s:%u and %s:%u\n",
+                  cfg.board_id, vb.backendName(),
+                  petmoco::model::interfaceBoardName(cfg.interface_board), vb.bindIp().c_str(),
+                  vb.port(), vb.broadcastIp().c_str(), vb.port());
     }
     std::fflush(stdout);
     vb.run(g_stop);

@@ -206,7 +206,9 @@ VirtualBoard::VirtualBoard(const VboardConfig& config)
   }
   lines_ = config_.lines ? config_.lines
                          : std::make_shared<StimulusLines>(config_.stimulus, config_.encoder);
-  backend_ = cosim::makeBoardStepper(config_.backend, config_.board_id, *lines_, config_.seed);
+  backend_ = cosim::makeBoardStepper(config_.backend, config_.board_id, *lines_, config_.seed,
+                                     config_.interface_board);
+  backend_->setSwitches(config_.switches);
   impl_->bind_ip = parseIp(config_.bind_ip, "--bind");
   if (config_.broadcast_ip != "none" && impl_->bind_ip != 0) {
     broadcast_ip_ = config_.broadcast_ip.empty()

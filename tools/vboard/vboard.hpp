@@ -27,6 +27,10 @@ struct VboardConfig {
   std::string broadcast_ip;
   std::uint16_t port = 1394;  ///< 0 = an ephemeral port (the broadcast socket uses the same one)
   int board_id = 0;
+  /// The firmware's interface-board build (docs/board_top.md): 8-channel "DQLA" or QLA "QLA1".
+  cosim::InterfaceBoard interface_board = cosim::InterfaceBoard::kEightChannel;
+  /// QLA build: the home/limit switch lines (model::kSwitchMask layout), constant.
+  std::uint16_t switches = 0;
   std::uint32_t seed = 1;   ///< randomized initial register state of the RTL
   double duration_s = 0.0;  ///< wall-clock run time; 0 = until stop is requested
   std::string pcap_path;    ///< empty = no pcap

@@ -35,10 +35,12 @@ bool rtlAvailable() noexcept {
 }
 
 std::unique_ptr<BoardStepper> makeBoardStepper(Firmware firmware, int board_id,
-                                               plant::LineSource& lines, std::uint32_t seed) {
+                                               plant::LineSource& lines, std::uint32_t seed,
+                                               InterfaceBoard board) {
   if (board_id < 0 || board_id > 15) throw ConfigError("board id must be 0..15");
   if (firmware == Firmware::kRtl) {
 #ifdef PETMOCO_HAVE_RTL_SIM
+    if (board == InterfaceBoard::kQla) return std::make_unique<RtlQlaBoard>(board_id, lines, seed);
     return std::make_unique<RtlBoard>(board_id, lines, seed);
 #else
     (void)seed;
@@ -46,7 +48,7 @@ std::unique_ptr<BoardStepper> makeBoardStepper(Firmware firmware, int board_id,
         "the RTL firmware is not in this build (configure with PETMOCO_BUILD_RTL_SIM=ON)");
 #endif
   }
-  return std::make_unique<ModelBoard>(board_id, lines);
+  return std::make_unique<ModelBoard>(board_id, lines, m25p16::Timing{}, board);
 }
 
 }  // namespace petmoco::cosim

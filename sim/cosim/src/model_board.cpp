@@ -17,8 +17,12 @@ int checkedId(int board_id) {
 
 }  // namespace
 
-ModelBoard::ModelBoard(int board_id, plant::LineSource& lines, m25p16::Timing prom_timing)
-    : core_(checkedId(board_id)), bank_(kChannels), lines_(&lines), flash_(prom_timing) {
+ModelBoard::ModelBoard(int board_id, plant::LineSource& lines, m25p16::Timing prom_timing,
+                       InterfaceBoard board)
+    : core_(checkedId(board_id), board),
+      bank_(model::numChannels(board)),
+      lines_(&lines),
+      flash_(prom_timing) {
   model::EncBankInputs in;
   in.rst = true;
   bank_.step(in);  // the reset edge; cycle 0 is the first cycle after it
@@ -55,7 +59,7 @@ void ModelBoard::step(const plant::Lines& l, bool snap, const model::EncWrite* w
     }
   }
   sync_[1] = sync_[0];
-  sync_[0] = l;
+  sync_[0] = model::diginOf(core_.interfaceBoard(), l.a, l.b, l.index, switches_);
   ++cycle_;
 }
 
@@ -75,8 +79,9 @@ void ModelBoard::advanceTo(std::uint64_t target) {
     in.b = l.b;
     in.index = l.index;
     bank_.stepConstant(n, in);
-    sync_[1] = n >= 2 ? l : sync_[0];
-    sync_[0] = l;
+    const std::uint32_t raw = model::diginOf(core_.interfaceBoard(), l.a, l.b, l.index, switches_);
+    sync_[1] = n >= 2 ? raw : sync_[0];
+    sync_[0] = raw;
     cycle_ = end;
   }
 }
@@ -95,10 +100,8 @@ bool ModelBoard::exchange(const std::uint8_t* frame, std::size_t len,
   ctx.rx_time = static_cast<std::uint16_t>(std::min<std::size_t>(len - 1, 0xFFFF));
   ctx.enc = &bank_;
   ctx.prom = &prom_;
-  // DIGIN: the raw lines through the two-flop synchronizer ([31:24] A, [23:16] B, [15:8] I).
-  ctx.digin = static_cast<std::uint32_t>(sync_[1].a) << 24 |
-              static_cast<std::uint32_t>(sync_[1].b) << 16 |
-              static_cast<std::uint32_t>(sync_[1].index) << 8;
+  // DIGIN: the raw lines (and the QLA's switches) through the two-flop synchronizer.
+  ctx.digin = sync_[1];
   model::CoreResult res = core_.process(frame, len, false, ctx);
   for (const auto& w : res.prom_writes) prom_pending_.push_back(w);
   // The decision edge: snapshot strobe and the channel writes (one edge each).

@@ -3,6 +3,7 @@
 #include "petmoco/cosim/rtl_board.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
 
 #include "petmoco/error.hpp"
@@ -17,13 +18,15 @@ int checkedId(int board_id) {
 
 }  // namespace
 
-RtlBoard::RtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed,
-                   m25p16::Timing prom_timing)
+template <class Sim>
+BasicRtlBoard<Sim>::BasicRtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed,
+                                  m25p16::Timing prom_timing)
     : sim_(seed, checkedId(board_id)), prom_(prom_timing), lines_(&lines), cycle0_(sim_.cycle()) {
   sim_.top().prom_miso_i = 1;  // not driven by the flash while it is deselected (pulled up)
 }
 
-void RtlBoard::tick() {
+template <class Sim>
+void BasicRtlBoard<Sim>::tick() {
   sim_.tick();
   auto& t = sim_.top();
   const bool cs_n = t.prom_cs_n_o != 0, sclk = t.prom_sclk_o != 0, mosi = t.prom_mosi_o != 0;
@@ -37,14 +40,16 @@ void RtlBoard::tick() {
   }
 }
 
-void RtlBoard::drive(const plant::Lines& l) {
+template <class Sim>
+void BasicRtlBoard<Sim>::drive(const plant::Lines& l) {
   auto& t = sim_.top();
   t.enc_a_i = l.a;
   t.enc_b_i = l.b;
   t.enc_i_i = l.index;
 }
 
-void RtlBoard::runConstant(const plant::Lines& l, std::uint64_t n) {
+template <class Sim>
+void BasicRtlBoard<Sim>::runConstant(const plant::Lines& l, std::uint64_t n) {
   drive(l);
   // The PROM's SPI transfers run cycle by cycle with the flash on the pins; once the PROM
   // interface is idle (and nothing else is in flight), the core reports settled and the rest of
@@ -57,7 +62,8 @@ void RtlBoard::runConstant(const plant::Lines& l, std::uint64_t n) {
   if (n > 0) sim_.runQuiet(n);
 }
 
-void RtlBoard::advanceTo(std::uint64_t target) {
+template <class Sim>
+void BasicRtlBoard<Sim>::advanceTo(std::uint64_t target) {
   while (cycle() < target) {
     const std::uint64_t now = cycle();
     const plant::Lines l = lines_->linesAt(now);
@@ -66,7 +72,8 @@ void RtlBoard::advanceTo(std::uint64_t target) {
   }
 }
 
-bool RtlBoard::exchange(const std::uint8_t* frame, std::size_t len,
+template <class Sim>
+bool BasicRtlBoard<Sim>::exchange(const std::uint8_t* frame, std::size_t len,
                         std::vector<CoreFrame>& replies) {
   sim_.send(std::vector<std::uint8_t>(frame, frame + len));
   bool idle = false;
@@ -88,5 +95,19 @@ bool RtlBoard::exchange(const std::uint8_t* frame, std::size_t len,
   sim_.taken().clear();
   return idle;
 }
+
+template <class Sim>
+InterfaceBoard BasicRtlBoard<Sim>::interfaceBoard() const noexcept {
+  return std::is_same_v<Sim, rtl::BoardCoreQlaSim> ? InterfaceBoard::kQla
+                                                   : InterfaceBoard::kEightChannel;
+}
+
+template <class Sim>
+void BasicRtlBoard<Sim>::setSwitches(std::uint16_t switches) {
+  sim_.top().sw_i = static_cast<SData>(switches & model::kSwitchMask);
+}
+
+template class BasicRtlBoard<rtl::BoardCoreSim>;
+template class BasicRtlBoard<rtl::BoardCoreQlaSim>;
 
 }  // namespace petmoco::cosim

@@ -137,8 +137,11 @@ struct BoardCore::Rx {
   bool udp = false;  ///< the 1394 request came by UDP (else raw)
 };
 
-BoardCore::BoardCore(int board_id)
-    : board_id_(checkedBoardId(board_id)), mac_(proto::boardMac(board_id)) {
+BoardCore::BoardCore(int board_id, InterfaceBoard board)
+    : board_id_(checkedBoardId(board_id)),
+      board_(board),
+      num_enc_(model::numChannels(board)),
+      mac_(proto::boardMac(board_id)) {
   reset(0);
 }
 
@@ -181,7 +184,8 @@ std::uint32_t BoardCore::status(std::uint64_t cycle) const {
   const std::uint32_t amp = ampEnables(cycle);
   const std::uint32_t pwr = pwr_ ? 1u : 0u;
   const std::uint32_t relay = relay_ ? 1u : 0u;
-  return (8u << 28) | (static_cast<std::uint32_t>(board_id_) << 24) |
+  return (static_cast<std::uint32_t>(num_enc_) << 28) |
+         (static_cast<std::uint32_t>(board_id_) << 24) |
          (static_cast<std::uint32_t>(watchdogTimeout(cycle)) << 23) | (pwr << 19) | (pwr << 18) |
          (relay << 17) | (relay << 16) | (amp << 8) | amp;
 }
@@ -218,7 +222,7 @@ std::uint32_t BoardCore::readRegister(std::uint16_t addr, const CoreContext& ctx
       case board_reg::kTimeout:
         return timeout_;
       case board_reg::kVersion:
-        return proto::kHardwareVersionDqla;
+        return hardwareVersion(board_);
       case board_reg::kFVersion:
         return proto::kFirmwareVersion;
       case board_reg::kDigIn:
@@ -246,7 +250,7 @@ void BoardCore::sample(std::uint64_t cycle, const CoreContext& ctx, CoreResult& 
   block.status = status(cycle);
   block.digital_in = ctx.digin;
   if (ctx.enc != nullptr) {
-    const int ne = std::min(ctx.enc->numEnc(), proto::kNumEncoders);
+    const int ne = std::min(ctx.enc->numEnc(), num_enc_);
     for (int k = 0; k < ne; ++k) {
       const EncChannel& c = ctx.enc->channel(k + 1);
       proto::ChannelRaw& raw = block.channel[static_cast<std::size_t>(k)];
@@ -259,7 +263,17 @@ void BoardCore::sample(std::uint64_t cycle, const CoreContext& ctx, CoreResult& 
     }
   }
   std::array<std::uint8_t, 4 * kRtBlockQuadlets> data{};
-  proto::encodePetmocoBlock(data.data(), data.size(), block);
+  if (num_enc_ == proto::kNumEncoders) {
+    proto::encodePetmocoBlock(data.data(), data.size(), block);
+  } else {
+    // The Rev 7 block of num_enc_ channels, then their INDEX_LATCH quadlets; 0 after them.
+    proto::encodeRev7Block(data.data(), data.size(), block, num_enc_);
+    const std::size_t latch0 = proto::rev7BlockQuadlets(num_enc_);
+    for (int k = 0; k < num_enc_; ++k) {
+      proto::storeBe32(data.data() + 4 * (latch0 + static_cast<std::size_t>(k)),
+                       block.channel[static_cast<std::size_t>(k)].index_latch);
+    }
+  }
   for (std::size_t k = 0; k < sample_.size(); ++k) sample_[k] = loadBe32(data.data() + 4 * k);
 }
 
@@ -353,13 +367,13 @@ void BoardCore::writeRegister(std::uint16_t addr, std::uint32_t data, std::uint6
 
 void BoardCore::realTimeWrite(const std::uint8_t* data, std::size_t nbytes, bool broadcast,
                               std::uint64_t cycle) {
-  // One Rev 7 write block (8 DAC quadlets and the control quadlet) per board; a broadcast carries
-  // one per board, each found by the board id in its first DAC quadlet.
-  constexpr std::size_t kGroupBytes = 4 * proto::rev7WriteBlockQuadlets(proto::kNumEncoders);
+  // One Rev 7 write block (a DAC quadlet per channel, 8 or 4, and the control quadlet) per board;
+  // a broadcast carries one per board, each found by the board id in its first DAC quadlet.
+  const std::size_t group_bytes = 4 * proto::rev7WriteBlockQuadlets(num_enc_);
   proto::WriteBlockRaw group;
   bool found = false;
-  for (std::size_t off = 0; off + kGroupBytes <= nbytes && !found; off += kGroupBytes) {
-    if (proto::decodeRev7WriteBlock(data + off, kGroupBytes, proto::kNumEncoders, group) !=
+  for (std::size_t off = 0; off + group_bytes <= nbytes && !found; off += group_bytes) {
+    if (proto::decodeRev7WriteBlock(data + off, group_bytes, num_enc_, group) !=
         proto::CodecError::kOk) {
       break;
     }
@@ -367,7 +381,9 @@ void BoardCore::realTimeWrite(const std::uint8_t* data, std::size_t nbytes, bool
   }
   if (!found) return;
   bool any_valid = false;
-  for (std::uint32_t dac : group.dac) any_valid = any_valid || (dac >> 31) != 0;
+  for (int k = 0; k < num_enc_; ++k) {
+    any_valid = any_valid || (group.dac[static_cast<std::size_t>(k)] >> 31) != 0;
+  }
   const std::uint32_t ctrl = group.control & 0xFFFFFu;
   if (ctrl != 0 || !any_valid) writeStatus(ctrl, cycle);
 }

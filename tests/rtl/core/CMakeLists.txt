@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: MIT
 # The board core RTL: packets through its byte streams, lint and synthesis.
 petmoco_add_rtl_test(NAME petmoco_test_rtl_core
-  SOURCES core_smoke_test.cpp core_vs_model_test.cpp core_frozen_test.cpp core_skip_test.cpp
-  LIBS petmoco_rtl_board_core petmoco_rtl_frozen_board_core petmoco::sim_net petmoco::sim_model
+  SOURCES core_smoke_test.cpp core_vs_model_test.cpp core_qla_vs_model_test.cpp
+          core_frozen_test.cpp core_skip_test.cpp
+  LIBS petmoco_rtl_board_core petmoco_rtl_board_core_qla petmoco_rtl_frozen_board_core
+       petmoco::sim_net petmoco::sim_model
        petmoco::sim_plant petmoco::host)
 # The fuzz soak (10^7 frames; not in CI).
 add_test(NAME core_fuzz_soak COMMAND petmoco_test_rtl_core --gtest_filter=*Fuzzed*)

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The board core RTL and its frame-level reference model side by side: every frame goes into
 // both; the encoder-bank model runs in lock-step with the RTL, cycle by cycle, so that the model
-// sees the bank in the decision cycle's state (docs/board.md section 8).
+// sees the bank in the decision cycle's state (docs/board.md section 8). Either build of the core:
+// CoreHarness (8 channels) or QlaCoreHarness (the QLA build: 4 channels, "QLA1", the switches).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -15,26 +16,39 @@
 
 #include "petmoco/model/board_core.hpp"
 #include "petmoco/model/enc_bank.hpp"
+#include "petmoco/model/interface_board.hpp"
 #include "petmoco/model/prom_if.hpp"
+#include "petmoco/rtl/board_core_qla_sim.hpp"
 #include "petmoco/rtl/board_core_sim.hpp"
 
 namespace petmoco::test {
 
-class CoreHarness {
+template <class Sim, model::InterfaceBoard kBoard>
+class BasicCoreHarness {
  public:
-  /// `a`, `b`, `index`: constant encoder line levels (bit k = channel k+1).
-  CoreHarness(std::uint32_t seed, int board_id, std::uint32_t a = 0, std::uint32_t b = 0,
-              std::uint32_t index = 0)
-      : rtl_(seed, board_id), enc_(8), core_(board_id), a_(a), b_(b), i_(index) {
-    rtl_.top().enc_a_i = static_cast<CData>(a);
-    rtl_.top().enc_b_i = static_cast<CData>(b);
-    rtl_.top().enc_i_i = static_cast<CData>(index);
+  /// `a`, `b`, `index`: encoder line levels (bit k = channel k+1), held until setLines.
+  BasicCoreHarness(std::uint32_t seed, int board_id, std::uint32_t a = 0, std::uint32_t b = 0,
+                   std::uint32_t index = 0)
+      : rtl_(seed, board_id), enc_(model::numChannels(kBoard)), core_(board_id, kBoard) {
+    setLines(a, b, index);
     // BoardCoreSim held reset for edges 0..3; the models start in their reset state, which is
     // the state after edge 3, and the core model's reset "write" is at cycle 3.
     core_.reset(3);
   }
 
-  rtl::BoardCoreSim& rtl() { return rtl_; }
+  /// New line levels (and QLA switch levels, model::kSwitchMask) for both, from the next tick on.
+  void setLines(std::uint32_t a, std::uint32_t b, std::uint32_t index, std::uint16_t sw = 0) {
+    a_ = a & 0xFFu;
+    b_ = b & 0xFFu;
+    i_ = index & 0xFFu;
+    sw_ = static_cast<std::uint16_t>(sw & model::kSwitchMask);
+    rtl_.top().enc_a_i = static_cast<CData>(a_);
+    rtl_.top().enc_b_i = static_cast<CData>(b_);
+    rtl_.top().enc_i_i = static_cast<CData>(i_);
+    rtl_.top().sw_i = static_cast<SData>(sw_);
+  }
+
+  Sim& rtl() { return rtl_; }
   model::BoardCore& core() { return core_; }
   model::EncBank& enc() { return enc_; }
   /// Both PROM interfaces idle, with no write for the model's pending.
@@ -64,6 +78,10 @@ class CoreHarness {
       pending_.pop_front();
     }
     enc_.step(in);
+    // DIGIN's two-flop synchronizer: during the next cycle it shows the raw value of this one's
+    // predecessor (board_regs).
+    digin_prev_ = digin_last_;
+    digin_last_ = model::diginOf(kBoard, a_, b_, i_, sw_);
     // The PROM interface in lock-step too (MISO as the RTL's: not driven, 0), its writes one edge
     // each from the decision edge.
     model::PromIfInputs pin;
@@ -87,7 +105,8 @@ class CoreHarness {
       ctx.rx_time = static_cast<std::uint16_t>(rx > 0xFFFF ? 0xFFFF : rx);
       ctx.enc = &enc_;
       ctx.prom = &prom_;
-      ctx.digin = (a_ << 24) | (b_ << 16) | (i_ << 8);
+      // The decision cycle t.last_beat + 1 shows the raw DIGIN of cycle t.last_beat - 1.
+      ctx.digin = digin_prev_;
       const Frame f = frames_.front();
       frames_.pop_front();
       auto res = core_.process(f.bytes.data(), f.bytes.size(), f.bad, ctx);
@@ -232,10 +251,12 @@ class CoreHarness {
     }
     return m;
   }
-  rtl::BoardCoreSim rtl_;
+  Sim rtl_;
   model::EncBank enc_;
   model::BoardCore core_;
-  std::uint32_t a_, b_, i_;
+  std::uint32_t a_ = 0, b_ = 0, i_ = 0;
+  std::uint16_t sw_ = 0;
+  std::uint32_t digin_last_ = 0, digin_prev_ = 0;  // raw DIGIN of the last two ticked cycles
   std::deque<Frame> frames_;
   std::deque<model::EncWrite> pending_;
   model::PromIf prom_;
@@ -245,5 +266,8 @@ class CoreHarness {
   std::uint64_t steps_ = 0;
   model::Drop last_drop_ = model::Drop::kNone;
 };
+
+using CoreHarness = BasicCoreHarness<rtl::BoardCoreSim, model::InterfaceBoard::kEightChannel>;
+using QlaCoreHarness = BasicCoreHarness<rtl::BoardCoreQlaSim, model::InterfaceBoard::kQla>;
 
 }  // namespace petmoco::test

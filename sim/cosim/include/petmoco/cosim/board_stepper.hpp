@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "petmoco/model/interface_board.hpp"
 #include "petmoco/plant/lines.hpp"
 #include "petmoco/proto/registers.hpp"
 
@@ -37,6 +38,8 @@ bool parseFirmware(const std::string& text, Firmware& out) noexcept;
 /// Whether the Verilated board core is part of this build.
 bool rtlAvailable() noexcept;
 
+using model::InterfaceBoard;
+
 /// A board core in simulated time. Cycles count from the end of the core's reset; the lines of
 /// every cycle come from the LineSource given at construction, asked in cycle order.
 ///
@@ -61,12 +64,19 @@ class BoardStepper {
   bool exchange(const std::vector<std::uint8_t>& frame, std::vector<CoreFrame>& replies) {
     return exchange(frame.data(), frame.size(), replies);
   }
+  /// The interface board the firmware is built for (docs/board_top.md, "Interface board").
+  virtual InterfaceBoard interfaceBoard() const noexcept = 0;
+  /// The QLA's home and limit switch lines (model::kSwitchMask layout: [3:0] home, [7:4]
+  /// positive, [11:8] negative limit), held from the current cycle on; they show in DIGIN of the
+  /// QLA build. The 8-channel build has no switch inputs and ignores them.
+  virtual void setSwitches(std::uint16_t switches) = 0;
 };
 
 /// @throws ConfigError if board_id is not 0..15 or the firmware is not in this build. `lines`
-/// must outlive the stepper. `seed` randomizes the RTL's power-up register state (the model has
-/// none: its state after reset is defined).
-std::unique_ptr<BoardStepper> makeBoardStepper(Firmware firmware, int board_id,
-                                               plant::LineSource& lines, std::uint32_t seed = 1);
+/// must outlive the stepper (the QLA build uses channels 1-4 of them). `seed` randomizes the RTL's
+/// power-up register state (the model has none: its state after reset is defined).
+std::unique_ptr<BoardStepper> makeBoardStepper(
+    Firmware firmware, int board_id, plant::LineSource& lines, std::uint32_t seed = 1,
+    InterfaceBoard board = InterfaceBoard::kEightChannel);
 
 }  // namespace petmoco::cosim

@@ -35,11 +35,15 @@ class ModelBoard final : public BoardStepper {
  public:
   static constexpr std::uint64_t kTurnaround = 16;
 
-  /// `prom_timing`: the flash's (the datasheet's typical program/erase times by default).
-  /// @throws ConfigError if board_id is not 0..15.
-  ModelBoard(int board_id, plant::LineSource& lines, m25p16::Timing prom_timing = {});
+  /// `prom_timing`: the flash's (the datasheet's typical program/erase times by default);
+  /// `board`: the interface board the firmware is built for (the core model's and the bank's
+  /// channel count, DIGIN's layout). @throws ConfigError if board_id is not 0..15.
+  ModelBoard(int board_id, plant::LineSource& lines, m25p16::Timing prom_timing = {},
+             InterfaceBoard board = InterfaceBoard::kEightChannel);
 
   const char* name() const noexcept override { return "model"; }
+  InterfaceBoard interfaceBoard() const noexcept override { return core_.interfaceBoard(); }
+  void setSwitches(std::uint16_t switches) override { switches_ = switches & model::kSwitchMask; }
   std::uint64_t cycle() const noexcept override { return cycle_; }
   void advanceTo(std::uint64_t target) override;
   using BoardStepper::exchange;
@@ -49,7 +53,7 @@ class ModelBoard final : public BoardStepper {
   /// Skipping on (default) or off (every cycle stepped; for the equivalence test).
   void setSkipping(bool on) noexcept { skipping_ = on; }
   /// Channel-cycles evaluated one edge at a time (model::EncBank::evaluatedChannelCycles); the
-  /// rest of the 8 x cycle() channel-cycles were taken in closed form.
+  /// rest of the channels x cycle() channel-cycles were taken in closed form.
   std::uint64_t evaluatedChannelCycles() const noexcept { return bank_.evaluatedChannelCycles(); }
 
   const model::BoardCore& core() const noexcept { return core_; }
@@ -65,8 +69,8 @@ class ModelBoard final : public BoardStepper {
   model::EncBank bank_;
   plant::LineSource* lines_;
   std::uint64_t cycle_ = 0;
-  std::array<plant::Lines, 2>
-      sync_{};  // the raw lines one and two cycles ago (DIGIN's synchronizer)
+  std::uint16_t switches_ = 0;  // the QLA's switch lines (model::kSwitchMask)
+  std::array<std::uint32_t, 2> sync_{};  // raw DIGIN one and two cycles ago (its synchronizer)
   bool skipping_ = true;
   model::PromIf prom_;
   std::deque<model::PromWrite> prom_pending_;

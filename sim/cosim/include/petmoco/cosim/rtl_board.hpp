@@ -8,15 +8,18 @@
 
 #include "petmoco/cosim/board_stepper.hpp"
 #include "petmoco/m25p16/m25p16.hpp"
+#include "petmoco/rtl/board_core_qla_sim.hpp"
 #include "petmoco/rtl/board_core_sim.hpp"
 
 namespace petmoco::cosim {
 
-/// rtl::BoardCoreSim (the Verilated board_core) with its encoder inputs driven from the lines and
-/// an M25P16 flash model on its PROM pins (docs/prom.md).
+/// A Verilated board_core in its driver (`Sim`: rtl::BoardCoreSim, the 8-channel build, or
+/// rtl::BoardCoreQlaSim, the QLA build) with its encoder inputs driven from the lines and an
+/// M25P16 flash model on its PROM pins (docs/prom.md).
 /// advanceTo() asks the source how long the lines hold and runs each stretch of constant lines
 /// with runConstant(): the place for a harness that can advance quiet cycles in one evaluation.
-class RtlBoard final : public BoardStepper {
+template <class Sim>
+class BasicRtlBoard final : public BoardStepper {
  public:
   /// Cycles a frame may take before the core counts as wedged (a 1518-byte frame in and out is
   /// about 3100 cycles).
@@ -25,17 +28,19 @@ class RtlBoard final : public BoardStepper {
   /// `seed` randomizes the RTL's power-up register state; `prom_timing` is the flash's (the
   /// datasheet's typical program/erase times by default). @throws ConfigError if board_id is not
   /// 0..15.
-  RtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed = 1,
-           m25p16::Timing prom_timing = {});
+  BasicRtlBoard(int board_id, plant::LineSource& lines, std::uint32_t seed = 1,
+                m25p16::Timing prom_timing = {});
 
   const char* name() const noexcept override { return "rtl"; }
+  InterfaceBoard interfaceBoard() const noexcept override;
+  void setSwitches(std::uint16_t switches) override;
   std::uint64_t cycle() const noexcept override { return sim_.cycle() - cycle0_; }
   void advanceTo(std::uint64_t target) override;
   using BoardStepper::exchange;
   bool exchange(const std::uint8_t* frame, std::size_t len,
                 std::vector<CoreFrame>& replies) override;
 
-  rtl::BoardCoreSim& sim() noexcept { return sim_; }
+  Sim& sim() noexcept { return sim_; }
   /// The configuration flash on the core's PROM pins (erased at construction).
   m25p16::M25p16& prom() noexcept { return prom_; }
 
@@ -46,11 +51,19 @@ class RtlBoard final : public BoardStepper {
   /// One core cycle, then the flash sees the PROM pins (when they changed) and drives MISO.
   void tick();
 
-  rtl::BoardCoreSim sim_;
+  Sim sim_;
   m25p16::M25p16 prom_;
   bool prom_cs_n_ = true, prom_sclk_ = false, prom_mosi_ = false;
   plant::LineSource* lines_;
   std::uint64_t cycle0_;
 };
+
+/// The 8-channel build ("DQLA").
+using RtlBoard = BasicRtlBoard<rtl::BoardCoreSim>;
+/// The QLA build ("QLA1", 4 channels, the switches on sw_i).
+using RtlQlaBoard = BasicRtlBoard<rtl::BoardCoreQlaSim>;
+
+extern template class BasicRtlBoard<rtl::BoardCoreSim>;
+extern template class BasicRtlBoard<rtl::BoardCoreQlaSim>;
 
 }  // namespace petmoco::cosim

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "petmoco/model/enc_bank.hpp"
+#include "petmoco/model/interface_board.hpp"
 #include "petmoco/model/prom_if.hpp"
 #include "petmoco/proto/registers.hpp"
 
@@ -72,6 +73,8 @@ inline constexpr std::uint32_t kIpUnassigned = 0xFFFFFFFFu;
 inline constexpr std::uint16_t kTimeoutReset = 0x1680;  ///< TIMEOUT reset value (30 ms)
 inline constexpr std::uint8_t kPhyGapCountReset = 5;    ///< PHY register 1 at reset
 inline constexpr std::size_t kRtBlockQuadlets = 60;     ///< the real-time block (8 channels)
+/// The QLA build's real-time block: the Rev 7 block of 4 channels, then 4 INDEX_LATCH quadlets.
+inline constexpr std::size_t kRtBlockQuadletsQla = 32;
 inline constexpr int kHubEntryQuadlets = 29;            ///< Rev 7 hub entry: seq + 28 quadlets
 
 /// What the harness knows about the cycle in which a frame is decided.
@@ -81,7 +84,9 @@ struct CoreContext {
   /// The encoder bank model in the decision cycle's state; only read (see the file comment).
   /// nullptr: channel registers and the encoder fields of the real-time block read 0.
   EncBank* enc = nullptr;
-  std::uint32_t digin = 0;  ///< DIGIN value in the decision cycle (returned as given)
+  /// DIGIN value in the decision cycle (returned as given; model::diginOf gives the layout of
+  /// each interface board from the lines and switches)
+  std::uint32_t digin = 0;
   /// The PROM interface model in the decision cycle's state; only read (registers 8/9 and the PROM
   /// space 0x2000 show PromIf::peek). nullptr: they read 0.
   const PromIf* prom = nullptr;
@@ -125,9 +130,11 @@ void applyEncWrite(EncBank& bank, const EncWrite& w, std::uint32_t a = 0, std::u
 /// The board core, frame by frame.
 class BoardCore {
  public:
-  /// State after a reset that ended at cycle 0.
+  /// State after a reset that ended at cycle 0, for the firmware built for `board`
+  /// (docs/board_top.md, "Interface board": the 8-channel build "DQLA", or the QLA build "QLA1"
+  /// with 4 channels, the Rev 7 QLA block and 5-quadlet real-time writes).
   /// @throws petmoco::ConfigError if board_id is outside 0..15.
-  explicit BoardCore(int board_id);
+  explicit BoardCore(int board_id, InterfaceBoard board = InterfaceBoard::kEightChannel);
 
   /// Every register and counter to its reset value. `cycle` plays the role of the decision cycle of
   /// a previous write and real-time read: the first real-time read at decision cycle d reports a
@@ -151,6 +158,8 @@ class BoardCore {
   std::uint8_t ampEnables(std::uint64_t cycle) const;  ///< [3:0], forced 0 while timed out
   std::uint16_t timeout() const { return timeout_; }
   int boardId() const { return board_id_; }
+  InterfaceBoard interfaceBoard() const { return board_; }
+  int numChannels() const { return num_enc_; }
 
  private:
   struct Rx;
@@ -176,6 +185,8 @@ class BoardCore {
   void finishReply(const Rx& rx, const std::uint8_t* payload, std::size_t size, CoreResult& res);
 
   int board_id_;
+  InterfaceBoard board_;
+  int num_enc_;  ///< model::numChannels(board_)
   std::array<std::uint8_t, 6> mac_;
   std::uint32_t ip_ = kIpUnassigned;
   std::uint32_t phyctrl_ = 0;
