@@ -70,9 +70,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"rtl", "model", "ref"}))
       ->capture_default_str();
   std::string interface_board = "8ch";
-  app.add_option("--interface-board", interface_board,
-                 "Firmware build for the interface board: 8ch (petmoco's 8-channel board, answers "
-                 "\"DQLA\") or qla (a dVRK QLA: 4 channels, answers \"QLA1\", the switches in DIGIN)")
+  app.add_option(
+         "--interface-board", interface_board,
+         "Firmware build for the interface board: 8ch (petmoco's 8-channel board, answers "
+         "\"DQLA\") or qla (a dVRK QLA: 4 channels, answers \"QLA1\", the switches in DIGIN)")
       ->check(CLI::IsMember({"8ch", "qla"}))
       ->capture_default_str();
   std::string switches = "0x000";
@@ -194,10 +195,9 @@ int main(int argc, char** argv) {
                   vb.backendName(), petmoco::model::interfaceBoardName(cfg.interface_board),
                   vb.bindIp().c_str(), vb.port());
     } else {
-      std::printf("petmoco-vboard: board %d (%s, %s) listening on %s:%u and %s:%u\n",
-                  cfg.board_id, vb.backendName(),
-                  petmoco::model::interfaceBoardName(cfg.interface_board), vb.bindIp().c_str(),
-                  vb.port(), vb.broadcastIp().c_str(), vb.port());
+      std::printf("petmoco-vboard: board %d (%s, %s) listening on %s:%u and %s:%u\n", cfg.board_id,
+                  vb.backendName(), petmoco::model::interfaceBoardName(cfg.interface_board),
+                  vb.bindIp().c_str(), vb.port(), vb.broadcastIp().c_str(), vb.port());
     }
     std::fflush(stdout);
     vb.run(g_stop);

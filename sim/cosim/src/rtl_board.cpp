@@ -74,7 +74,7 @@ void BasicRtlBoard<Sim>::advanceTo(std::uint64_t target) {
 
 template <class Sim>
 bool BasicRtlBoard<Sim>::exchange(const std::uint8_t* frame, std::size_t len,
-                        std::vector<CoreFrame>& replies) {
+                                  std::vector<CoreFrame>& replies) {
   sim_.send(std::vector<std::uint8_t>(frame, frame + len));
   bool idle = false;
   std::uint64_t hold_end = cycle();  // the lines driven hold before this cycle

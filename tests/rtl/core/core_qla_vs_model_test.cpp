@@ -26,7 +26,8 @@ using Mask = std::vector<std::pair<std::size_t, std::size_t>>;
 /// Big-endian quadlet k of a block reply's data (UDP reply: payload at 42, data at 42 + 20).
 std::uint32_t replyQuadlet(const std::vector<std::uint8_t>& r, std::size_t k) {
   const std::size_t at = 42 + 20 + 4 * k;
-  return static_cast<std::uint32_t>(r.at(at)) << 24 | static_cast<std::uint32_t>(r.at(at + 1)) << 16 |
+  return static_cast<std::uint32_t>(r.at(at)) << 24 |
+         static_cast<std::uint32_t>(r.at(at + 1)) << 16 |
          static_cast<std::uint32_t>(r.at(at + 2)) << 8 | r.at(at + 3);
 }
 
@@ -218,9 +219,9 @@ TEST_F(QlaCoreVsModel, RandomizedFramesAndLinesAgree) {
     }
     return h.compareReplies(what);
   };
-  static constexpr std::uint16_t kReads[] = {0,    1,    2,    3,    4,    7,    10,     11,
-                                             12,   15,   0x14, 0x15, 0x16, 0x17, 0x19,   0x1A,
-                                             0x1B, 0x1C, 0x25, 0x36, 0x47, 0x45, 0x54,   0x55,
+  static constexpr std::uint16_t kReads[] = {0,    1,    2,    3,      4,      7,      10,    11,
+                                             12,   15,   0x14, 0x15,   0x16,   0x17,   0x19,  0x1A,
+                                             0x1B, 0x1C, 0x25, 0x36,   0x47,   0x45,   0x54,  0x55,
                                              0x85, 0x08, 0x09, 0x2000, 0x1800, 0x4100, 0x4102};
   const std::uint64_t n = randomizedFrames();
   std::uint64_t seq = 1;
@@ -266,8 +267,9 @@ TEST_F(QlaCoreVsModel, RandomizedFramesAndLinesAgree) {
     switch (pick(8)) {
       case 0:
       case 1:  // real-time read, lines moving
-        h.send(viaUdp(kBoard, blockReadReq(fw, 0, 4 * static_cast<std::size_t>(
-                                                       pick(3) ? 28 : 1 + pick(40)))));
+        h.send(
+            viaUdp(kBoard,
+                   blockReadReq(fw, 0, 4 * static_cast<std::size_t>(pick(3) ? 28 : 1 + pick(40)))));
         ASSERT_TRUE(settleMoving("real-time read")) << i;
         break;
       case 2: {  // quadlet or block read of a register, lines held
@@ -287,7 +289,9 @@ TEST_F(QlaCoreVsModel, RandomizedFramesAndLinesAgree) {
       }
       case 3: {  // STATUS, preload or PHYCTRL writes
         const std::uint32_t v = static_cast<std::uint32_t>(rng());
-        const std::uint16_t addr = pick(2) ? 0 : pick(2) ? static_cast<std::uint16_t>(0x14 + 16 * pick(5)) : 1;
+        const std::uint16_t addr = pick(2)   ? 0
+                                   : pick(2) ? static_cast<std::uint16_t>(0x14 + 16 * pick(5))
+                                             : 1;
         h.send(viaUdp(kBoard, quadWriteReq(fw, addr, addr == 0 ? (v & 0x000F0F0Fu) : v)));
         ASSERT_TRUE(settle("quadlet write")) << i;
         break;
@@ -295,8 +299,8 @@ TEST_F(QlaCoreVsModel, RandomizedFramesAndLinesAgree) {
       case 4: {  // real-time write: 5 quadlets (the QLA layout), a broadcast of groups, or 9
         std::vector<std::uint32_t> q(pick(4) == 0 ? 9 : 5);
         for (std::size_t k = 0; k + 1 < q.size(); ++k) {
-          q[k] = proto::makeDacQuadlet(pick(2) != 0, false, kBoard,
-                                       static_cast<std::uint16_t>(rng()));
+          q[k] =
+              proto::makeDacQuadlet(pick(2) != 0, false, kBoard, static_cast<std::uint16_t>(rng()));
           if (q.size() == 9) q[k] = static_cast<std::uint32_t>(pick(2)) << 29 | pick(2) << 28;
         }
         q.back() = static_cast<std::uint32_t>(rng()) & 0x000F0F0Fu;
@@ -315,10 +319,12 @@ TEST_F(QlaCoreVsModel, RandomizedFramesAndLinesAgree) {
         Fw bq = fw;
         bq.node = 0x3F;
         const std::uint32_t mask = static_cast<std::uint32_t>(rng()) & 0xFFFFu;
-        h.send(viaUdp(kBoard, quadWriteReq(bq, 0x1800, static_cast<std::uint32_t>(seq++ << 16) | mask)));
+        h.send(viaUdp(kBoard,
+                      quadWriteReq(bq, 0x1800, static_cast<std::uint32_t>(seq++ << 16) | mask)));
         ASSERT_TRUE(settleMoving("broadcast query")) << i;
         nextTl();
-        h.send(viaUdp(kBoard, blockReadReq(fw, 0x1000, 4 * static_cast<std::size_t>(1 + pick(120)))));
+        h.send(
+            viaUdp(kBoard, blockReadReq(fw, 0x1000, 4 * static_cast<std::size_t>(1 + pick(120)))));
         ASSERT_TRUE(settle("hub read")) << i;
         break;
       }

@@ -62,7 +62,8 @@ inline std::vector<std::uint8_t> bread(std::uint8_t flags, std::uint8_t node, st
 }
 /// BWRITE: q3 = nbytes << 16, the header CRC, the data quadlets and their CRC.
 inline std::vector<std::uint8_t> bwrite(std::uint8_t flags, std::uint8_t node, std::uint8_t tl,
-                                        std::uint32_t addr, const std::vector<std::uint32_t>& data) {
+                                        std::uint32_t addr,
+                                        const std::vector<std::uint32_t>& data) {
   const std::uint32_t len = static_cast<std::uint32_t>(4 * data.size()) << 16;
   std::vector<std::uint8_t> d = request(flags, node, tl, 1, addr, &len);
   std::vector<std::uint8_t> payload;

@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <cstdint>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -151,7 +151,6 @@ class StockTools : public ::testing::TestWithParam<Param> {
   std::uint16_t port_ = 0;
 
  public:
-
   void quadBlockQlacommandAndFpgatest();
   void broadcastRead();
   void qladispCyclesAmplifierPathsAndWatchdog();
@@ -326,7 +325,7 @@ void StockTools::broadcastRead() {
     const bool seq_ok = (q[0] >> 16) == seq;
     const std::uint32_t* blk = q.data() + 1;
     const bool nonzero = blk[0] != 0 && blk[2] != 0;  // else "invalid block"
-    const bool four_axes = (blk[1] >> 28) == 4;        // Rev < 8
+    const bool four_axes = (blk[1] >> 28) == 4;       // Rev < 8
     const bool id_ok = ((blk[1] >> 24) & 0xFu) == kBoard;
     EXPECT_TRUE(seq_ok) << seq;
     EXPECT_TRUE(id_ok);
@@ -345,13 +344,12 @@ TEST(VboardInterfaceBoard, HelpStatesTheDefaultAndBadValuesAreUsageErrors) {
     const std::string& out = vb.out();
     const auto at = out.find("--interface-board");
     ASSERT_NE(at, std::string::npos) << out;
-    EXPECT_NE(out.find("[8ch]", at), std::string::npos) << "the default, 8ch, in --help: " << out;
+    EXPECT_NE(out.find("=8ch", at), std::string::npos) << "the default, 8ch, in --help: " << out;
     EXPECT_NE(out.find("--switches"), std::string::npos) << out;
   }
-  for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"--interface-board", "dqla"},
-        std::vector<std::string>{"--switches", "0x1000"},
-        std::vector<std::string>{"--switches", "12g"}}) {
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--interface-board", "dqla"},
+                                              std::vector<std::string>{"--switches", "0x1000"},
+                                              std::vector<std::string>{"--switches", "12g"}}) {
     VboardProcess vb(bad);
     EXPECT_EQ(vb.finish(false), 2) << bad[0] << " " << bad[1] << ": " << vb.err();
   }

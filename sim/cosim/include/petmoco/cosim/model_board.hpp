@@ -69,7 +69,7 @@ class ModelBoard final : public BoardStepper {
   model::EncBank bank_;
   plant::LineSource* lines_;
   std::uint64_t cycle_ = 0;
-  std::uint16_t switches_ = 0;  // the QLA's switch lines (model::kSwitchMask)
+  std::uint16_t switches_ = 0;           // the QLA's switch lines (model::kSwitchMask)
   std::array<std::uint32_t, 2> sync_{};  // raw DIGIN one and two cycles ago (its synchronizer)
   bool skipping_ = true;
   model::PromIf prom_;

@@ -75,7 +75,7 @@ inline constexpr std::uint8_t kPhyGapCountReset = 5;    ///< PHY register 1 at r
 inline constexpr std::size_t kRtBlockQuadlets = 60;     ///< the real-time block (8 channels)
 /// The QLA build's real-time block: the Rev 7 block of 4 channels, then 4 INDEX_LATCH quadlets.
 inline constexpr std::size_t kRtBlockQuadletsQla = 32;
-inline constexpr int kHubEntryQuadlets = 29;            ///< Rev 7 hub entry: seq + 28 quadlets
+inline constexpr int kHubEntryQuadlets = 29;  ///< Rev 7 hub entry: seq + 28 quadlets
 
 /// What the harness knows about the cycle in which a frame is decided.
 struct CoreContext {

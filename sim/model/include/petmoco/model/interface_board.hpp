@@ -28,8 +28,7 @@ constexpr int numChannels(InterfaceBoard board) noexcept {
 }
 /// VERSION (board register 4): "QLA1" or "DQLA".
 constexpr std::uint32_t hardwareVersion(InterfaceBoard board) noexcept {
-  return board == InterfaceBoard::kQla ? proto::kHardwareVersionQla1
-                                       : proto::kHardwareVersionDqla;
+  return board == InterfaceBoard::kQla ? proto::kHardwareVersionQla1 : proto::kHardwareVersionDqla;
 }
 
 /// The QLA's home and limit switch lines as the core's sw_i sees them: bits [3:0] home,

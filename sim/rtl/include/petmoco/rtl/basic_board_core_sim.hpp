@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Drives a Verilated board core (either build: board_core_sim.hpp, board_core_qla_sim.hpp): frames in on the receive stream (optionally with idle beats),
-// replies collected from the transmit stream (optionally with back-pressure), one sysclk cycle per
-// tick, with the cycle of every beat recorded for timing checks; and quiet stretches run with
-// quiet-cycle skipping (runQuiet, docs/rtl.md "Skipping quiet cycles").
+// Drives a Verilated board core (either build: board_core_sim.hpp, board_core_qla_sim.hpp):
+// frames in on the receive stream (optionally with idle beats), replies collected from the
+// transmit stream (optionally with back-pressure), one sysclk cycle per tick, with the cycle of
+// every beat recorded for timing checks; and quiet stretches run with quiet-cycle skipping
+// (runQuiet, docs/rtl.md "Skipping quiet cycles").
 #pragma once
 
 #include <algorithm>
