@@ -57,7 +57,11 @@ class C3dFile {
 
   std::size_t size() const { return bytes_.size(); }
   std::uint8_t u8(std::size_t at) const { return bytes_[at]; }
-  std::int8_t i8(std::size_t at) const { return static_cast<std::int8_t>(bytes_[at]); }
+  /// A signed byte (two's complement), as a number.
+  int i8(std::size_t at) const {
+    const int b = bytes_[at];
+    return b < 128 ? b : b - 256;
+  }
 
   std::uint16_t u16(std::size_t at) const {
     const unsigned a = bytes_[at];
