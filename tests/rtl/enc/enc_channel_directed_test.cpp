@@ -164,6 +164,30 @@ TEST(EncChannel, IndexLatchesCountAndHomingPreloads) {
   EXPECT_EQ(ch.top().index_latch_o, (2u << 28) | (1u << 25) | 0x000101u);
 }
 
+// An INDEX_STATUS write with bit 0 (clear) clears the homed flag, the index count and valid flag
+// and the errors (docs/rtl.md section 4); bit 8 = 0 leaves homing disarmed.
+TEST(EncChannel, ClearAfterHomingClearsHomedAndTheIndexCount) {
+  Channel ch;
+  ch.top().ctrl_we_i = 1;
+  ch.top().ctrl_arm_i = 1;
+  ch.hold(1);
+  ch.top().ctrl_we_i = 0;
+  ch.top().ctrl_arm_i = 0;
+  ch.moveTo(1);
+  ch.top().enc_i_i = 1;
+  ch.hold(40);
+  ch.top().enc_i_i = 0;
+  ch.hold(40);
+  ASSERT_EQ(ch.top().index_status_o & 0x31Fu, 0x211u);  // homed, disarmed, valid, one index
+  ch.top().ctrl_we_i = 1;
+  ch.top().ctrl_clear_i = 1;
+  ch.hold(1);
+  ch.top().ctrl_we_i = 0;
+  ch.top().ctrl_clear_i = 0;
+  ch.hold(2);
+  EXPECT_EQ(ch.top().index_status_o & 0x31Fu, 0u) << hex(ch.top().index_status_o);
+}
+
 // PERIOD (docs/rtl.md section 5) is the sum q1..q4 while it fits in 26 bits; a sum above 0x3FFFFFF
 // sets the overflow bit [31] and saturates the value. Exactly 0x3FFFFFF still fits (no overflow);
 // one more cycle overflows. Random motion never hits the boundary: the four intervals are placed
