@@ -13,8 +13,9 @@ endif()
 set(PETMOCO_SANITIZE "" CACHE STRING
     "Comma-separated -fsanitize= list for every petmoco target (empty: none)")
 if(PETMOCO_SANITIZE)
+  # -g1 (line tables): the reports name file and line, at a fraction of -g's compile time.
   target_compile_options(petmoco_options INTERFACE -fsanitize=${PETMOCO_SANITIZE}
-                         -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   target_link_options(petmoco_options INTERFACE -fsanitize=${PETMOCO_SANITIZE})
 endif()
 # compile_commands.json in the build folder, for tools/tidy.sh (clang-tidy) and editors.

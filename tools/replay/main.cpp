@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -140,17 +141,26 @@ int main(int argc, char** argv) {
 
     const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
     const auto steps = static_cast<std::size_t>(std::llround(duration_s * rate_hz));
+    const auto steps_per_flush = static_cast<std::size_t>(std::llround(0.1 * rate_hz));
     petmoco::rt::PeriodicTask task(clock, period_ns);
     std::size_t k = 0;
     const std::int64_t t0 = clock.nowNs() + period_ns;  // the first deadline
     std::atomic<bool> done{false};
+    bool log_failed = false;
     task.run(
         [&](std::int64_t deadline) {
-          // The step of this deadline (a late cycle skips steps rather than slowing the replay).
+          // The step of this deadline (a late cycle skips steps rather than slowing the replay;
+          // one later than the stale limit stops it, HeadReplayStop::kLoopStall).
           k = static_cast<std::size_t>((deadline - t0 + period_ns / 2) / period_ns);
           if (g_stop.load() || k >= steps || loop.stopped()) return false;
           const petmoco::app::HeadReplayStep& s = loop.runOnce(io, k, deadline - t0);
-          if (log) petmoco::app::logReplay(*log, s);  // 60 rows/s, not a real-time path
+          // 60 rows/s, not a real-time path: every row checked and flushed every 0.1 s, so that
+          // a full disk stops the robot at once instead of showing at close.
+          if (log && (!petmoco::app::logReplay(*log, s) ||
+                      (k % std::max<std::size_t>(1, steps_per_flush) == 0 && !log->flush()))) {
+            log_failed = true;
+            return false;
+          }
           if (!quiet && k % static_cast<std::size_t>(rate_hz) == 0) {
             std::fprintf(stderr, "petmoco-replay: %.0f / %.1f s\n",
                          static_cast<double>(k) / rate_hz, duration_s);
@@ -163,12 +173,17 @@ int main(int argc, char** argv) {
     stop.kind = petmoco::control::RobotCommand::Kind::kStop;
     stop.acceleration_m_s2 = loop_cfg.stop_acceleration_m_s2;
     const bool sent = io.send(stop);
-    if (log) log->close();
+    std::string stopped;
+    if (log_failed) {
+      stopped = ", STOPPED: log write failed";
+    } else if (loop.stopped()) {
+      stopped = std::string(", STOPPED: ") + petmoco::app::toString(loop.stopReason());
+    }
     std::fprintf(stderr, "petmoco-replay: %zu steps, %llu packets, %llu missed cycles%s\n", k,
                  static_cast<unsigned long long>(client.stats().packets),
-                 static_cast<unsigned long long>(client.stats().missed_cycles),
-                 loop.stopped() ? ", STOPPED: the robot's stream went stale" : "");
+                 static_cast<unsigned long long>(client.stats().missed_cycles), stopped.c_str());
     if (!sent) throw petmoco::NetworkError("the final stopl could not be sent");
+    if (log) log->close();  // throws, naming the file, if a write failed
     return loop.stopped() ? 1 : 0;
   });
 }

@@ -173,6 +173,10 @@ int main(int argc, char** argv) {
         if (!log_dir.empty()) std::filesystem::create_directories(log_dir);
         const petmoco::track::SimSummary s = petmoco::track::runSimulation(sim, g_stop);
         printSummary(s, sim.lab, sim.skip_s);
+        if (!s.log_error.empty()) {
+          std::cerr << "petmoco-track: " << s.log_error << "\n";
+          return 1;
+        }
         return s.stopped && !g_stop.load() ? 1 : 0;
       }
       if (board_ip.empty() || robot_ip.empty()) {

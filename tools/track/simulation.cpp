@@ -48,6 +48,7 @@ class Observer final : public cosim::LabObserver {
   void onReplay(const app::HeadReplayStep& st) override {
     if (logger_) logger_->onReplay(st);
   }
+  std::uint64_t rowsLost() const override { return logger_ ? logger_->rowsLost() : 0; }
   bool onMillisecond(std::int64_t t_ns) override {
     if (o_.progress && t_ns % 1'000'000'000 == 0) {
       std::fprintf(stderr, "petmoco-track: %.0f / %.1f s simulated\n",
@@ -55,14 +56,21 @@ class Observer final : public cosim::LabObserver {
     }
     return true;
   }
-  void finish() {
-    if (logger_) logger_->close();
+  /// Closes the log; returns why it failed (empty if it did not).
+  std::string finish() {
+    std::string log_error;
+    try {
+      if (logger_) logger_->close();
+    } catch (const Error& e) {
+      log_error = e.what();
+    }
     if (n_ > 0) {
       const auto n = static_cast<double>(n_);
       s_.xy_mean_mm = sum_xy_ / n;
       s_.xyz_mean_mm = sum_xyz_ / n;
       s_.rotation_mean_deg = sum_rot_ / n;
     }
+    return log_error;
   }
 
  private:
@@ -98,7 +106,7 @@ SimSummary runSimulation(SimOptions o, const std::atomic<bool>& stop) {
   cosim::Lab lab(o.lab);
   Observer obs(o, s, duration);
   lab.run(duration, &obs, &stop);
-  obs.finish();
+  s.log_error = obs.finish();
   s.stats = lab.stats();
   s.stopped = lab.ur5Loop().stopped();
   s.first_stop = lab.ur5Loop().safety().firstStop();

@@ -27,10 +27,13 @@ struct SimSummary {
   double rotation_mean_deg = 0.0, rotation_max_deg = 0.0;
   bool stopped = false;
   control::SafetyEvent first_stop;
+  /// Why the log failed (a write, the flush or the close), empty if it did not. A failed write
+  /// latches the stop kLogFailed during the run; the run then exits 1.
+  std::string log_error;
 };
 
 /// Runs the lab until the duration or `stop` (then the UR5 loop latches an operator stop and the
-/// run ends after it). @throws petmoco::Error from the set-up and the logs.
+/// run ends after it). @throws petmoco::Error from the set-up and from creating the logs.
 SimSummary runSimulation(SimOptions options, const std::atomic<bool>& stop);
 
 }  // namespace petmoco::track

@@ -4,6 +4,20 @@
 
 namespace petmoco::app {
 
+const char* toString(HeadReplayStop reason) noexcept {
+  switch (reason) {
+    case HeadReplayStop::kNone:
+      return "none";
+    case HeadReplayStop::kRobotStateStale:
+      return "the robot's stream went stale";
+    case HeadReplayStop::kLoopStall:
+      return "the replay loop stalled";
+    case HeadReplayStop::kNonFiniteCommand:
+      return "non-finite command";
+  }
+  return "?";
+}
+
 HeadReplayLoop::HeadReplayLoop(const control::HeadReplayController& controller,
                                HeadReplayLoopConfig config) noexcept
     : controller_(&controller), config_(config) {}
@@ -13,6 +27,15 @@ const HeadReplayStep& HeadReplayLoop::runOnce(control::RobotIo& robot, std::size
   HeadReplayStep& s = step_;
   s.t_ns = now_ns;
   s.step = k;
+  // A step far later than its period: the process was stopped or starved. The state that arrives
+  // now is fresh, but the replay has jumped ahead in the trajectory; stop before using it.
+  const auto period_ns = static_cast<std::int64_t>(controller_->config().period_s * 1e9);
+  if (stopped_ == HeadReplayStop::kNone && have_step_ &&
+      now_ns - last_step_ns_ > period_ns + config_.stale_ns) {
+    stopped_ = HeadReplayStop::kLoopStall;
+  }
+  last_step_ns_ = now_ns;
+  have_step_ = true;
   s.fresh = robot.waitForState(state_, 0);
   if (s.fresh) {
     have_state_ = true;
@@ -25,8 +48,10 @@ const HeadReplayStep& HeadReplayLoop::runOnce(control::RobotIo& robot, std::size
     s.command = control::RobotCommand{};
     return s;
   }
-  if (!stopped_ && now_ns - last_fresh_ns_ > config_.stale_ns) stopped_ = true;
-  if (stopped_) {
+  if (stopped_ == HeadReplayStop::kNone && now_ns - last_fresh_ns_ > config_.stale_ns) {
+    stopped_ = HeadReplayStop::kRobotStateStale;
+  }
+  if (stopped()) {
     s.command.kind = control::RobotCommand::Kind::kStop;
     s.command.twist.setZero();
     s.command.acceleration_m_s2 = config_.stop_acceleration_m_s2;
@@ -38,7 +63,7 @@ const HeadReplayStep& HeadReplayLoop::runOnce(control::RobotIo& robot, std::size
     s.command.acceleration_m_s2 = config_.speedl_acceleration_m_s2;
     s.command.time_s = config_.speedl_time_s;
     if (!s.command.twist.allFinite()) {
-      stopped_ = true;
+      stopped_ = HeadReplayStop::kNonFiniteCommand;
       s.command.kind = control::RobotCommand::Kind::kStop;
       s.command.twist.setZero();
       s.command.acceleration_m_s2 = config_.stop_acceleration_m_s2;

@@ -486,6 +486,12 @@ void Lab::ur5Event(std::uint64_t cycle, LabObserver* observer) {
     ur5_loop_->requestStop(clock_.nowNs());
     stop_requested_ = false;
   }
+  if (observer != nullptr && !ur5_loop_->stopped()) {
+    if (const std::uint64_t lost = observer->rowsLost(); lost > 0) {
+      ur5_loop_->reportStop(control::SafetyEvent{clock_.nowNs(), control::SafetyReason::kLogFailed,
+                                                 static_cast<double>(lost), 0.0});
+    }
+  }
   ur5_loop_->runOnce(*ur5_gate_, box_, clock_, 0);
   ++stats_.ur5_cycles;
   if (observer != nullptr) {

@@ -12,9 +12,29 @@ LabLogger::LabLogger(const std::string& dir, const kin::StringPlatform& platform
       replay_(dir + "/replay.csv", app::replayLogHeader()),
       truth_(dir + "/truth.csv", app::truthLogHeader()) {}
 
+namespace {
+constexpr std::int64_t kFlushPeriodNs = 100'000'000;  // as petmoco-track's hardware log
+}  // namespace
+
+void LabLogger::count(bool written) {
+  if (!written) ++lost_;
+}
+
+void LabLogger::flushAt(std::int64_t t_ns) {
+  if (t_ns < next_flush_ns_) return;
+  next_flush_ns_ = t_ns + kFlushPeriodNs;
+  for (app::CsvFile* f : {&encoder_, &ur5_, &ur3_, &replay_, &truth_}) {
+    // A file that fails here has lost what was buffered (its rows were counted as written).
+    if (f->ok() && !f->flush()) ++lost_;
+  }
+}
+
 void LabLogger::onEncoder(const EncoderRecord& r) {
-  app::logEncoder(encoder_, r.t_ns, r.read_ok, *r.sample, *r.measurement, cpm_);
-  app::logTruth(truth_, r.t_ns, r.truth, r.truth_twist, r.truth_lengths);
+  const bool e = app::logEncoder(encoder_, r.t_ns, r.read_ok, *r.sample, *r.measurement, cpm_);
+  const bool t = app::logTruth(truth_, r.t_ns, r.truth, r.truth_twist, r.truth_lengths);
+  count(e);
+  count(t);
+  flushAt(r.t_ns);
 }
 
 void LabLogger::onUr5(const Ur5Record& r) {
@@ -22,7 +42,7 @@ void LabLogger::onUr5(const Ur5Record& r) {
   app::UrRobotIo::convert(*r.state, s);
   s.t_ns = r.t_ns;
   s.sequence = r.cycle->robot_sequence;
-  app::logUr5(ur5_, *r.cycle, s, r.sent);
+  count(app::logUr5(ur5_, *r.cycle, s, r.sent));
 }
 
 void LabLogger::onUr3(const Ur3Record& r) {
@@ -30,10 +50,10 @@ void LabLogger::onUr3(const Ur3Record& r) {
   app::UrRobotIo::convert(*r.state, s);
   s.t_ns = r.t_ns;
   s.sequence = ++ur3_seq_;
-  app::logRobot(ur3_, r.t_ns, s);
+  count(app::logRobot(ur3_, r.t_ns, s));
 }
 
-void LabLogger::onReplay(const app::HeadReplayStep& s) { app::logReplay(replay_, s); }
+void LabLogger::onReplay(const app::HeadReplayStep& s) { count(app::logReplay(replay_, s)); }
 
 void LabLogger::close() {
   for (app::CsvFile* f : {&encoder_, &ur5_, &ur3_, &replay_, &truth_}) f->close();

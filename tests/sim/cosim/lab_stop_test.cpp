@@ -2,12 +2,20 @@
 // The lab (petmoco-track --simulate) runs the application's own safety chain: the plausibility
 // monitor trips inside its UR5 loop, the stop latches for the rest of the run although the cause
 // goes away, and the UR5 that was moving comes to rest. Also: the head trajectory's own rate is
-// the replay's rate (not a fixed 60 Hz).
+// the replay's rate (not a fixed 60 Hz). And a log that fails mid-run latches the log stop at
+// once, as on hardware.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "petmoco/cosim/lab.hpp"
+#include "petmoco/cosim/lab_logger.hpp"
+#include "petmoco/error.hpp"
 #include "petmoco/kin/pose.hpp"
 
 namespace petmoco::cosim {
@@ -128,6 +136,78 @@ TEST(LabSafety, TheTrajectorysRateIsTheReplayRate) {
     EXPECT_NEAR(obs.at_1_5_mm, 10.0, 2.0) << rate << " Hz";
     EXPECT_FALSE(lab.ur5Loop().stopped()) << rate << " Hz";
   }
+}
+
+/// The time (s, first column) of the last complete row of a CSV log, or -1.
+double lastRowTime(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    if (!in.eof()) last = line;  // a row cut by the size limit has no newline
+  }
+  return last.empty() ? -1.0 : std::stod(last.substr(0, last.find(',')));
+}
+
+/// Files of this process may not grow past `bytes` while it lives (SIGXFSZ ignored, so a write
+/// past the limit fails with EFBIG, as on a full disk).
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    getrlimit(RLIMIT_FSIZE, &saved_);
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit l = saved_;
+    l.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &l);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &saved_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit saved_{};
+  void (*old_handler_)(int) = nullptr;
+};
+
+TEST(LabSafety, ALogThatFailsMidRunLatchesTheLogStopWithinATenthOfASecond) {
+  // The log files may grow to 128 KiB: encoder.csv and truth.csv (1 kHz rows) reach it within
+  // the first second of a 3 s run. The first failed row or flush latches kLogFailed at the next
+  // UR5 cycle, as petmoco-track's hardware log does (rows written, then flushed every 0.1 s):
+  // the run is not recorded with holes while the robot keeps moving. (Before, the lab found the
+  // failure only at close, after the whole run, and never stopped.)
+  const std::string dir = std::string(PETMOCO_TEST_OUT) + "/log_fails_mid_run";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  LabConfig c;
+  c.head = sineHead(3.0, 60.0);
+  Lab lab(c);
+  control::SafetyEvent first;
+  bool stopped = false;
+  {
+    const FileSizeLimit limit(128 * 1024);
+    LabLogger log(dir, c.platform);
+    lab.run(3.0, &log);
+    first = lab.ur5Loop().safety().firstStop();
+    stopped = lab.ur5Loop().stopped();
+    EXPECT_GT(log.rowsLost(), 0u);
+    EXPECT_THROW(log.close(), ConfigError);
+  }
+  ASSERT_TRUE(stopped) << "the run went on with a failing log";
+  EXPECT_EQ(first.reason, control::SafetyReason::kLogFailed) << control::toString(first.reason);
+  // The first file to fail: the one whose rows end first.
+  double failed_at = 1e9;
+  for (const char* f : {"encoder.csv", "truth.csv", "ur5.csv", "ur3.csv", "replay.csv"}) {
+    const double t = lastRowTime(dir + "/" + f);
+    if (t >= 0.0) failed_at = std::min(failed_at, t);
+  }
+  ASSERT_LT(failed_at, 2.0) << "the limit was not reached early in the run";
+  const double stop_s = static_cast<double>(first.t_ns) * 1e-9;
+  // Within the 0.1 s flush period and one UR5 cycle of the last row that reached the file.
+  EXPECT_GT(stop_s, failed_at);
+  EXPECT_LE(stop_s, failed_at + 0.1 + 0.008 + 0.002) << "rows end at " << failed_at << " s";
 }
 
 }  // namespace

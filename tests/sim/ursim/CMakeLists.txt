@@ -22,11 +22,12 @@ petmoco_add_test(petmoco_test_sim_ursim_rtde_attack
 if(TARGET petmoco-ursim AND TARGET petmoco-ur)
   add_dependencies(petmoco_test_sim_ursim petmoco-ursim petmoco-ur)
 endif()
-# ursim under attack: the p99 packet gap to a well-behaved client must stay within 10 ms. A wall-clock
-# bound that a loaded or stalling machine breaks (it failed three attempts in a row inside the full
-# suite while passing alone), so it carries the label "timing", outside tools/test.sh's default run:
-# `ctest --test-dir build -L timing` (docs/safety.md, docs/testing.md).
+# ursim under attack: what holds on a loaded machine (the server's CPU per cycle, no stall of the
+# stream over 100 ms outside the machine's own stalls, the packet count, the attack's input handled
+# as documented), about 5 s in all, in the default run. SERIAL: it measures wall-clock gaps. The
+# p99 gap goal (<= 10 ms) is a figure of the benchmark petmoco_bench_ursim_attack
+# (bench/ur/attack_bench.cpp, docs/safety.md).
 petmoco_add_test(petmoco_test_sim_ursim_attack
   SOURCES attack_test.cpp
   LIBS petmoco::sim_ursim petmoco::host
-  LABELS timing SERIAL)
+  SERIAL)

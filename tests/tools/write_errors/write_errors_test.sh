@@ -42,6 +42,23 @@ if [ -n "${exe[petmoco-track]:-}" ]; then
   mkdir -p "$dir/track_log"
   ln -sf /dev/full "$dir/track_log/ur5.csv"
   expect_fail track.log_file "${exe[petmoco-track]}" --simulate --duration 0.5 -q --log "$dir/track_log"
+  # A log that fills up during the run (files limited to 256 KiB, SIGXFSZ ignored so that a write
+  # fails with EFBIG): the failed row latches the stop "log write failed" at once, as on hardware;
+  # the UR5 is stopped for the rest of the run (no speedl after the stop row), exit 1.
+  mkdir -p "$dir/track_fill"
+  expect_fail track.log_fills sh -c 'trap "" XFSZ; ulimit -f 256; exec "$0" --simulate --duration 3 -q --log "$1" >"$1.out"' \
+    "${exe[petmoco-track]}" "$dir/track_fill"
+  if ! grep -q "^stopped at .*: log write failed" "$dir/track_fill.out"; then
+    echo "FAIL track.log_fills: the run did not stop on the failed log"
+    cat "$dir/track_fill.out"
+    failures=$((failures + 1))
+  elif awk -F, '/log write failed$/ { stopped = 1 } stopped && /,speedl,/ { bad = 1 } END { exit !bad }' \
+      "$dir/track_fill/ur5.csv"; then
+    echo "FAIL track.log_fills: speedl after the log stop"
+    failures=$((failures + 1))
+  else
+    echo "ok   track.log_fills: $(grep '^stopped at' "$dir/track_fill.out")"
+  fi
 fi
 if [ -n "${exe[petmoco-ursim]:-}" ]; then
   expect_fail ursim.stdout sh -c '"$0" --rt-port 0 --dashboard-port 0 --duration-s 0.2 -q >/dev/full' \

@@ -17,9 +17,19 @@ struct HeadReplayLoopConfig {
   double speedl_acceleration_m_s2 = 10.0;  ///< speedl a (docs/ur.md: the ramp-lag model)
   double speedl_time_s = 2.0 / 60.0;       ///< speedl t: two steps, so one late step is bridged
   double stop_acceleration_m_s2 = 2.0;     ///< stopl a when the robot's stream goes stale
-  /// No new robot state for this long: stopl, and the loop stays stopped (latched).
+  /// No new robot state for this long, or a step later than one replay period plus this (the
+  /// process stalled): stopl, and the loop stays stopped (latched).
   std::int64_t stale_ns = 50'000'000;
 };
+
+/// Why the replay loop stopped (latched).
+enum class HeadReplayStop : std::uint8_t {
+  kNone,
+  kRobotStateStale,   ///< no new robot state within stale_ns
+  kLoopStall,         ///< the loop ran later than one period + stale_ns after its previous step
+  kNonFiniteCommand,  ///< the controller produced NaN or infinity
+};
+const char* toString(HeadReplayStop reason) noexcept;
 
 /// What one step did (the replay log's row).
 struct HeadReplayStep {
@@ -47,8 +57,11 @@ class HeadReplayLoop {
                                 std::int64_t now_ns) noexcept;
 
   const HeadReplayStep& last() const noexcept { return step_; }
-  /// The robot stream went stale (latched; the loop only sends stopl from then on).
-  bool stopped() const noexcept { return stopped_; }
+  /// A stop latched (the loop only sends stopl from then on): the robot's stream went stale, the
+  /// loop itself stalled (a step came more than one period + stale_ns after the previous one:
+  /// after a stall the replay would jump ahead in the trajectory) or the command was not finite.
+  bool stopped() const noexcept { return stopped_ != HeadReplayStop::kNone; }
+  HeadReplayStop stopReason() const noexcept { return stopped_; }
   const HeadReplayLoopConfig& config() const noexcept { return config_; }
 
  private:
@@ -58,7 +71,9 @@ class HeadReplayLoop {
   control::RobotState state_;
   bool have_state_ = false;
   std::int64_t last_fresh_ns_ = 0;
-  bool stopped_ = false;
+  std::int64_t last_step_ns_ = 0;
+  bool have_step_ = false;
+  HeadReplayStop stopped_ = HeadReplayStop::kNone;
 };
 
 }  // namespace petmoco::app

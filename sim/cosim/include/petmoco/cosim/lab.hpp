@@ -182,6 +182,10 @@ class LabObserver {
   virtual void onUr3(const Ur3Record&) {}
   /// After every simulated millisecond (progress reports; returning false stops the run).
   virtual bool onMillisecond(std::int64_t /*t_ns*/) { return true; }
+  /// Rows of the run's log that could not be written so far. Any loss latches the stop kLogFailed
+  /// in the UR5 loop at its next cycle (and again after a clear), as petmoco-track does on
+  /// hardware: a run is never recorded with holes.
+  virtual std::uint64_t rowsLost() const { return 0; }
 };
 
 /// Counters of a run.
