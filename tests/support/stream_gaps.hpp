@@ -127,7 +127,14 @@ inline StreamGaps measureUnderAttack(
     const std::function<void()>& at_start = {},
     std::chrono::milliseconds settle = std::chrono::milliseconds(100)) {
   std::atomic<bool> stop{false};
-  std::thread attacker([&] { attack(stop); });
+  std::thread attacker([&] {
+    // An attacker is another process at normal priority: not the SCHED_FIFO of a measuring
+    // client whose thread it was started from (a thread inherits its creator's policy), which
+    // would let it hold a CPU against the client.
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    attack(stop);
+  });
   std::this_thread::sleep_for(settle);
   if (at_start) at_start();
   StreamGaps r = measureStreamGaps(receive, window);

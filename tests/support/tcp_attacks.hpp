@@ -8,6 +8,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,18 +51,42 @@ inline void idleUntil(const std::atomic<bool>& stop) {
   while (!stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
-/// `mebibytes` MiB without a newline, then "\n" + `then` (a valid line after the junk).
+/// Ends the connection gracefully: our side's FIN, then what the server still sends is read and
+/// dropped until it closes too (at most `timeout`). A plain close with unread data would reset
+/// the connection, and the server would lose what it had not read yet.
+inline void closeGracefully(int fd, std::chrono::seconds timeout) {
+  ::shutdown(fd, SHUT_WR);
+  timeval tv{};
+  tv.tv_sec = static_cast<decltype(tv.tv_sec)>(timeout.count());
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  char buf[65536];
+  while (std::chrono::steady_clock::now() < end && ::recv(fd, buf, sizeof buf, 0) > 0) {
+  }
+  ::close(fd);
+}
+
+/// `mebibytes` MiB without a newline, then "\n" + `then` (a valid line after the junk), then
+/// the connection is held until `stop`. With `complete`, all of it is sent even if `stop` comes
+/// first and the connection is closed only once the server has read all of it and closed its
+/// side (so that what the server made of the line after the junk can be checked).
 inline void sendLongLine(std::uint16_t port, int mebibytes, const std::string& then,
-                         const std::atomic<bool>& stop) {
+                         const std::atomic<bool>& stop, bool complete = false) {
   const int fd = connectLoopback(port);
   if (fd < 0) return;
+  const std::atomic<bool> never{false};
+  const std::atomic<bool>& send_stop = complete ? never : stop;
   const std::string chunk(1 << 20, 'x');
-  for (int k = 0; k < mebibytes && sendAll(fd, chunk.data(), chunk.size(), stop); ++k) {
+  for (int k = 0; k < mebibytes && sendAll(fd, chunk.data(), chunk.size(), send_stop); ++k) {
   }
   const std::string next = "\n" + then;
-  sendAll(fd, next.data(), next.size(), stop);
+  sendAll(fd, next.data(), next.size(), send_stop);
   idleUntil(stop);
-  ::close(fd);
+  if (complete) {
+    closeGracefully(fd, std::chrono::seconds(20));
+  } else {
+    ::close(fd);
+  }
 }
 
 /// `count` lines of `line_bytes` that no parser accepts, in one go.
@@ -107,15 +132,29 @@ inline int holdIdleConnections(const std::vector<std::uint16_t>& ports, int coun
     if (fd >= 0) fds.push_back(fd);
   }
   idleUntil(stop);
+  // The server takes a bounded number of connections from its listen queue per cycle: the last
+  // ones may still be waiting there. Count until no more close for 200 ms (at most 2 s).
+  std::vector<bool> closed(fds.size(), false);
   int closed_by_server = 0;
-  for (const int fd : fds) {
-    char buf[4096];
-    ssize_t k = 0;
-    while ((k = ::recv(fd, buf, sizeof buf, MSG_DONTWAIT)) > 0) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  auto last_change = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < give_up &&
+         std::chrono::steady_clock::now() - last_change < std::chrono::milliseconds(200)) {
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (closed[i]) continue;
+      char buf[4096];
+      ssize_t k = 0;
+      while ((k = ::recv(fds[i], buf, sizeof buf, MSG_DONTWAIT)) > 0) {
+      }
+      if (k == 0) {
+        closed[i] = true;
+        ++closed_by_server;
+        last_change = std::chrono::steady_clock::now();
+      }
     }
-    if (k == 0) ++closed_by_server;
-    ::close(fd);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  for (const int fd : fds) ::close(fd);
   return closed_by_server;
 }
 

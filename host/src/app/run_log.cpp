@@ -199,7 +199,7 @@ bool CsvFile::row(const char* format, ...) {
   const int n = std::vfprintf(file_, format, args);
   va_end(args);
   if (n < 0 || std::fputc('\n', file_) == EOF) {
-    ok_ = false;
+    fail(std::strerror(errno));
     return false;
   }
   ++rows_;
@@ -208,9 +208,15 @@ bool CsvFile::row(const char* format, ...) {
 
 bool CsvFile::write(const CsvRow& r) {
   if (!ok_ || file_ == nullptr) return false;
-  if (r.overflow() || r.fields() != columns_ ||
-      std::fwrite(r.data(), 1, r.size(), file_) != r.size() || std::fputc('\n', file_) == EOF) {
-    ok_ = false;
+  if (r.overflow() || r.fields() != columns_) {
+    // A value too long for the row (1e305 printed in full), or a row of the wrong width.
+    fail(r.overflow() ? "a row did not fit its buffer (a value out of range?)"
+                      : "a row had " + std::to_string(r.fields()) + " fields, the header " +
+                            std::to_string(columns_));
+    return false;
+  }
+  if (std::fwrite(r.data(), 1, r.size(), file_) != r.size() || std::fputc('\n', file_) == EOF) {
+    fail(std::strerror(errno));
     return false;
   }
   ++rows_;
@@ -219,18 +225,25 @@ bool CsvFile::write(const CsvRow& r) {
 
 bool CsvFile::flush() {
   if (file_ == nullptr) return ok_;
-  if (std::fflush(file_) != 0) ok_ = false;
+  if (std::fflush(file_) != 0) fail(std::strerror(errno));
   return ok_;
+}
+
+void CsvFile::fail(const std::string& why) {
+  if (ok_) why_ = why;  // the first failure is the one that explains the rest
+  ok_ = false;
 }
 
 void CsvFile::close() {
   if (file_ == nullptr) return;
   const bool flushed = std::fflush(file_) == 0;
+  if (!flushed) fail(std::strerror(errno));
   const bool closed = std::fclose(file_) == 0;
+  if (!closed) fail(std::strerror(errno));
   file_ = nullptr;
-  if (!ok_ || !flushed || !closed) {
+  if (!ok_) {
     throw ConfigError("writing " + path_ + " failed (" + std::to_string(rows_) +
-                      " rows written): " + std::strerror(errno));
+                      " rows written): " + why_);
   }
 }
 

@@ -23,7 +23,8 @@ std::size_t traceLor(const VoxelGrid& g, const Eigen::Vector3d& lo, const Lor& l
   const Eigen::Vector3d b(lor.b[0], lor.b[1], lor.b[2]);
   const Eigen::Vector3d d = b - a;
   const double length = d.norm();
-  if (!(length > 0.0) || !a.allFinite() || !b.allFinite()) return 0;
+  // Finite endpoints far apart can still overflow the difference (1e308 - -1e308).
+  if (!(length > 0.0) || !std::isfinite(length) || !a.allFinite() || !b.allFinite()) return 0;
   const int n[3] = {g.nx, g.ny, g.nz};
   const std::ptrdiff_t stride[3] = {1, g.nx, static_cast<std::ptrdiff_t>(g.nx) * g.ny};
   const double v = g.voxel_mm;
@@ -50,7 +51,8 @@ std::size_t traceLor(const VoxelGrid& g, const Eigen::Vector3d& lo, const Lor& l
   std::ptrdiff_t linear = 0;
   for (int k = 0; k < 3; ++k) {
     const double p = (a(k) + tm * d(k) - lo(k)) / v;
-    idx[k] = std::clamp(static_cast<int>(std::floor(p)), 0, n[k] - 1);
+    // Clamped as a double: the cast of a value beyond int's range is undefined.
+    idx[k] = static_cast<int>(std::clamp(std::floor(p), 0.0, static_cast<double>(n[k] - 1)));
     linear += idx[k] * stride[k];
     if (d(k) > 0.0) {
       step[k] = 1;

@@ -20,6 +20,15 @@ const std::array<const char*, 19> kColumns = {
     "t",     "x",      "y",    "z",  "roll", "pitch", "yaw",   "vx",     "vy",  "vz",
     "vroll", "vpitch", "vyaw", "ax", "ay",   "az",    "aroll", "apitch", "ayaw"};
 
+/// The largest magnitude a value of each column may have (docs/safety.md, "Load-time
+/// validation"): a head motion the UR3 can replay. Positions within the UR3's 500 mm reach,
+/// angles within a half turn, speeds and accelerations far beyond a head's (0.35 m/s in the
+/// paper) but bounded, so that a finite absurdity (1e308) is refused instead of being replayed
+/// as a speedl clamped to the robot's limit. Time within 10^6 s.
+constexpr std::array<double, 19> kLimits = {1e6,    500.0,  500.0,  500.0,  180.0,  180.0,  180.0,
+                                            5000.0, 5000.0, 5000.0, 1000.0, 1000.0, 1000.0, 1e5,
+                                            1e5,    1e5,    1e5,    1e5,    1e5};
+
 }  // namespace
 
 void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
@@ -97,6 +106,12 @@ Trajectory readTrajectoryCsv(const std::string& path) {
     for (std::size_t k = 0; k < kColumns.size(); ++k) {
       if (!detail::parseNumber(f[col[k]], v[k]) || std::isnan(v[k])) {
         fail(rows.line(), kColumns[k], "'" + f[col[k]] + "' is not a finite number");
+      }
+      if (std::abs(v[k]) > kLimits[k]) {
+        char limit[32];
+        std::snprintf(limit, sizeof limit, "%g", kLimits[k]);
+        fail(rows.line(), kColumns[k],
+             "'" + f[col[k]] + "' is beyond the trajectory's range +-" + limit);
       }
     }
     TrajectorySample s;

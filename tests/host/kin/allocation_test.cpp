@@ -25,6 +25,14 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// AddressSanitizer owns malloc (tools/sanitize.sh): an executable that defines malloc itself
+// bypasses it (its free then sees memory it never allocated) and runs instrumented code before
+// the sanitizer is set up (a crash at start). There the counters are not built and the tests
+// skip; the normal build runs them.
+#if defined(__SANITIZE_ADDRESS__)
+#define PETMOCO_COUNTS_MALLOC 0
+#else
+#define PETMOCO_COUNTS_MALLOC 1
 extern "C" {
 void* malloc(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
@@ -52,6 +60,7 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
   return *out != nullptr ? 0 : 12;  // ENOMEM
 }
 }
+#endif
 
 namespace petmoco::kin {
 namespace {
@@ -59,6 +68,7 @@ namespace {
 long allocations() { return g_allocations.load(std::memory_order_relaxed); }
 
 TEST(KinAllocation, CounterSeesOperatorNew) {
+  if (!PETMOCO_COUNTS_MALLOC) GTEST_SKIP() << "AddressSanitizer owns malloc in this build";
   const long before = allocations();
   auto* p = new std::array<double, 64>();
   const long after = allocations();
@@ -67,6 +77,7 @@ TEST(KinAllocation, CounterSeesOperatorNew) {
 }
 
 TEST(KinAllocation, PerCycleCallsAllocateNothing) {
+  if (!PETMOCO_COUNTS_MALLOC) GTEST_SKIP() << "AddressSanitizer owns malloc in this build";
   const StringPlatform platform = StringPlatform::proposedGeometry();
   std::mt19937_64 rng(9);
   std::vector<Pose> poses;

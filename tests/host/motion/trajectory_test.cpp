@@ -104,6 +104,16 @@ TEST(TrajectoryFile, ReaderRejectsBadFilesNamingLineAndColumn) {
             std::string::npos);
   EXPECT_NE(errorOfReading("decreasing.csv", header + row1 + row0).find("t: does not increase"),
             std::string::npos);
+  // Finite but absurd values are refused, not replayed (1e308 mm once ran to exit 0 with the
+  // UR3 driven at its speed limit); the range is each column's (docs/safety.md).
+  EXPECT_NE(
+      errorOfReading("huge_x.csv", header + row0 + "0.1,1e308,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
+          .find("line 3, x: '1e308' is beyond the trajectory's range +-500"),
+      std::string::npos);
+  EXPECT_NE(errorOfReading("huge_vyaw.csv",
+                           header + row0 + "0.1,0,0,0,0,0,0,0,0,0,0,0,-1001,0,0,0,0,0,0\n")
+                .find("line 3, vyaw: '-1001' is beyond the trajectory's range +-1000"),
+            std::string::npos);
   EXPECT_NE(errorOfReading("uneven.csv",
                            header + row0 + row1 + "0.35,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n")
                 .find("not the uniform"),

@@ -23,7 +23,7 @@ if(TARGET petmoco-ursim AND TARGET petmoco-ur)
   add_dependencies(petmoco_test_sim_ursim petmoco-ursim petmoco-ur)
 endif()
 # ursim under attack: what holds on a loaded machine (the server's CPU per cycle, no stall of the
-# stream over 100 ms outside the machine's own stalls, the packet count, the attack's input handled
+# stream over 250 ms outside the machine's own stalls, the packet count, the attack's input handled
 # as documented), about 5 s in all, in the default run. SERIAL: it measures wall-clock gaps. The
 # p99 gap goal (<= 10 ms) is a figure of the benchmark petmoco_bench_ursim_attack
 # (bench/ur/attack_bench.cpp, docs/safety.md).

@@ -5,7 +5,7 @@
 // cycle stays bounded, the attack's input is handled as documented and the log stays bounded.
 //
 // What is asserted here holds on a loaded machine: the server thread's CPU time per cycle (its own
-// clock: preemption by other processes is not counted), no gap of the stream over 100 ms outside
+// clock: preemption by other processes is not counted), no gap of the stream over 250 ms outside
 // a stall of the machine itself, the packet count. The 10 ms p99 goal is a wall-clock figure that
 // a shared machine's load moves; it is measured side by side with a no-attack baseline in the
 // benchmark petmoco_bench_ursim_attack (bench/ur/attack_bench.cpp), not asserted here.
@@ -59,8 +59,11 @@ void expectStreamKeepsFlowing(const Measured& m, const char* attack) {
     GTEST_SKIP() << attack << ": the machine stalled too often to judge the gaps (" << g.excluded
                  << " of " << g.excluded + g.gaps_ms.size() << " overlap a stall)";
   }
-  // Never stalled (the attacks once froze it for 160 ms to 5 s, or for good).
-  EXPECT_LE(g.max_ms, 100.0) << attack << ": the stream stopped for " << g.max_ms << " ms";
+  // Never stalled for long (the attacks once held it for 1 s, 5 s, or for good; the 160 ms of
+  // the 10 MiB line were CPU, caught above). Not tighter: on the loaded 2-core development VM,
+  // gaps up to 100 ms that no stall probe saw occurred with and without an attack, while the
+  // server thread's work stayed under 0.5 ms a cycle (loopback delivery waits for the kernel).
+  EXPECT_LE(g.max_ms, 250.0) << attack << ": the stream stopped for " << g.max_ms << " ms";
 }
 
 ServerConfig freePorts() { return petmoco::test::attackTestServer(); }
@@ -75,10 +78,9 @@ TEST(UrSimAttack, NoAttackBaseline) {
 TEST(UrSimAttack, TenMebibyteLineWithoutNewline) {
   UrSimServer server(freePorts());
   server.start();
-  std::atomic<bool> never{false};  // the whole line and the one after it are sent
   const Measured m = streamUnderAttack(server, [&](const std::atomic<bool>& stop) {
-    petmoco::test::sendLongLine(server.rtPort(), 10, "stopl(1.0)\n", never);
-    petmoco::test::idleUntil(stop);
+    // The whole line and the one after it are sent, even after the window.
+    petmoco::test::sendLongLine(server.rtPort(), 10, "stopl(1.0)\n", stop, true);
   });
   expectStreamKeepsFlowing(m, "10 MiB line");
   // The long line was refused as such, logged with its start only, and the line after it ran

@@ -64,9 +64,11 @@ class CsvFile {
   const std::string& path() const noexcept { return path_; }
 
  private:
+  void fail(const std::string& why);
   std::string path_;
   std::FILE* file_ = nullptr;
   bool ok_ = true;
+  std::string why_;  ///< the first failure
   std::uint64_t rows_ = 0;
   std::size_t columns_ = 0;
 };
