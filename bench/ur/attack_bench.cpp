@@ -7,8 +7,8 @@
 //
 // Each case: a fresh server (SCHED_FIFO when permitted), 1 s with no attack, then 2 s (the flood:
 // 2.5 s) with the attack; gaps that overlap a stall of the whole machine (StallProbes) are left
-// out and counted. Counters: base_p99_ms, p99_ms, p99_over_base_ms, max_ms, cpu_max_ms (the server
-// thread's CPU time in its longest cycle), packets, left_out. Run:
+// out and counted. Counters: base_p99_ms, p99_ms, p99_over_base_ms, max_ms, cpu_p90_ms and
+// cpu_max_ms (the server thread's CPU time per cycle), packets, left_out. Run:
 //   build/bench/ur/petmoco_bench_ursim_attack
 #include <benchmark/benchmark.h>
 
@@ -84,6 +84,7 @@ void BM_UrSimStreamUnderAttack(benchmark::State& state) {
     state.counters["p99_ms"] = m.gaps.p99_ms;
     state.counters["p99_over_base_ms"] = m.gaps.p99_ms - base.gaps.p99_ms;
     state.counters["max_ms"] = m.gaps.max_ms;
+    state.counters["cpu_p90_ms"] = m.p90_cycle_cpu_ms;
     state.counters["cpu_max_ms"] = m.max_cycle_cpu_ms;
     state.counters["packets"] = static_cast<double>(m.gaps.packets);
     state.counters["left_out"] = static_cast<double>(m.gaps.excluded + base.gaps.excluded);

@@ -15,6 +15,7 @@ namespace petmoco::test {
 struct UrSimStream {
   StreamGaps gaps;
   double max_cycle_cpu_ms = 0.0;  ///< the server thread's own CPU time in its longest cycle
+  double p90_cycle_cpu_ms = 0.0;  ///< ... and its 90th percentile over the window's cycles
   bool realtime = false;          ///< server and client ran SCHED_FIFO
 };
 
@@ -45,6 +46,7 @@ inline UrSimStream measureUrSimStream(ursim::UrSimServer& server, const Attack& 
   m.realtime = client_rt.active() && server.realtime();
   m.gaps = measureUnderAttack(packetsOf(client), attack, window, [&] { server.resetCycleStats(); });
   m.max_cycle_cpu_ms = static_cast<double>(server.maxCycleCpuNs()) * 1e-6;
+  m.p90_cycle_cpu_ms = static_cast<double>(server.cycleCpuQuantileNs(0.9)) * 1e-6;
   return m;
 }
 

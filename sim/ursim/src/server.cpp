@@ -337,7 +337,19 @@ void UrSimServer::loop() {
     if (Clock::now() - next > period) ++overruns_;
     const std::int64_t cpu = threadCpuNs() - cpu0;
     if (cpu > max_cycle_cpu_ns_.load()) max_cycle_cpu_ns_ = cpu;
+    cycle_cpu_.record(cpu);  // mutex_ is held
   }
+}
+
+std::int64_t UrSimServer::cycleCpuQuantileNs(double q) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return cycle_cpu_.quantile(q);
+}
+
+void UrSimServer::resetCycleStats() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  max_cycle_cpu_ns_ = 0;
+  cycle_cpu_.reset();
 }
 
 }  // namespace petmoco::ursim

@@ -44,14 +44,17 @@ void expectStreamKeepsFlowing(const Measured& m, const char* attack) {
   const StreamGaps& g = m.gaps;
   std::printf(
       "%s: %llu packets in %lld ms%s; gaps p50 %.2f ms, p99 %.2f ms, max %.2f ms (%.2f ms with "
-      "the machine's stalls); server cycle CPU max %.3f ms; %zu gaps left out (the machine "
-      "stalled %.0f ms)\n",
+      "the machine's stalls); server cycle CPU p90 %.3f ms, max %.3f ms; %zu gaps left out (the "
+      "machine stalled %.0f ms)\n",
       attack, static_cast<unsigned long long>(g.packets), static_cast<long long>(kWindow.count()),
       m.realtime ? " (server and client SCHED_FIFO)" : " (normal scheduling)", g.p50_ms, g.p99_ms,
-      g.max_ms, g.max_any_ms, m.max_cycle_cpu_ms, g.excluded, g.stalled_ms);
+      g.max_ms, g.max_any_ms, m.p90_cycle_cpu_ms, m.max_cycle_cpu_ms, g.excluded, g.stalled_ms);
   EXPECT_FALSE(g.lost) << attack << ": the well-behaved client lost its stream";
-  // The server's own work per cycle, whatever the machine's load: a quarter of the 8 ms period.
-  EXPECT_LE(m.max_cycle_cpu_ms, 2.0) << attack;
+  // The server's own work per cycle, whatever the machine's load: a quarter of the 8 ms period in
+  // 9 of 10 cycles (the old attacks cost that in every cycle they lasted). Not the largest: on a
+  // virtual machine a thread's CPU clock also runs while the machine is stalled (one cycle of
+  // 77.9 ms was seen with no work).
+  EXPECT_LE(m.p90_cycle_cpu_ms, 2.0) << attack;
   // The server catches up after a late cycle, so the count holds under load; a server slowed by
   // the attack (1000 idle connections once gave 96 Hz) sends fewer.
   EXPECT_GE(g.packets, kExpected * 8 / 10) << attack;

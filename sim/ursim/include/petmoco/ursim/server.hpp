@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "petmoco/rt/loop_stats.hpp"
 #include "petmoco/ursim/controller.hpp"
 
 namespace petmoco::ursim {
@@ -85,7 +86,11 @@ class UrSimServer {
   /// Largest CPU time (ns, the server thread's own clock: preemption by other processes is not
   /// counted) that one cycle's work took since the last resetCycleStats().
   std::int64_t maxCycleCpuNs() const noexcept { return max_cycle_cpu_ns_.load(); }
-  void resetCycleStats() noexcept { max_cycle_cpu_ns_ = 0; }
+  /// The `q` quantile (0..1) of that CPU time over the cycles since the last resetCycleStats().
+  /// Unlike the largest, it holds on a virtual machine, whose stalls (stolen time) a thread's CPU
+  /// clock counts too (a single cycle of 1-90 ms with no work).
+  std::int64_t cycleCpuQuantileNs(double q);
+  void resetCycleStats();
   /// Connections closed at once because the client limit was reached.
   std::uint64_t clientsRefused() const noexcept { return clients_refused_.load(); }
   /// Input lines dropped for exceeding ServerLimits::max_line_bytes.
@@ -119,6 +124,7 @@ class UrSimServer {
   std::atomic<std::uint64_t> packets_sent_{0};
   std::atomic<std::uint64_t> clients_accepted_{0};
   std::atomic<std::int64_t> max_cycle_cpu_ns_{0};
+  rt::DurationHistogram cycle_cpu_;  ///< under mutex_
   std::atomic<std::uint64_t> clients_refused_{0};
   std::atomic<std::uint64_t> lines_too_long_{0};
   std::atomic<std::uint64_t> overruns_{0};
