@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Build, then run every test (ctest), except the long soak runs (label "soak") and the mutation
-# run (label "mutation", tools/mutate.sh) and the wall-clock goals (label "timing": ursim's p99 gap
-# under attack, the five-process virtual lab; `ctest --test-dir build -L timing`).
+# run (label "mutation", tools/mutate.sh) and the wall-clock goals (label "timing": the RTDE
+# server's attack cases, the five-process virtual lab; `ctest --test-dir build -L timing`).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="${PETMOCO_BUILD_DIR:-$root/build}"
