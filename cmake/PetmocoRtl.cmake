@@ -41,6 +41,47 @@ function(petmoco_read_filelist out_sources out_incdirs filelist)
   set(${out_incdirs} "${incdirs}" PARENT_SCOPE)
 endfunction()
 
+# petmoco_share_verilated_runtime(<model target>): verilate() compiles Verilator's runtime
+# (verilated.cpp, verilated_threads.cpp, verilated_dpi.cpp, the FST writer when tracing) into every
+# model, the same sources with the same definitions each time: about 10 s of compiler time per
+# model. Move them out of the model into one library, petmoco_verilated_runtime, that every model
+# links (all models are built with the same Verilator and the same trace setting; the library
+# holds the union of what the models need).
+function(petmoco_share_verilated_runtime target)
+  get_target_property(sources ${target} SOURCES)
+  set(runtime ${sources})
+  list(FILTER runtime INCLUDE REGEX "^${VERILATOR_ROOT}/include/[^/]+\\.cpp$")
+  list(FILTER sources EXCLUDE REGEX "^${VERILATOR_ROOT}/include/[^/]+\\.cpp$")
+  set_property(TARGET ${target} PROPERTY SOURCES ${sources})
+  if(NOT TARGET petmoco_verilated_runtime)
+    add_library(petmoco_verilated_runtime STATIC ${runtime})
+    set_target_properties(petmoco_verilated_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    if(PETMOCO_RTL_TRACE)
+      set(trace 1)
+    else()
+      set(trace 0)
+    endif()
+    target_compile_definitions(petmoco_verilated_runtime PRIVATE VM_COVERAGE=0 VM_SC=0
+                               VM_TRACE=${trace} VM_TRACE_FST=${trace} VM_TRACE_VCD=0)
+    target_include_directories(petmoco_verilated_runtime SYSTEM PUBLIC ${VERILATOR_ROOT}/include
+                               ${VERILATOR_ROOT}/include/vltstd)
+    target_compile_features(petmoco_verilated_runtime PRIVATE cxx_std_11)
+    find_package(Threads REQUIRED)
+    target_link_libraries(petmoco_verilated_runtime PUBLIC Threads::Threads)
+    set_property(GLOBAL PROPERTY PETMOCO_VERILATED_RUNTIME_SOURCES "${runtime}")
+  else()
+    # The union: some models need a part others do not (verilated_dpi.cpp).
+    get_property(have GLOBAL PROPERTY PETMOCO_VERILATED_RUNTIME_SOURCES)
+    set(missing ${runtime})
+    list(REMOVE_ITEM missing ${have})
+    if(missing)
+      target_sources(petmoco_verilated_runtime PRIVATE ${missing})
+      set_property(GLOBAL APPEND PROPERTY PETMOCO_VERILATED_RUNTIME_SOURCES ${missing})
+    endif()
+  endif()
+  target_link_libraries(${target} PUBLIC petmoco_verilated_runtime)
+endfunction()
+
 # petmoco_verilate(TARGET <lib> TOP <module> FILELIST <file.f> [PREFIX <class>] [ARGS ...])
 # One Verilated model per top, built once and shared by every test, tool and benchmark. The model
 # class is V<top> unless PREFIX names another (two models of one top in a program).
@@ -74,8 +115,9 @@ function(petmoco_verilate)
     TOP_MODULE ${PV_TOP}
     SOURCES ${sources}
     VERILATOR_ARGS --x-assign fast --x-initial unique -Wno-fatal ${inc_args} ${PV_ARGS}
-    OPT_FAST -O2)
+    OPT_FAST -O2 OPT_SLOW -O1)
   set_target_properties(${PV_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  petmoco_share_verilated_runtime(${PV_TARGET})
   # Verilator's own headers are not -Wconversion clean: include them as system headers.
   # Nor is the model's root header (V<top>___024root.h, anonymous structs), which the harness
   # includes: the model's folder as a system folder too (-isystem wins over verilate()'s -I).

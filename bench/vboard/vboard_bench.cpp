@@ -178,8 +178,11 @@ void BM_Block60ReadRoundTripTrivialResponder(benchmark::State& state) {
 }
 
 /// The board's real-time factor (simulated / wall time) over 2 s of 60-quadlet block reads sent
-/// on a 1 ms schedule, with the latency of those reads and the schedule slips (reads that
-/// started late because the previous one took more than 1 ms).
+/// on a 1 ms schedule, with the latency of those reads and the schedule slips (reads that ended
+/// after the next one's start time). The schedule is absolute (read k starts at k ms, or at once
+/// if that has passed): a slip is caught up without drift, so every run sends 2000 reads. The
+/// board's pacing figures (vboard.hpp): the worst and the final lag behind wall time, and the
+/// catch-up at the stop that the real-time factor includes.
 void BM_RealTimeFactorAt1kHzBlockReads(benchmark::State& state, BackendKind kind) {
   for (auto _ : state) {
     RunningBoard board(kind);
@@ -202,10 +205,7 @@ void BM_RealTimeFactorAt1kHzBlockReads(benchmark::State& state, BackendKind kind
       const auto t1 = SteadyClock::now();
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       next += std::chrono::milliseconds(1);
-      if (t1 > next) {
-        ++slips;
-        next = t1;
-      }
+      if (t1 > next) ++slips;
     }
     board.stop();
     const auto p = percentiles(us);
@@ -218,6 +218,11 @@ void BM_RealTimeFactorAt1kHzBlockReads(benchmark::State& state, BackendKind kind
     state.counters["p50_us"] = p.p50;
     state.counters["p99_us"] = p.p99;
     state.counters["busy_pct"] = 100.0 * s.busy_s / s.wall_s;
+    // Pacing (late starts) against cost: how far the board fell behind wall time at worst, and
+    // at the stop (what the real-time factor misses).
+    state.counters["max_lag_ms"] = 1e3 * s.max_lag_s;
+    state.counters["final_lag_ms"] = 1e3 * s.final_lag_s;
+    state.counters["catch_up_ms"] = 1e3 * s.catch_up_s;
   }
 }
 

@@ -10,8 +10,12 @@ module fpga1394_board #(
   parameter integer InterfaceBoard = 0,        // 0: 8-channel board, 1: QLA (fpga1394_top)
   parameter integer EthResetCycles = 491520,   // KSZ8851 RSTn low: 10 ms of sysclk
   parameter integer EthWaitCycles  = 2097152,  // wait after the chip reset: 42.7 ms
-  parameter integer PorCycles      = 16        // FPGA power-on reset length
+  parameter integer PorCycles      = 16,       // FPGA power-on reset length
+  parameter integer SimTiming      = 0         // 1: eth_short_timing_i is used (the Verilated model)
 ) (
+  // ---- simulation only (SimTiming = 1): the KSZ8851's reset and wait shortened to 2000 and 3000
+  // cycles, so that tests reach a set-up chip in thousands of cycles; ignored on the board ----
+  input  wire        eth_short_timing_i,
   // ---- clock: clk1394 from the 1394 PHY, 49.152 MHz ----
   input  wire        clk1394_i,
   // ---- board id rotary switch (active low, pulled up) ----
@@ -74,10 +78,12 @@ module fpga1394_board #(
 
   ksz8851_if #(
     .ResetCycles (EthResetCycles),
-    .WaitCycles  (EthWaitCycles)
+    .WaitCycles  (EthWaitCycles),
+    .ShortTiming (SimTiming)
   ) u_eth (
     .clk_i       (clk),
     .rst_i       (rst),
+    .short_timing_i (eth_short_timing_i),
     .board_id_i  (board_id),
     .m_rx_tdata  (rx_tdata),
     .m_rx_tvalid (rx_tvalid),
@@ -116,10 +122,11 @@ module fpga1394_board #(
   board_core #(
     .NumEnc    (NumEnc),
     .HwVersion (HwVersion),
-    // The stock host's -br takes only 4-axis Rev 7 boards; the 8-channel build has no room for the
-    // PROM interface within its LUT budget (docs/board_top.md, "Not done").
+    // The PROM interface in both variants (flashing over Ethernet, docs/prom.md). The broadcast
+    // read only on the QLA build: the stock host's -br takes only 4-axis Rev 7 boards, and the
+    // 8-channel build has no room for it within its LUT budget (docs/board_top.md, "Not done").
     .HubRead   (InterfaceBoard == 1 ? 1 : 0),
-    .PromIf    (InterfaceBoard == 1 ? 1 : 0)
+    .PromIf    (1)
   ) u_core (
     .clk_i          (clk),
     .rst_i          (rst),

@@ -124,6 +124,7 @@ module fpga1394_top #(
     .EthWaitCycles  (EthWaitCycles),
     .PorCycles      (PorCycles)
   ) u_board (
+    .eth_short_timing_i (1'b0),  // the reference chip timing (the short one is for simulation)
     .clk1394_i   (clk1394_i),
     .wenid_i     (wenid_i),
     .led_o       (led_o),

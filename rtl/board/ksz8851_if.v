@@ -2,7 +2,9 @@
 // KSZ8851-16MLL driver: reset, chip-id check and set-up, IRQ-driven receive into a byte stream,
 // and transmit of a byte stream, over the chip's asynchronous 16-bit bus (ksz8851_bus).
 //
-// Set-up after reset (RSTn low ResetCycles, then WaitCycles; retried from the reset while CIDER
+// Set-up after reset (RSTn low ResetCycles, then WaitCycles; with ShortTiming = 1, which only
+// simulations use, ShortResetCycles and ShortWaitCycles while short_timing_i is 1, so that a test
+// reaches a set-up chip in thousands of cycles; retried from the reset while CIDER
 // does not read 0x887x or MARL does not read back):
 //   CIDER (0xC0) == 0x887x ; MARL/MARM/MARH (0x10/0x12/0x14) = 0x940N/0x0E13/0xFA61
 //   (MAC FA:61:0E:13:94:0N, N = board id) ; TXFDPR (0x84) = 0x4000 (auto-increment) ;
@@ -31,10 +33,14 @@
 module ksz8851_if #(
   parameter integer ResetCycles  = 491520,   // RSTn low time: 10 ms of sysclk (>= 10 ms)
   parameter integer WaitCycles   = 2097152,  // wait after reset before the first access: 42.7 ms
-  parameter integer StrobeCycles = 3         // RDn/WRn low time (ksz8851_bus)
+  parameter integer StrobeCycles = 3,        // RDn/WRn low time (ksz8851_bus)
+  parameter integer ShortTiming  = 0,        // 1: short_timing_i is used (simulation); 0: ignored
+  parameter integer ShortResetCycles = 2000, // the reset and wait with short_timing_i
+  parameter integer ShortWaitCycles  = 3000
 ) (
   input  wire        clk_i,
   input  wire        rst_i,
+  input  wire        short_timing_i,  // 1: the short reset and wait (with ShortTiming = 1)
   input  wire [3:0]  board_id_i,
   // ---- received frames (to the core) ----
   output wire [7:0]  m_rx_tdata,
@@ -123,6 +129,12 @@ module ksz8851_if #(
   localparam integer WaitLastI  = WaitCycles - 1;
   localparam [21:0]  ResetLast  = ResetLastI[21:0];
   localparam [21:0]  WaitLast   = WaitLastI[21:0];
+  localparam integer ShortResetLastI = ShortResetCycles - 1;
+  localparam integer ShortWaitLastI  = ShortWaitCycles - 1;
+  localparam [21:0]  ShortResetLast  = ShortResetLastI[21:0];
+  localparam [21:0]  ShortWaitLast   = ShortWaitLastI[21:0];
+  // On the board (ShortTiming = 0) this is the constant 0: no logic is built for the short timing.
+  wire short_timing = (ShortTiming != 0) && short_timing_i;
   localparam [11:0] TxMaxBytes = 12'd2040;
 
   reg [4:0]  state_q, state_d;
@@ -277,7 +289,7 @@ module ksz8851_if #(
         init_ok_d = 1'b0;
         link_d    = 1'b0;
         count_d   = count_q + 22'd1;
-        if (count_q >= ResetLast) begin
+        if (count_q >= (short_timing ? ShortResetLast : ResetLast)) begin
           rst_n_d = 1'b1;
           count_d = 22'd0;
           state_d = StWait;
@@ -285,7 +297,7 @@ module ksz8851_if #(
       end
       StWait: begin
         count_d = count_q + 22'd1;
-        if (count_q >= WaitLast) begin
+        if (count_q >= (short_timing ? ShortWaitLast : WaitLast)) begin
           count_d = 22'd0;
           step_d  = 5'd0;
           state_d = StInit;

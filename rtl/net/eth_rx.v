@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Frame receiver: takes one frame from the byte stream into the frame buffer, keeps its first 64
-// bytes as a header register, and computes the IPv4-header and layer-4 checksums on the fly.
+// bytes as a header register, and computes the IPv4-header and layer-4 checksums on the fly, and
+// the UDP checksum with its pseudo-header (the layer-4 bytes plus source and destination address,
+// protocol 17 and the UDP length field), so that the decision needs no adder tree.
 //
 // Byte offsets this core reads from the header (big-endian fields):
 //    0  destination MAC (6)      6  source MAC (6)        12  EtherType / length (2)
@@ -35,6 +37,7 @@ module eth_rx (
                                      // frame's end hold older data (the decision checks lengths)
   output wire [15:0]  ip_sum_o,      // folded one's-complement sum of bytes 14..33
   output wire [15:0]  l4_sum_o,      // folded sum of bytes 34 .. 14+total length-1
+  output wire [15:0]  udp_sum_o,     // folded sum of the same, bytes 26..33 and 38..39, and 17
   output wire [15:0]  rx_time_o,     // cycles from the first byte to the last, saturating
   output wire         busy_o         // inside a frame, or its end not yet seen by done_o
 );
@@ -45,6 +48,7 @@ module eth_rx (
   reg [511:0] hdr_q;       // datapath: byte registers with enables, not reset
   reg [25:0]  ip_acc_q;
   reg [25:0]  l4_acc_q;
+  reg [25:0]  udp_acc_q;   // l4_acc_q plus the UDP pseudo-header
   reg         mac_err_q;
   reg         done_q;
   reg         busy_q;      // inside a frame (first byte taken)
@@ -57,6 +61,10 @@ module eth_rx (
   localparam [11:0] IdxIpTotalLo = IpTotalLoI[11:0];
   localparam [11:0] IdxIpStart   = EthPayload[11:0];
   localparam [11:0] IdxIpEnd     = IpEnd[11:0];
+  localparam integer UdpLenEndI  = UdpLen + 2;
+  localparam [11:0] IdxIpSrc     = IpSrc[11:0];
+  localparam [11:0] IdxUdpLen    = UdpLen[11:0];
+  localparam [11:0] IdxUdpLenEnd = UdpLenEndI[11:0];
 
   wire take = s_rx_tvalid & enable_i;
   // Byte offset of the current beat (saturates: bytes past 4095 are not stored or summed).
@@ -67,7 +75,8 @@ module eth_rx (
   // One process; it does nothing between frames (docs/rtl.md, "Simulation speed").
   always @(posedge clk_i) begin : p_rx
     reg [11:0] len_d;
-    reg [25:0] ip_acc_d, l4_acc_d;
+    reg [25:0] ip_acc_d, l4_acc_d, udp_acc_d;
+    reg        in_l4, in_pseudo;
     reg        mac_err_d, done_d, busy_d;
     reg [15:0] time_d, ip_tot_d, l4_end, byte_word;
 
@@ -75,6 +84,7 @@ module eth_rx (
       len_d     = len_q;
       ip_acc_d  = ip_acc_q;
       l4_acc_d  = l4_acc_q;
+      udp_acc_d = udp_acc_q;
       mac_err_d = mac_err_q;
       done_d    = 1'b0;
       busy_d    = busy_q;
@@ -91,6 +101,7 @@ module eth_rx (
           time_d    = 16'd0;
           ip_acc_d  = 26'd0;
           l4_acc_d  = 26'd0;
+          udp_acc_d = 26'd17;  // the pseudo-header's protocol word
           ip_tot_d  = 16'd0;
           len_d     = 12'd0;
           mac_err_d = 1'b0;
@@ -106,8 +117,15 @@ module eth_rx (
         if (idx >= IdxIpStart && idx < IdxIpEnd) begin
           ip_acc_d = ip_acc_d + {10'd0, byte_word};
         end
-        if (idx >= IdxIpEnd && {4'd0, idx} < l4_end) begin
+        in_l4     = (idx >= IdxIpEnd) && ({4'd0, idx} < l4_end);
+        in_pseudo = (idx >= IdxIpSrc && idx < IdxIpEnd) || (idx >= IdxUdpLen && idx < IdxUdpLenEnd);
+        if (in_l4) begin
           l4_acc_d = l4_acc_d + {10'd0, byte_word};
+        end
+        // The UDP length is both pseudo-header and layer-4 data: it counts twice.
+        if (in_l4 || in_pseudo) begin
+          udp_acc_d = udp_acc_d + ((in_l4 && in_pseudo) ? {9'd0, byte_word, 1'b0}
+                                                          : {10'd0, byte_word});
         end
         if (idx != 12'hFFF) begin
           len_d = idx + 12'd1;
@@ -123,6 +141,7 @@ module eth_rx (
         len_d     = 12'd0;
         ip_acc_d  = 26'd0;
         l4_acc_d  = 26'd0;
+        udp_acc_d = 26'd0;
         mac_err_d = 1'b0;
         done_d    = 1'b0;
         busy_d    = 1'b0;
@@ -133,6 +152,7 @@ module eth_rx (
       len_q     <= len_d;
       ip_acc_q  <= ip_acc_d;
       l4_acc_q  <= l4_acc_d;
+      udp_acc_q <= udp_acc_d;
       mac_err_q <= mac_err_d;
       done_q    <= done_d;
       busy_q    <= busy_d;
@@ -169,6 +189,7 @@ module eth_rx (
   assign hdr_o       = hdr_q;
   assign ip_sum_o    = fold(ip_acc_q);
   assign l4_sum_o    = fold(l4_acc_q);
+  assign udp_sum_o   = fold(udp_acc_q);
   assign rx_time_o   = time_q;
   assign busy_o      = busy_q | done_q;
 

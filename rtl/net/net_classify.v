@@ -15,6 +15,7 @@ module net_classify (
   input  wire         mac_err_i,
   input  wire [15:0]  ip_sum_i,     // folded sum of the IPv4 header
   input  wire [15:0]  l4_sum_i,     // folded sum of the IPv4 payload
+  input  wire [15:0]  udp_sum_i,    // the same with the UDP pseudo-header (eth_rx)
   input  wire [31:0]  our_ip_i,     // IPADDR register: first octet in [7:0]
   input  wire [3:0]   board_id_i,
   input  wire [47:0]  our_mac_i,
@@ -42,15 +43,13 @@ module net_classify (
   always @* begin : p_decide
     reg [47:0] dst_mac;
     reg [15:0] etype, arp_htype, arp_ptype, arp_oper, ip_total, ip_frag, udp_dport, udp_len;
-    reg [15:0] udp_cksum, dest, blen, fw_len, udp_sum;
+    reg [15:0] udp_cksum, dest, blen, fw_len;
     reg [7:0]  arp_hlen, arp_plen, ip_vihl, ip_proto, icmp_type, icmp_code, fw_gen;
-    reg [31:0] arp_tpa, ip_src, ip_dst, our_ip_be;
+    reg [31:0] arp_tpa, ip_dst, our_ip_be;
     reg        unassigned, mac_ok, raw, bcast;
     reg [3:0]  tcode;
     reg [5:0]  node;
     reg [10:0] base;
-    reg [19:0] pseudo;
-    reg [16:0] pseudo_1;
 
     action_o    = ActDrop;
     drop_o      = DropNone;
@@ -74,7 +73,6 @@ module net_classify (
       ip_total  = `NET_HDR(hdr_i, IpTotal, 16);
       ip_frag   = `NET_HDR(hdr_i, IpFrag, 16) & 16'h3FFF;  // MF and fragment offset
       ip_proto  = `NET_HDR(hdr_i, IpProto, 8);
-      ip_src    = `NET_HDR(hdr_i, IpSrc, 32);
       ip_dst    = `NET_HDR(hdr_i, IpDst, 32);
       udp_dport = `NET_HDR(hdr_i, UdpDport, 16);
       udp_len   = `NET_HDR(hdr_i, UdpLen, 16);
@@ -85,12 +83,6 @@ module net_classify (
       our_ip_be  = swap32(our_ip_i);
       unassigned = (our_ip_i == 32'hFFFFFFFF);
       mac_ok     = (dst_mac == our_mac_i) || (dst_mac == 48'hFFFFFFFFFFFF);
-
-      // UDP checksum with the pseudo-header (source, destination, protocol 17, UDP length).
-      pseudo   = {4'd0, l4_sum_i} + {4'd0, ip_src[31:16]} + {4'd0, ip_src[15:0]} +
-                 {4'd0, ip_dst[31:16]} + {4'd0, ip_dst[15:0]} + 20'd17 + {4'd0, udp_len};
-      pseudo_1 = {1'b0, pseudo[15:0]} + {13'd0, pseudo[19:16]};
-      udp_sum  = pseudo_1[15:0] + {15'd0, pseudo_1[16]};
 
       // ---- the 1394 request, at either payload offset ----
       raw    = (etype[15:10] == 6'd0);
@@ -153,7 +145,7 @@ module net_classify (
           end else if (ip_proto == 8'd17) begin
             if (udp_len < 16'd8 || udp_len != ip_total - 16'd20) begin
               drop_o = DropUdpHeader;
-            end else if (udp_cksum != 16'd0 && udp_sum != 16'hFFFF) begin
+            end else if (udp_cksum != 16'd0 && udp_sum_i != 16'hFFFF) begin
               drop_o = DropUdpChecksum;
             end else if (udp_dport != 16'd1394) begin
               drop_o = DropUdpPort;

@@ -54,7 +54,7 @@ module net_core #(
   wire [7:0]   rxb_wdata, rxb_rdata;
   wire [11:0]  rx_len;
   wire [511:0] hdr;
-  wire [15:0]  ip_sum, l4_sum, rx_time;
+  wire [15:0]  ip_sum, l4_sum, udp_sum, rx_time;
   wire         rx_busy;
 
   eth_rx u_rx (
@@ -75,6 +75,7 @@ module net_core #(
     .hdr_o       (hdr),
     .ip_sum_o    (ip_sum),
     .l4_sum_o    (l4_sum),
+    .udp_sum_o   (udp_sum),
     .rx_time_o   (rx_time),
     .busy_o      (rx_busy)
   );
@@ -103,6 +104,7 @@ module net_core #(
     .mac_err_i   (rx_mac_err),
     .ip_sum_i    (ip_sum),
     .l4_sum_i    (l4_sum),
+    .udp_sum_i   (udp_sum),
     .our_ip_i    (our_ip_i),
     .board_id_i  (board_id_i),
     .our_mac_i   (our_mac),

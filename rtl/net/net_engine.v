@@ -158,14 +158,30 @@ module net_engine #(
   wire [10:0] pay_len = (act_q == ActQRead) ? 11'd28 :
                         (act_q == ActBRead) ? {nq_q, 2'b00} + 11'd32 : 11'd8;
 
+  // The reply's IPv4 total length and protocol (UDP, or ICMP for an echo reply).
+  function [15:0] rep_total_of;
+    input [2:0]  act;
+    input [15:0] ip_total;
+    input [10:0] pay;
+    rep_total_of = (act == ActIcmp) ? ip_total : {5'd0, pay} + 16'd28;
+  endfunction
+  function [7:0] ip_proto_of;
+    input [2:0] act;
+    ip_proto_of = (act == ActIcmp) ? 8'd1 : 8'd17;
+  endfunction
+
+  // The reply's IPv4 header checksum, summed one 16-bit word per cycle while SHdr writes header
+  // bytes 0..4 and folded at bytes 5 and 6 (one adder instead of an adder tree); it is sent as
+  // bytes 24 and 25. The words summed are the fixed header words, the total length, our address
+  // and the requester's, all constant while the reply is built.
+  reg [19:0] ck_acc_q;
+  wire [15:0] ip_ck = ~ck_acc_q[15:0];
+
   // ---- the header bytes of the reply (0 .. hdr_end-1), built only in SHdr ----
   reg [7:0] rbyte;
   always @* begin : p_rbyte
     reg [15:0] rep_total, udp_len;
     reg [7:0]  ip_proto;
-    reg [19:0] ip_acc;
-    reg [16:0] ip_f1;
-    reg [15:0] ip_ck;
     reg [4:0]  f;      // payload-relative index (0..19)
     reg [2:0]  b6;     // byte index within a field, (b - field start) mod 8 or mod 4
     reg [1:0]  b2;
@@ -173,22 +189,13 @@ module net_engine #(
     rep_total = 16'd0;
     udp_len   = 16'd0;
     ip_proto  = 8'd0;
-    ip_acc    = 20'd0;
-    ip_f1     = 17'd0;
-    ip_ck     = 16'd0;
     f         = 5'd0;
     b6        = 3'd0;
     b2        = 2'd0;
     if (state_q == SHdr) begin
-      rep_total = (act_q == ActIcmp) ? ip_total_q : {5'd0, pay_len} + 16'd28;  // IPv4 total
+      rep_total = rep_total_of(act_q, ip_total_q, pay_len);  // IPv4 total
       udp_len   = {5'd0, pay_len} + 16'd8;
-      ip_proto  = (act_q == ActIcmp) ? 8'd1 : 8'd17;
-      // IPv4 header checksum of the reply.
-      ip_acc = 20'h04500 + {4'd0, rep_total} + 20'h04000 + {4'd0, 8'h40, ip_proto} +
-               {4'd0, our_ip_be[31:16]} + {4'd0, our_ip_be[15:0]} +
-               {4'd0, req_ip_q[31:16]} + {4'd0, req_ip_q[15:0]};
-      ip_f1  = {1'b0, ip_acc[15:0]} + {13'd0, ip_acc[19:16]};
-      ip_ck  = ~(ip_f1[15:0] + {15'd0, ip_f1[16]});
+      ip_proto  = ip_proto_of(act_q);
       f  = b_q[4:0] - fw_p[4:0];
       b6 = b_q[2:0] - 3'd6;  // 6..11 and 22..27 (22 mod 8 = 6)
       b2 = b_q[1:0] - 2'd2;  // 26..29, 30..33, 38..41
@@ -287,6 +294,8 @@ module net_engine #(
   reg        any_valid_d, copy_valid_d, udp_d, bcast_d;
   reg [1:0]  bcnt_d;
   reg [15:0] elapsed_d;
+  reg [19:0] ck_acc_d, ck_a;
+  reg [15:0] ck_b;
 
   always @* begin
     state_d      = state_q;
@@ -308,6 +317,9 @@ module net_engine #(
     bcast_d      = bcast_q;
     copy_valid_d = 1'b0;
     elapsed_d    = elapsed_q;
+    ck_acc_d     = ck_acc_q;
+    ck_a         = 20'd0;
+    ck_b         = 16'd0;
 
     bus_we_o     = 1'b0;
     bus_waddr_o  = 16'd0;
@@ -423,6 +435,22 @@ module net_engine #(
 
         // Header bytes from the function above.
         SHdr: begin
+          // IPv4 header checksum (above): bytes 0..4 add a word each, 5 and 6 fold the carries.
+          if (b_q < 11'd7) begin
+            case (b_q[2:0])
+              3'd0: begin
+                ck_a = 20'h04500 + 20'h04000 + {4'd0, 8'h40, ip_proto_of(act_q)};
+                ck_b = rep_total_of(act_q, ip_total_q, pay_len);
+              end
+              3'd1: begin ck_a = ck_acc_q; ck_b = our_ip_be[31:16]; end
+              3'd2: begin ck_a = ck_acc_q; ck_b = our_ip_be[15:0]; end
+              3'd3: begin ck_a = ck_acc_q; ck_b = req_ip_q[31:16]; end
+              3'd4: begin ck_a = ck_acc_q; ck_b = req_ip_q[15:0]; end
+              3'd5: begin ck_a = {4'd0, ck_acc_q[15:0]}; ck_b = {12'd0, ck_acc_q[19:16]}; end
+              default: begin ck_a = {4'd0, ck_acc_q[15:0]}; ck_b = {15'd0, ck_acc_q[16]}; end
+            endcase
+            ck_acc_d = ck_a + {4'd0, ck_b};
+          end
           if (b_q == 11'd0) begin
             // sizes, now that act/udp are registered
             if (act_q != ActArp && act_q != ActIcmp) begin
@@ -560,6 +588,7 @@ module net_engine #(
       bcast_q      <= rst_i ? 1'b0 : bcast_d;
       copy_valid_q <= rst_i ? 1'b0 : copy_valid_d;
       elapsed_q    <= rst_i ? 16'd0 : elapsed_d;
+      ck_acc_q     <= rst_i ? 20'd0 : ck_acc_d;
     end
     // The request's fields, decoded once (datapath, not reset).
     if (decide) begin

@@ -2,9 +2,13 @@
 // Network registers: IPADDR, ETHRES, and the drop/traffic counters at 0x4100 + k
 // (docs/board.md section 7). Counters are 16 bits and saturate.
 //
-// The counters are plain registers (net_defs.vh: k = 0 frames received, 1 frames sent, k >= 2
-// the frames dropped with code k), each with one assignment; nothing is evaluated between events
-// (docs/rtl.md, "Simulation speed").
+// k = 0 frames received and k = 1 frames sent are plain registers; the drop counters (k >= 2, the
+// frames dropped with code k, net_defs.vh) share one 32 x 16 memory indexed by the code (LUT RAM
+// on the FPGA: 8 RAM32M instead of 320 flip-flops with an incrementer each) and one saturating
+// incrementer: a frame has one drop code, so at most one drop counter counts per edge. A memory
+// cannot be cleared in one edge, so a valid bit per entry, cleared by reset, says whether the
+// entry has counted since; an entry that has not reads 0. Reads, reset and saturation are those of
+// 20 separate registers, bit for bit. Nothing is evaluated between events (docs/rtl.md).
 `default_nettype none
 
 module net_regs (
@@ -36,10 +40,8 @@ module net_regs (
 
   reg [31:0] ip_q;
   reg [15:0] rx_q, tx_q;
-  reg [15:0] mac_error_q, short_q, long_q, not_our_mac_q, ether_type_q, arp_q, ip_header_q;
-  reg [15:0] ip_checksum_q, ip_protocol_q, icmp_q, udp_header_q, udp_checksum_q, udp_port_q;
-  reg [15:0] fw_short_q, fw_tcode_q, fw_length_q, fw_dest_bus_q, fw_not_our_node_q, fw_bus_gen_q;
-  reg [15:0] fw_too_long_q;
+  reg [15:0] drop_mem [0:31];  // drop counter of code k at k (entries 0, 1 and 22..31 unused)
+  reg [31:0] drop_valid_q;     // entry k has counted since the last reset
   reg [15:0] drops_q;
   reg [7:0]  drops8_q;
   reg        err_mac_q, err_ip_q, err_udp_q, err_dest_q;
@@ -58,40 +60,13 @@ module net_regs (
     bump = rst_i ? 16'd0 : sat_inc(v);
   endfunction
 
-  // The drop counter of a code (0 for codes that have none).
-  function [15:0] drop_count;
-    input [4:0] code;
-    case (code)
-      DropMacError:     drop_count = mac_error_q;
-      DropShort:        drop_count = short_q;
-      DropLong:         drop_count = long_q;
-      DropNotOurMac:    drop_count = not_our_mac_q;
-      DropEtherType:    drop_count = ether_type_q;
-      DropArp:          drop_count = arp_q;
-      DropIpHeader:     drop_count = ip_header_q;
-      DropIpChecksum:   drop_count = ip_checksum_q;
-      DropIpProtocol:   drop_count = ip_protocol_q;
-      DropIcmp:         drop_count = icmp_q;
-      DropUdpHeader:    drop_count = udp_header_q;
-      DropUdpChecksum:  drop_count = udp_checksum_q;
-      DropUdpPort:      drop_count = udp_port_q;
-      DropFwShort:      drop_count = fw_short_q;
-      DropFwTcode:      drop_count = fw_tcode_q;
-      DropFwLength:     drop_count = fw_length_q;
-      DropFwDestBus:    drop_count = fw_dest_bus_q;
-      DropFwNotOurNode: drop_count = fw_not_our_node_q;
-      DropFwBusGen:     drop_count = fw_bus_gen_q;
-      DropFwTooLong:    drop_count = fw_too_long_q;
-      default:          drop_count = 16'd0;
-    endcase
-  endfunction
-
   wire main_space = (waddr_i[15:12] == 4'd0) && (waddr_i[7:4] == 4'd0);
   wire ip_we      = we_i && main_space && waddr_i[3:0] == 4'd11;
   wire ethres_we  = we_i && main_space && waddr_i[3:0] == 4'd12;
 
   always @(posedge clk_i) begin : p_regs
     reg        err_mac_d, err_ip_d, err_udp_d, err_dest_d;
+    reg [15:0] drop_cur;
 
     if (rst_i || assign_ip_i || ip_we) begin
       ip_q <= rst_i ? 32'hFFFFFFFF : ip_we ? wdata_i : new_ip_i;
@@ -133,27 +108,14 @@ module net_regs (
       if (rst_i || dropped) begin
         drops_q  <= bump(drops_q);
         drops8_q <= rst_i ? 8'd0 : drops8_q + 8'd1;
+        // The counter of this code (an entry that has not counted since reset is 0). Reset only
+        // clears the valid bits: the entry written under reset reads 0 until it counts again.
+        drop_valid_q <= rst_i ? 32'd0 : (drop_valid_q | (32'd1 << stat_drop_i));
       end
-      if (rst_i || stat_drop_i == DropMacError)     mac_error_q       <= bump(mac_error_q);
-      if (rst_i || stat_drop_i == DropShort)        short_q           <= bump(short_q);
-      if (rst_i || stat_drop_i == DropLong)         long_q            <= bump(long_q);
-      if (rst_i || stat_drop_i == DropNotOurMac)    not_our_mac_q     <= bump(not_our_mac_q);
-      if (rst_i || stat_drop_i == DropEtherType)    ether_type_q      <= bump(ether_type_q);
-      if (rst_i || stat_drop_i == DropArp)          arp_q             <= bump(arp_q);
-      if (rst_i || stat_drop_i == DropIpHeader)     ip_header_q       <= bump(ip_header_q);
-      if (rst_i || stat_drop_i == DropIpChecksum)   ip_checksum_q     <= bump(ip_checksum_q);
-      if (rst_i || stat_drop_i == DropIpProtocol)   ip_protocol_q     <= bump(ip_protocol_q);
-      if (rst_i || stat_drop_i == DropIcmp)         icmp_q            <= bump(icmp_q);
-      if (rst_i || stat_drop_i == DropUdpHeader)    udp_header_q      <= bump(udp_header_q);
-      if (rst_i || stat_drop_i == DropUdpChecksum)  udp_checksum_q    <= bump(udp_checksum_q);
-      if (rst_i || stat_drop_i == DropUdpPort)      udp_port_q        <= bump(udp_port_q);
-      if (rst_i || stat_drop_i == DropFwShort)      fw_short_q        <= bump(fw_short_q);
-      if (rst_i || stat_drop_i == DropFwTcode)      fw_tcode_q        <= bump(fw_tcode_q);
-      if (rst_i || stat_drop_i == DropFwLength)     fw_length_q       <= bump(fw_length_q);
-      if (rst_i || stat_drop_i == DropFwDestBus)    fw_dest_bus_q     <= bump(fw_dest_bus_q);
-      if (rst_i || stat_drop_i == DropFwNotOurNode) fw_not_our_node_q <= bump(fw_not_our_node_q);
-      if (rst_i || stat_drop_i == DropFwBusGen)     fw_bus_gen_q      <= bump(fw_bus_gen_q);
-      if (rst_i || stat_drop_i == DropFwTooLong)    fw_too_long_q     <= bump(fw_too_long_q);
+      if (dropped) begin
+        drop_cur = drop_valid_q[stat_drop_i] ? drop_mem[stat_drop_i] : 16'd0;
+        drop_mem[stat_drop_i] <= sat_inc(drop_cur);
+      end
     end
   end
 
@@ -177,7 +139,7 @@ module net_regs (
       case (raddr_i[4:0])
         5'd0:    rdata_o = {16'd0, rx_q};
         5'd1:    rdata_o = {16'd0, tx_q};
-        default: rdata_o = {16'd0, drop_count(raddr_i[4:0])};
+        default: rdata_o = {16'd0, drop_valid_q[raddr_i[4:0]] ? drop_mem[raddr_i[4:0]] : 16'd0};
       endcase
     end
   end

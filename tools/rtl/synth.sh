@@ -50,15 +50,23 @@ stat="$out/$top.stat"
 count() {
   awk -v pat="$1" '/=== design hierarchy ===/ {s = 0} $1 ~ pat {s += $2} END {print s + 0}' "$stat"
 }
-luts=$(count '^LUT[1-6]$')
+logic_luts=$(count '^LUT[1-6]$')
 ffs=$(count '^FD')
 carry=$(count '^CARRY4$')
 muxf=$(count '^MUXF[78]$')
 brams=$(count '^RAMB')
 dsps=$(count '^DSP48')
 lutram=$(count '^RAM(32|64|128|256)')
-printf '%s (%s): LUT %d  FF %d  CARRY4 %d  MUXF7/8 %d  LUTRAM %d  BRAM %d  DSP %d\n' \
-  "$top" "$family" "$luts" "$ffs" "$carry" "$muxf" "$lutram" "$brams" "$dsps"
+# LUTs used as memory or shift registers (SLICEM LUTs of the device's LUT count): the primitive's
+# size in LUT6s. The LUT figure (and the budget) is logic plus these.
+mem_luts=$(awk '/=== design hierarchy ===/ {s = 0}
+  $1 ~ /^(RAM32M|RAM64M|RAM128X1D|RAM256X1S)$/ {s += 4 * $2}
+  $1 ~ /^(RAM32X1D|RAM64X1D|RAM128X1S)$/ {s += 2 * $2}
+  $1 ~ /^(RAM32X1S|RAM64X1S|SRL16E|SRLC16E|SRLC32E)$/ {s += $2}
+  END {print s + 0}' "$stat")
+luts=$((logic_luts + mem_luts))
+printf '%s (%s): LUT %d (logic %d, memory %d)  FF %d  CARRY4 %d  MUXF7/8 %d  LUTRAM %d  BRAM %d  DSP %d\n' \
+  "$top" "$family" "$luts" "$logic_luts" "$mem_luts" "$ffs" "$carry" "$muxf" "$lutram" "$brams" "$dsps"
 if [ -n "$lut_budget" ] && [ "$luts" -gt "$lut_budget" ]; then
   echo "synth.sh: $top uses $luts LUTs, over the budget of $lut_budget" >&2
   exit 1

@@ -43,6 +43,11 @@ std::uint64_t wireCycles(std::size_t n) {
   return static_cast<std::uint64_t>(std::ceil(static_cast<double>(n + 24) * 80e-9 * kSysclkHz));
 }
 constexpr std::uint64_t kMaxPollCycles = 8192;
+/// At the stop, the board first catches up with wall time (no datagram is taken meanwhile), for
+/// at most this much wall time: a stall of the thread just before the stop (a late start on a
+/// loaded machine) then does not count as the board being slower than real time, while a board
+/// that cannot keep up still shows it (it does not catch up, and the time spent trying counts).
+constexpr double kStopCatchUpLimit = 0.5;
 
 constexpr const char* kCounterNames[22] = {
     "frames received", "frames sent",    "kDropMacError",  "kDropShort",       "kDropLong",
@@ -321,6 +326,7 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
     if (stop.load(std::memory_order_relaxed)) break;
     if (config_.duration_s > 0 && wall >= config_.duration_s) break;
     const double sim = static_cast<double>(backend_->cycle() - c0) / kSysclkHz;
+    stats_.max_lag_s = std::max(stats_.max_lag_s, wall - sim);
     // Ahead of wall time: wait for a datagram or for the wall clock (at most 10 ms, to see stop).
     const double wait = sim > wall ? std::min(sim - wall, 0.01) : 0.0;
     if (im.readable(wait)) {
@@ -341,8 +347,18 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
           kMinPollCycles, kMaxPollCycles);
     }
   }
+  const double stop_wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  stats_.final_lag_s = stop_wall - static_cast<double>(backend_->cycle() - c0) / kSysclkHz;
+  while (true) {
+    const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+    const double sim = static_cast<double>(backend_->cycle() - c0) / kSysclkHz;
+    if (sim >= wall || wall - stop_wall > kStopCatchUpLimit) break;
+    backend_->advance(
+        std::min(static_cast<std::uint64_t>((wall - sim) * kSysclkHz) + 1, kMaxPollCycles));
+  }
   stats_.cycles = backend_->cycle() - c0;
   stats_.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  stats_.catch_up_s = stats_.wall_s - stop_wall;
   stats_.socket_drops = static_cast<std::uint64_t>(im.kernel_drops[0]) + im.kernel_drops[1];
 
   // The core's counters, by a raw-1394 block read of 0x4100..0x4115 (not written to the pcap).

@@ -50,6 +50,15 @@ struct VboardStats {
   double simulated_s() const { return static_cast<double>(cycles) / kSysclkHz; }
   double realTimeFactor() const { return wall_s > 0 ? simulated_s() / wall_s : 0.0; }
   double busy_s = 0.0;                ///< wall time spent on datagrams (frame in to replies out)
+  /// Pacing: the most the board's time fell behind wall time during run() (a late start: the
+  /// thread was not running, or a datagram's exchange took longer than its simulated time), how
+  /// far behind it was when the stop came (negative: ahead, waiting for wall time), and the wall
+  /// time it then took to catch up with wall time (at most 0.5 s; included in wall_s), so that
+  /// the real-time factor says whether the board keeps up, not where a stall of the machine
+  /// left it at the last instant.
+  double max_lag_s = 0.0;
+  double final_lag_s = 0.0;
+  double catch_up_s = 0.0;
   std::uint64_t datagrams_in = 0;     ///< datagrams handed to the core
   std::uint64_t broadcasts_in = 0;    ///< of which arrived on the broadcast socket
   std::uint64_t replies_out = 0;      ///< reply datagrams sent

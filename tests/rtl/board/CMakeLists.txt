@@ -1,15 +1,11 @@
 # SPDX-License-Identifier: MIT
-# The FPGA1394 board top through its KSZ8851 pins: the Verilated top (short chip reset, see
-# sim/rtl/board) against the KSZ8851 bus-functional model; lint and synthesis of the top.
+# The FPGA1394 board top through its KSZ8851 pins: the Verilated top (short chip reset, and the
+# reference timing in one test; see sim/rtl/board) against the KSZ8851 bus-functional model; lint
+# and synthesis of the top.
 petmoco_add_rtl_test(NAME petmoco_test_rtl_board
   SOURCES board_init_test.cpp board_protocol_test.cpp ksz8851_bfm_test.cpp
+          board_reference_timing_test.cpp
   LIBS petmoco_rtl_board_top petmoco::sim_ksz8851 petmoco::host)
-
-# The reference timing (2.6 million cycles to init_ok) on the top built with its defaults: its own
-# executable, since both Verilated models are classes named Vfpga1394_board.
-petmoco_add_rtl_test(NAME petmoco_test_rtl_board_timing SOURCES board_reference_timing_test.cpp
-  LIBS petmoco_rtl_board_top_reference petmoco::sim_ksz8851)
-target_compile_definitions(petmoco_test_rtl_board_timing PRIVATE PETMOCO_BOARD_REFERENCE_TIMING=1)
 
 # Both interface-board variants of the top (fpga1394_top InterfaceBoard: 0 = 8ch, 1 = qla): lint,
 # synthesis within 25 % of the XC6SLX45's 27 288 LUTs, the UCFs (board pins + that variant's
@@ -40,6 +36,10 @@ foreach(variant 8ch qla)
   set_tests_properties(board_ucf_matches_top_${variant} board_held_outputs_${variant}
                        PROPERTIES LABELS "rtl;rtl/board")
 endforeach()
+
+# The board logic as the tests Verilate it (SimTiming = 1: the chip timing selectable at run time).
+petmoco_add_rtl_lint(NAME rtl_lint_board_sim_timing TOP fpga1394_board
+                     FILELIST ${PROJECT_SOURCE_DIR}/rtl/board.f ARGS -GSimTiming=1)
 
 # The ISE script's XST project lists every file of rtl/board.f (nested lists expanded; it fails if
 # one is missing) and its include folders.

@@ -24,15 +24,15 @@
 
 namespace petmoco::test {
 
-/// Chip reset/wait lengths the Verilated top was built with (sim/rtl/board/CMakeLists.txt):
-/// shortened, or the top's defaults (the reference's) for the reference-timing test.
-#ifdef PETMOCO_BOARD_REFERENCE_TIMING
-inline constexpr std::uint64_t kEthResetCycles = 491'520;
-inline constexpr std::uint64_t kEthWaitCycles = 2'097'152;
-#else
+/// Chip reset/wait lengths of the Verilated top: the short ones, which the top uses while its
+/// input eth_short_timing_i is 1 (the tests' default), and the top's reference ones (rtl/board).
 inline constexpr std::uint64_t kEthResetCycles = 2000;
 inline constexpr std::uint64_t kEthWaitCycles = 3000;
-#endif
+inline constexpr std::uint64_t kRefEthResetCycles = 491'520;
+inline constexpr std::uint64_t kRefEthWaitCycles = 2'097'152;
+
+/// Which chip reset/wait the top runs (eth_short_timing_i).
+enum class ChipTiming { kShort, kReference };
 
 /// BFM timing matching the shortened top: the reset must be as long as the top's, and no access
 /// may come before the top's wait has passed.
@@ -46,12 +46,18 @@ inline ksz8851::Timing shortTiming() {
 class BoardBench {
  public:
   explicit BoardBench(std::uint32_t seed, std::uint8_t board_id = 5,
-                      const ksz8851::Timing& timing = shortTiming())
-      : context_(std::make_unique<VerilatedContext>()), chip_(timing) {
+                      const ksz8851::Timing& timing = shortTiming(),
+                      ChipTiming chip_timing = ChipTiming::kShort)
+      : context_(std::make_unique<VerilatedContext>()),
+        chip_(timing),
+        init_budget_(chip_timing == ChipTiming::kShort
+                         ? 2 * (kEthResetCycles + kEthWaitCycles) + 2000
+                         : 2 * (kRefEthResetCycles + kRefEthWaitCycles) + 2000) {
     context_->randReset(2);
     context_->randSeed(static_cast<int>(seed & 0x7FFFFFFF));
     top_ = std::make_unique<Vfpga1394_board>(context_.get(), "top");
     top_->clk1394_i = 0;
+    top_->eth_short_timing_i = chip_timing == ChipTiming::kShort ? 1 : 0;
     top_->wenid_i = static_cast<CData>(~board_id & 0xF);
     top_->enc_a_i = 0;
     top_->enc_b_i = 0;
@@ -111,8 +117,8 @@ class BoardBench {
     for (std::uint64_t i = 0; i < n; ++i) tick();
   }
 
-  /// Cycles from power-up to an initialized chip with the shortened reset, with margin.
-  static constexpr std::uint64_t kInitBudget = 2 * (kEthResetCycles + kEthWaitCycles) + 2000;
+  /// Cycles from power-up to an initialized chip with the bench's chip timing, with margin.
+  std::uint64_t initBudget() const { return init_budget_; }
 
   /// Waits for a frame from the chip; empty if none came within `max_cycles`.
   std::vector<std::uint8_t> awaitSent(std::uint64_t max_cycles) {
@@ -129,6 +135,7 @@ class BoardBench {
   std::unique_ptr<VerilatedContext> context_;
   std::unique_ptr<Vfpga1394_board> top_;
   ksz8851::Ksz8851Bfm chip_;
+  std::uint64_t init_budget_;
   std::uint64_t cycles_ = 0;
   bool eight_bit_seen_ = false;
 };

@@ -28,7 +28,7 @@ TEST(BoardInit, ResetsChipThenWritesReferenceSetUp) {
   BoardBench bench(1, 5);
   EXPECT_FALSE(bench.initOk());  // after the power-on reset
   EXPECT_FALSE(bench.top().eth_rst_n_o);
-  ASSERT_TRUE(bench.runUntil([&] { return bench.initOk(); }, BoardBench::kInitBudget));
+  ASSERT_TRUE(bench.runUntil([&] { return bench.initOk(); }, bench.initBudget()));
   auto& chip = bench.chip();
   EXPECT_GE(chip.resetPulses(), 1u);
   // No access can come before reset + wait (the BFM flags one) and init needs both.
@@ -63,7 +63,7 @@ TEST(BoardInit, MacLastByteIsTheRotarySwitchBoardId) {
   const std::uint8_t ids[] = {0, 1, 10, 15};
   for (std::uint8_t id : ids) {
     BoardBench bench(2 + id, id);
-    ASSERT_TRUE(bench.runUntil([&] { return bench.initOk(); }, BoardBench::kInitBudget));
+    ASSERT_TRUE(bench.runUntil([&] { return bench.initOk(); }, bench.initBudget()));
     EXPECT_EQ(bench.chip().reg(reg::kMarl), 0x9400u + id) << "board id " << int{id};
     expectNoViolations(bench.chip());
   }
@@ -81,7 +81,7 @@ TEST(BoardInit, WrongChipIdKeepsInitLowAndRetriesUntilTheChipAnswers) {
   EXPECT_EQ(bench.chip().lastResetLowCycles(), kEthResetCycles);  // a retry's reset pulse
   // A chip that answers later is taken: the driver did not wedge.
   bench.chip().setChipId(0x8872);
-  EXPECT_TRUE(bench.runUntil([&] { return bench.initOk(); }, BoardBench::kInitBudget));
+  EXPECT_TRUE(bench.runUntil([&] { return bench.initOk(); }, bench.initBudget()));
   expectNoViolations(bench.chip());
 }
 
@@ -96,7 +96,7 @@ TEST(BoardInit, SilentBusKeepsInitLow) {
 
 TEST(BoardInit, LinkChangeInterruptUpdatesLink) {
   BoardBench bench(5, 5);
-  ASSERT_TRUE(bench.runUntil([&] { return bench.initOk(); }, BoardBench::kInitBudget));
+  ASSERT_TRUE(bench.runUntil([&] { return bench.initOk(); }, bench.initBudget()));
   ASSERT_TRUE(bench.linkUp());
   bench.chip().setLink(false);
   EXPECT_TRUE(bench.runUntil([&] { return !bench.linkUp(); }, 500));

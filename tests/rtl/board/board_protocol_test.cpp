@@ -58,7 +58,7 @@ Bytes udpPayload(const Bytes& f) {
 class BoardProtocol : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(bench_.runUntil([&] { return bench_.initOk(); }, BoardBench::kInitBudget));
+    ASSERT_TRUE(bench_.runUntil([&] { return bench_.initOk(); }, bench_.initBudget()));
     // The first ARP request gives the board its IP (docs/board.md section 3).
     bench_.chip().receiveFrame(arpRequest(kBoardIp));
     arp_reply_ = bench_.awaitSent(20000);
