@@ -27,7 +27,7 @@ if [ "${1:-}" = "--rtl-goals" ]; then
     echo "== $prog --benchmark_filter='$filter'"
     "$build/bench/$prog" --benchmark_filter="$filter" --benchmark_format=csv 2>/dev/null \
       | tee /dev/stderr \
-      | awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) h[i] = $i; next }
+      | awk -F, 'NR == 1 { gsub(/"/, ""); for (i = 1; i <= NF; ++i) h[i] = $i; next }
                  { gsub(/"/, ""); for (i = 11; i <= NF; ++i) if ($i != "") print $1, h[i], $i }' \
       >> "$values" || { echo "bench.sh: $prog failed" >&2; exit 1; }
   done 2>&1
