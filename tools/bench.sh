@@ -18,19 +18,26 @@ if [ "${1:-}" = "--rtl-goals" ]; then
   trap 'rm -f "$values"' EXIT
   echo "== load (the rates move with it; the ratios to the frozen RTL are the figures to compare)"
   uptime
-  # Each program once, as CSV: name, 9 fixed columns, then every counter of the program (its
-  # header names them). Kept as "benchmark counter value" lines.
-  for spec in "enc/petmoco_bench_enc|BM_(Rtl|Frozen)Bank8Moving$|BM_RtlBank8HeadMotionSkipping$" \
+  # Each group once, as CSV (Google Benchmark's CSV needs the same counters in every row of one
+  # run, so benchmarks with other counters run apart): name, 9 fixed columns, then the counters
+  # (the header names them). Kept as "benchmark counter value" lines.
+  rows=$(mktemp)
+  trap 'rm -f "$values" "$rows"' EXIT
+  for spec in "enc/petmoco_bench_enc|BM_(Rtl|Frozen)Bank8Moving$" \
+              "enc/petmoco_bench_enc|BM_RtlBank8HeadMotionSkipping$" \
               "core/petmoco_bench_core|BM_(Rtl|Frozen)CoreMoving$" \
-              "vboard/petmoco_bench_vboard|BM_RealTimeFactorAt1kHzBlockReads/rtl$|BM_QuadletReadRoundTrip/rtl$"; do
+              "vboard/petmoco_bench_vboard|BM_RealTimeFactorAt1kHzBlockReads/rtl" \
+              "vboard/petmoco_bench_vboard|BM_QuadletReadRoundTrip/rtl"; do
     prog=${spec%%|*} filter=${spec#*|}
     echo "== $prog --benchmark_filter='$filter'"
-    "$build/bench/$prog" --benchmark_filter="$filter" --benchmark_format=csv 2>/dev/null \
-      | tee /dev/stderr \
-      | awk -F, 'NR == 1 { gsub(/"/, ""); for (i = 1; i <= NF; ++i) h[i] = $i; next }
-                 { gsub(/"/, ""); for (i = 11; i <= NF; ++i) if ($i != "") print $1, h[i], $i }' \
-      >> "$values" || { echo "bench.sh: $prog failed" >&2; exit 1; }
-  done 2>&1
+    "$build/bench/$prog" --benchmark_filter="$filter" --benchmark_format=csv > "$rows" 2>/dev/null \
+      || { echo "bench.sh: $prog failed" >&2; exit 1; }
+    cat "$rows"
+    awk -F, 'NR == 1 { gsub(/"/, ""); for (i = 1; i <= NF; ++i) h[i] = $i; next }
+             { gsub(/"/, ""); n = $1; sub(/\/(min_time|iterations|real_time).*$/, "", n)
+               for (i = 11; i <= NF; ++i) if ($i != "") print n, h[i], $i }' \
+      "$rows" >> "$values"
+  done
   echo "== issue 11 goals"
   awk '
     { v[$1 " " $2] = $3 }
@@ -40,11 +47,11 @@ if [ "${1:-}" = "--rtl-goals" ]; then
       core = g("BM_RtlCoreMoving", "cycles_per_s"); fcore = g("BM_FrozenCoreMoving", "cycles_per_s")
       printf "%-52s %16s %10s  %s\n", "figure", "value", "x frozen", "goal"
       printf "%-52s %12.2f M/s %9.2fx  %s\n", "bank, every cycle evaluated (BM_RtlBank8Moving)",
-             bank / 1e6, fbank > 0 ? bank / fbank : 0, ">= 25 M/s (8.9x the frozen bank)"
+             bank / 1e6, (fbank > 0 ? bank / fbank : 0), ">= 25 M/s (8.9x the frozen bank)"
       printf "%-52s %11.1fx real %10s  %s\n", "bank with skipping, head-like motion",
              g("BM_RtlBank8HeadMotionSkipping", "x_real_time"), "", ">= 10x real time"
       printf "%-52s %12.2f M/s %9.2fx  %s\n", "board core, every cycle (BM_RtlCoreMoving)",
-             core / 1e6, fcore > 0 ? core / fcore : 0, ">= 8 M/s (8.9x the frozen core)"
+             core / 1e6, (fcore > 0 ? core / fcore : 0), ">= 8 M/s (8.9x the frozen core)"
       printf "%-52s %16.4f %10s  %s (max lag %.1f ms, at the stop %.1f ms)\n",
              "vboard RTL, 1 kHz 60-quadlet block reads: RTF",
              g("BM_RealTimeFactorAt1kHzBlockReads/rtl", "rtf"), "", ">= 1",
