@@ -353,8 +353,11 @@ void VirtualBoard::run(const std::atomic<bool>& stop) {
     const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
     const double sim = static_cast<double>(backend_->cycle() - c0) / kSysclkHz;
     if (sim >= wall || wall - stop_wall > kStopCatchUpLimit) break;
+    // Up to one slice past wall time: wall time moves on while the slice runs, so a catch-up that
+    // aimed at it exactly would chase it until the limit.
     backend_->advance(
-        std::min(static_cast<std::uint64_t>((wall - sim) * kSysclkHz) + 1, kMaxPollCycles));
+        std::min(static_cast<std::uint64_t>((wall - sim) * kSysclkHz), kMaxPollCycles) +
+        kMaxPollCycles);
   }
   stats_.cycles = backend_->cycle() - c0;
   stats_.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
