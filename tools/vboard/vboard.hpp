@@ -49,7 +49,7 @@ struct VboardStats {
   double wall_s = 0.0;       ///< wall time of run()
   double simulated_s() const { return static_cast<double>(cycles) / kSysclkHz; }
   double realTimeFactor() const { return wall_s > 0 ? simulated_s() / wall_s : 0.0; }
-  double busy_s = 0.0;                ///< wall time spent on datagrams (frame in to replies out)
+  double busy_s = 0.0;  ///< wall time spent on datagrams (frame in to replies out)
   /// Pacing: the most the board's time fell behind wall time during run() (a late start: the
   /// thread was not running, or a datagram's exchange took longer than its simulated time), how
   /// far behind it was when the stop came (negative: ahead, waiting for wall time), and the wall
