@@ -7,12 +7,14 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <sys/time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -36,15 +38,27 @@ inline int connectLoopback(std::uint16_t port) {
   return fd;
 }
 
-/// Sends all of `data` (blocking) unless `stop` is set; false if the peer went away.
+/// Sends all of `data` (waiting while the peer does not read, so that `stop` is still seen) unless
+/// `stop` is set; false if the peer went away.
 inline bool sendAll(int fd, const char* data, std::size_t n, const std::atomic<bool>& stop) {
   while (n > 0 && !stop.load()) {
-    const ssize_t k = ::send(fd, data, std::min<std::size_t>(n, 65536), MSG_NOSIGNAL);
+    const ssize_t k =
+        ::send(fd, data, std::min<std::size_t>(n, 65536), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+      pollfd p{fd, POLLOUT, 0};
+      ::poll(&p, 1, 10);
+      continue;
+    }
     if (k <= 0) return false;
     data += k;
     n -= static_cast<std::size_t>(k);
   }
   return true;
+}
+
+inline bool sendAll(int fd, const std::uint8_t* data, std::size_t n,
+                    const std::atomic<bool>& stop) {
+  return sendAll(fd, reinterpret_cast<const char*>(data), n, stop);
 }
 
 inline void idleUntil(const std::atomic<bool>& stop) {

@@ -33,6 +33,7 @@
 #include "petmoco/ursim/rtde_server.hpp"
 #include "petmoco/ursim/server.hpp"
 #include "support/stall_probes.hpp"
+#include "support/tcp_attacks.hpp"
 
 namespace {
 
@@ -40,36 +41,7 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace rtde = petmoco::ur::rtde;
 
-int connectTo(std::uint16_t port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(port);
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-/// Sends all of `data` (waiting while the peer does not read) unless `stop` is set; false if the
-/// peer went away.
-bool sendAll(int fd, const std::uint8_t* data, std::size_t n, const std::atomic<bool>& stop) {
-  while (n > 0 && !stop.load()) {
-    const ssize_t k =
-        ::send(fd, data, std::min<std::size_t>(n, 65536), MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
-      pollfd p{fd, POLLOUT, 0};
-      ::poll(&p, 1, 10);
-      continue;
-    }
-    if (k <= 0) return false;
-    data += k;
-    n -= static_cast<std::size_t>(k);
-  }
-  return true;
-}
+using petmoco::test::sendAll;
 
 /// The controller at 500 Hz (an e-Series) with RTDE, SCHED_FIFO as petmoco-ursim --rt.
 struct Rig {
@@ -242,7 +214,7 @@ TEST(RtdeUrSimAttack, TenMebibytesWithoutAValidHeader) {
     // bytes; the attacker reconnects and goes on until 10 MiB went out.
     const std::vector<std::uint8_t> chunk(1 << 20, 'x');
     while (!stop.load() && sent.load() < (10u << 20)) {
-      const int fd = connectTo(rig.rtde.port());
+      const int fd = petmoco::test::connectLoopback(rig.rtde.port());
       if (fd < 0) continue;
       if (sendAll(fd, chunk.data(), chunk.size(), stop)) sent += chunk.size();
       ::close(fd);
@@ -255,7 +227,7 @@ TEST(RtdeUrSimAttack, JunkFromReconnectingClients) {
   expectSteadyUnderAttack("junk bytes, reconnecting", [](Rig& rig, const std::atomic<bool>& stop) {
     std::uint32_t seed = 1;
     while (!stop.load()) {
-      const int fd = connectTo(rig.rtde.port());
+      const int fd = petmoco::test::connectLoopback(rig.rtde.port());
       if (fd < 0) continue;
       const std::vector<std::uint8_t> b = junk(65536, seed++);
       sendAll(fd, b.data(), b.size(), stop);
@@ -291,8 +263,8 @@ TEST(RtdeUrSimAttack, OversizedAndMaximumSizePackages) {
     }
     const std::uint8_t oversized[] = {0xFF, 0xFF, 'U', 1, 2, 3, 4, 5};
     while (!stop.load()) {
-      const int fd = connectTo(rig.rtde.port());
-      const int fd2 = connectTo(rig.rtde.port());
+      const int fd = petmoco::test::connectLoopback(rig.rtde.port());
+      const int fd2 = petmoco::test::connectLoopback(rig.rtde.port());
       if (fd2 >= 0) {
         sendAll(fd2, oversized, sizeof oversized, stop);
         ::close(fd2);
@@ -311,7 +283,7 @@ TEST(RtdeUrSimAttack, ThousandIdleConnections) {
   expectSteadyUnderAttack("1000 idle connections", [&](Rig& rig, const std::atomic<bool>& stop) {
     std::vector<int> fds;
     for (int k = 0; k < 1000 && !stop.load(); ++k) {
-      const int fd = connectTo(rig.rtde.port());
+      const int fd = petmoco::test::connectLoopback(rig.rtde.port());
       if (fd >= 0) fds.push_back(fd);
     }
     opened = static_cast<int>(fds.size());
@@ -351,7 +323,7 @@ TEST(RtdeUrSimAttack, FloodOfValidPackagesWithoutReading) {
       flood.insert(flood.end(), u, u + sizeof u);
     }
     while (!stop.load()) {
-      const int fd = connectTo(rig.rtde.port());
+      const int fd = petmoco::test::connectLoopback(rig.rtde.port());
       if (fd < 0) continue;
       bool ok = sendAll(fd, hello.data(), hello.size(), stop);
       for (auto t = Clock::now(); ok && !stop.load() && Clock::now() - t < 3s;) {
