@@ -5,6 +5,7 @@
 # from the run's start as in the simulation's logs (docs/experiments.md, "Logs"), not the steady
 # clock's time since boot. Usage: e2e_test.sh TRACK VBOARD URSIM DIR
 set -euo pipefail
+source "$(dirname "$0")/lab_ports.sh"
 track=$1 vboard=$2 ursim=$3 dir=$4
 mkdir -p "$dir"
 "$vboard" --firmware model --port 0 --amplitudes 1,1,1,1,1,1,0,0 --frequency 0.5 --duration 20 >"$dir/vboard.out" 2>&1 &
@@ -12,13 +13,7 @@ vb=$!
 "$ursim" --robot-type ur5 --rt-port 0 --dashboard-port 0 --duration 20 >"$dir/ursim.out" 2>&1 &
 us=$!
 trap 'kill $vb $us 2>/dev/null || true' EXIT
-for _ in $(seq 50); do
-  grep -q "listening on" "$dir/vboard.out" && grep -q "^petmoco-ursim: rt" "$dir/ursim.out" && break
-  sleep 0.1
-done
-bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
-rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
-[ -n "$bport" ] && [ -n "$rport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
+lab_ports "$dir" || exit 1
 # A shared CI machine cannot keep a 1 kHz UDP loop on time; the test checks the plumbing, so it
 # allows a 200 ms measurement age (the default 20 ms stop is tested in tests/host/control).
 "$track" --board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes \

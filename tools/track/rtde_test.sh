@@ -12,6 +12,7 @@
 #                                                for 500 Hz, no RTDE server on the port.
 # A lost RTDE stream: stop_test.sh ... lost rtde.
 set -euo pipefail
+source "$(dirname "$0")/lab_ports.sh"
 track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5
 rm -rf "$dir"
 mkdir -p "$dir"
@@ -30,14 +31,8 @@ cleanup() {
   kill $vb $us 2>/dev/null || true
 }
 trap cleanup EXIT
-for _ in $(seq 50); do
-  grep -q "listening on" "$dir/vboard.out" && grep -q "^petmoco-ursim: rt" "$dir/ursim.out" && break
-  sleep 0.1
-done
-bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
-rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
-dport=$(sed -n 's/^petmoco-ursim: rt .* rtde 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
-[ -n "$bport" ] && [ -n "$rport" ] && [ -n "$dport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
+lab_ports "$dir" || exit 1
+[ -n "$dport" ] || { cat "$dir/ursim.out"; exit 1; }
 # As e2e_test.sh and stop_test.sh: a shared CI machine allows a 200 ms measurement age, a 250 ms
 # wait for the robot, and the control program's watchdog as long (4 Hz). The tracking run checks
 # the plumbing, not the stale limit (tests/host/control, stop_test.sh): a load of 10-15 held the
@@ -99,8 +94,7 @@ kill $us; wait $us 2>/dev/null || true
 "$ursim" --robot-type ur5 --rt-port 0 --dashboard-port 0 --rtde-port 0 --period-ms 2 --duration 30 >"$dir/ursim.out" 2>&1 &
 us=$!
 wait_for 5 grep -q "^petmoco-ursim: rt" "$dir/ursim.out" || { cat "$dir/ursim.out"; exit 1; }
-rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
-dport=$(sed -n 's/^petmoco-ursim: rt .* rtde 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
+ursim_ports "$dir/ursim.out"
 args=(--board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport"
       --robot-interface rtde --rtde-port "$dport" --yes --preload-zero --stale-ms 200
       --robot-timeout-ms 250 --rtde-watchdog-hz 4)

@@ -15,6 +15,7 @@
 #                                              with clear, the stall also ended the control program
 #                                              (its watchdog), and the clear sends it again.
 set -euo pipefail
+source "$(dirname "$0")/lab_ports.sh"
 track=$1 vboard=$2 ursim=$3 dir=$4 mode=$5 interface=${6:-rt}
 ursim_rtde=()
 [ "$interface" = rtde ] && ursim_rtde=(--rtde-port 0 --period-ms 2)
@@ -31,13 +32,7 @@ cleanup() {
   kill $vb $us 2>/dev/null || true
 }
 trap cleanup EXIT
-for _ in $(seq 50); do
-  grep -q "listening on" "$dir/vboard.out" && grep -q "^petmoco-ursim: rt" "$dir/ursim.out" && break
-  sleep 0.1
-done
-bport=$(sed -n 's/.*listening on 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/vboard.out" | head -1)
-rport=$(sed -n 's/^petmoco-ursim: rt 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
-[ -n "$bport" ] && [ -n "$rport" ] || { cat "$dir/vboard.out" "$dir/ursim.out"; exit 1; }
+lab_ports "$dir" || exit 1
 # As e2e_test.sh: a shared CI machine allows a 200 ms measurement age.
 # The lost-stream case waits 250 ms for a packet; the stall case 1 s, so that only the stall stops.
 timeout_ms=250
@@ -45,7 +40,6 @@ timeout_ms=250
 args=(--board 127.0.0.1 --board-port "$bport" --robot 127.0.0.1 --robot-port "$rport" --yes
       --preload-zero --stale-ms 200 --robot-timeout-ms "$timeout_ms" --log "$dir/log")
 if [ "$interface" = rtde ]; then
-  dport=$(sed -n 's/^petmoco-ursim: rt .* rtde 127\.0\.0\.1:\([0-9]*\).*/\1/p' "$dir/ursim.out" | head -1)
   [ -n "$dport" ] || { cat "$dir/ursim.out"; exit 1; }
   # The control program's watchdog as long as the wait for the robot (250 ms).
   args=(--robot-interface rtde --rtde-port "$dport" --rtde-watchdog-hz 4 "${args[@]}")
