@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "../enc/rtl_test_env.hpp"
 #include "Vboard_core.h"
 #include "Vboard_core___024root.h"
 #include "Vfrozen_board_core.h"
@@ -148,10 +149,7 @@ bool sameOutputs(const A& x, const B& y) {
 }
 
 TEST(CoreFrozen, MatchesFrozenCoreEveryCycleOnRandomizedFramesAndLines) {
-  std::uint64_t cycles = 3'000'000;
-  if (const char* v = std::getenv("PETMOCO_CORE_CYCLES"); v != nullptr && *v != '\0') {
-    cycles = std::strtoull(v, nullptr, 10);
-  }
+  const std::uint64_t cycles = test::envCount("PETMOCO_CORE_CYCLES", 3'000'000);
   rtl::RtlSim<Vboard_core> now(11);
   rtl::RtlSim<Vfrozen_board_core> frozen(12);
   frozen.setTwoEvalsPerCycle(true);

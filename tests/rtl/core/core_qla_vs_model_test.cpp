@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "../enc/rtl_test_env.hpp"
 #include "core_frames.hpp"
 #include "core_harness.hpp"
 #include "petmoco/proto/rt_block.hpp"
@@ -179,11 +180,7 @@ TEST_F(QlaCoreVsModel, BroadcastQueryAndHubReadsAgree) {
   }
 }
 
-std::uint64_t randomizedFrames() {
-  if (const char* v = std::getenv("PETMOCO_QLA_FRAMES"); v != nullptr && *v != '\0')
-    return std::strtoull(v, nullptr, 10);
-  return 3000;
-}
+std::uint64_t randomizedFrames() { return test::envCount("PETMOCO_QLA_FRAMES", 3000); }
 
 // Random frames of every kind the stock host sends to a QLA board, and junk, with the lines and
 // switches moving between them (and, under real-time reads and broadcast queries, whose samples

@@ -16,6 +16,7 @@
 #include <random>
 #include <vector>
 
+#include "../enc/rtl_test_env.hpp"
 #include "core_frames.hpp"
 #include "petmoco/plant/string_encoder.hpp"
 #include "petmoco/rtl/board_core_sim.hpp"
@@ -103,10 +104,8 @@ TEST(CoreSkip, RunQuietMatchesCycleByCycleAtEveryStretchAndReply) {
   std::mt19937_64 rng(0xF4A3);
   Fw fw{kBoard, 0, 0, proto::kFwCtrlNoForward};
   std::uint64_t c = 0, evals = 0, stretches = 0, replies = 0;
-  std::uint64_t end = 60'000'000;  // 1.2 s of board time (PETMOCO_CORE_CYCLES for more)
-  if (const char* v = std::getenv("PETMOCO_CORE_CYCLES"); v != nullptr && *v != '\0') {
-    end = std::strtoull(v, nullptr, 10);
-  }
+  // 1.2 s of board time (PETMOCO_CORE_CYCLES for more).
+  const std::uint64_t end = test::envCount("PETMOCO_CORE_CYCLES", 60'000'000);
   std::uint64_t next_frame = 1000;
   while (c < end) {
     std::uint64_t until = 0;

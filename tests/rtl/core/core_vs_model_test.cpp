@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "../enc/rtl_test_env.hpp"
 #include "core_frames.hpp"
 #include "core_harness.hpp"
 
@@ -250,11 +251,7 @@ TEST_F(CoreVsModel, RawEthernetBusGenerationAndNodeRulesAgree) {
   compareAllRegisters("counters after the node rules");
 }
 
-std::uint64_t fuzzFrames() {
-  if (const char* v = std::getenv("PETMOCO_FUZZ_FRAMES"); v != nullptr && *v != '\0')
-    return std::strtoull(v, nullptr, 10);
-  return 100000;
-}
+std::uint64_t fuzzFrames() { return test::envCount("PETMOCO_FUZZ_FRAMES", 100000); }
 
 TEST_F(CoreVsModel, FuzzedFramesNeverWedgeTheCoreAndCountersAgree) {
   // The watchdog is switched off first: its bit in STATUS moves by itself (docs/board.md §8).

@@ -8,13 +8,19 @@
 
 namespace petmoco::test {
 
+/// A run's length from the environment variable `name` (decimal), or `fallback` when it is unset
+/// or empty (the soak runs set these to make the randomized comparisons longer).
+inline std::uint64_t envCount(const char* name, std::uint64_t fallback) {
+  if (const char* v = std::getenv(name); v != nullptr && *v != '\0') {
+    return std::strtoull(v, nullptr, 10);
+  }
+  return fallback;
+}
+
 /// Cycles for a randomized run: `ci_default`, or PETMOCO_ENC_CYCLES if set (the soak run sets
 /// 10^9).
 inline std::uint64_t cycleBudget(std::uint64_t ci_default) {
-  if (const char* v = std::getenv("PETMOCO_ENC_CYCLES"); v != nullptr && *v != '\0') {
-    return std::strtoull(v, nullptr, 10);
-  }
-  return ci_default;
+  return envCount("PETMOCO_ENC_CYCLES", ci_default);
 }
 
 /// Base seed: PETMOCO_SEED if set (to replay a failure), else a fixed one.
