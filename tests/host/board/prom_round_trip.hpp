@@ -4,27 +4,30 @@
 // prom_if, or the model's model::PromIf), into the M25P16 model on its pins. An image is packed to
 // .mcs, read back from the text, programmed across a sector boundary, verified by reading it back
 // through the board, and compared with the flash model's own array. Used by prom_model_test.cpp
-// and prom_rtl_test.cpp.
+// and prom_rtl_test.cpp, for both interface-board builds: pgm1394 reads the identification and then
+// needs nothing but the PROM registers, so a 4-channel "QLA1" board (which board::Board refuses:
+// petmoco's host needs 8 channels) is flashed with a plain client, as the 8-channel one is.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "petmoco/board/board.hpp"
 #include "petmoco/board/mcs.hpp"
 #include "petmoco/board/prom.hpp"
 #include "petmoco/cosim/board_stepper.hpp"
 #include "petmoco/cosim/core_transport.hpp"
 #include "petmoco/error.hpp"
 #include "petmoco/m25p16/m25p16.hpp"
+#include "petmoco/net/client.hpp"
+#include "petmoco/proto/registers.hpp"
 
 namespace petmoco::test {
 
-using board::Board;
 using board::kM25p16Id;
 using board::Prom;
 using board::PromImage;
@@ -42,21 +45,30 @@ inline m25p16::Timing fastFlash() {
 }
 
 /// Programs, verifies and reads back an image through `core` (board id 2) with `flash` on its
-/// PROM pins.
+/// PROM pins, after checking that the board identifies as the build `core` simulates.
 inline void programVerifyReadBack(cosim::BoardStepper& core, m25p16::M25p16& flash) {
   flash.load(0x00F000, std::vector<std::uint8_t>(0x3000, 0x00));  // old contents to erase
   flash.load(0x020000, std::vector<std::uint8_t>(16, 0x00));      // outside the image's sectors
+  constexpr std::uint8_t kNode = 2;
   cosim::LinkConfig link;
-  link.board_id = 2;
+  link.board_id = kNode;
   cosim::CoreDatagramHandler handler(core, link);
   net::InProcessTransport transport(handler);
-  Board b(transport, 0x7F000001);
-  ASSERT_EQ(b.info().board_id, 2);
-  ASSERT_EQ(b.setWatchdogPeriod(0.0), 0);
+  net::ClientConfig config;
+  config.timeout = std::chrono::milliseconds(20);  // the stock host's
+  net::Client client(transport, config);
+  const bool qla = core.interfaceBoard() == cosim::InterfaceBoard::kQla;
+  std::uint32_t version = 0, status = 0;
+  ASSERT_EQ(client.readQuadlet(kNode, proto::board_reg::kVersion, version), net::Status::kOk);
+  ASSERT_EQ(client.readQuadlet(kNode, proto::board_reg::kStatus, status), net::Status::kOk);
+  EXPECT_EQ(version, qla ? proto::kHardwareVersionQla1 : proto::kHardwareVersionDqla);
+  EXPECT_EQ(status >> 28, qla ? 4u : 8u) << "STATUS [31:28]: the channel count";
+  EXPECT_EQ((status >> 24) & 0xFu, kNode);
+  ASSERT_EQ(client.writeQuadlet(kNode, proto::board_reg::kTimeout, 0), net::Status::kOk);  // off
   // Requests at least a minimum frame apart, as on a real link.
   handler.link().idle_cycles_before_request = 256;
 
-  Prom prom(b.client(), b.node());
+  Prom prom(client, kNode);
   EXPECT_EQ(prom.readId(), kM25p16Id);
   EXPECT_EQ(prom.readStatus(), 0u);
 

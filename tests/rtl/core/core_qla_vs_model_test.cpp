@@ -3,8 +3,9 @@
 // petmoco_rtl_board_core_qla) against the reference model built for the QLA
 // (model::BoardCore with InterfaceBoard::kQla): the identification the stock host reads, the
 // 28-quadlet Rev 7 block, DIGIN with the home/limit switches, the 5-quadlet real-time write and
-// its control quadlet, the broadcast read, and a randomized run of frames and moving lines
-// (quadrature steps, reversals, illegal transitions, glitches, switch changes) with junk frames.
+// its control quadlet, the broadcast read, the PROM interface, and a randomized run of frames and
+// moving lines (quadrature steps, reversals, illegal transitions, glitches, switch changes) with
+// junk frames.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "../enc/rtl_test_env.hpp"
 #include "core_frames.hpp"
 #include "core_harness.hpp"
+#include "core_prom_cases.hpp"
 #include "petmoco/proto/rt_block.hpp"
 
 namespace petmoco::test {
@@ -178,6 +180,11 @@ TEST_F(QlaCoreVsModel, BroadcastQueryAndHubReadsAgree) {
     ASSERT_TRUE(settle("hub block read")) << std::hex << mask;
     readAndCompare(0x1800, "query register");
   }
+}
+
+// The PROM interface of the QLA build against the model's (core_prom_cases.hpp).
+TEST_F(QlaCoreVsModel, PromCommandsAndBlockWritesAgree) {
+  promCommandsAndBlockWritesAgree(h, fw, kBoard);
 }
 
 std::uint64_t randomizedFrames() { return test::envCount("PETMOCO_QLA_FRAMES", 3000); }

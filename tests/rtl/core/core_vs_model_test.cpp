@@ -14,6 +14,7 @@
 #include "../enc/rtl_test_env.hpp"
 #include "core_frames.hpp"
 #include "core_harness.hpp"
+#include "core_prom_cases.hpp"
 
 namespace petmoco::test {
 namespace {
@@ -181,53 +182,10 @@ TEST_F(CoreVsModel, BroadcastQueryAndHubReadsAgree) {
   ASSERT_TRUE(settle("hub read after a real-time read: its sample"));
 }
 
-// The PROM interface (prom_if in the core, model::PromIf beside the frame-level model): commands,
-// a page-program block, a command while busy and an unknown opcode; once both are idle, the
-// status, the result and the READ buffer read the same.
+// The PROM interface (prom_if in the core, model::PromIf beside the frame-level model):
+// core_prom_cases.hpp.
 TEST_F(CoreVsModel, PromCommandsAndBlockWritesAgree) {
-  auto waitPromIdle = [&] {
-    for (int n = 0; n < 20000 && !h.promIdle(); ++n) h.tick();
-    ASSERT_TRUE(h.promIdle());
-  };
-  auto readProm = [&](const char* what) {
-    readAndCompare(0x0008, what);
-    readAndCompare(0x0009, what);
-    nextTl();
-    h.send(viaUdp(kBoard, blockReadReq(fw, 0x2000, 4 * 64)));
-    ASSERT_TRUE(settle(what));
-  };
-  readProm("PROM registers after reset");
-  for (std::uint32_t cmd : {0x9F000000u, 0x05000000u, 0xAB000000u, 0x03012340u, 0x0B000000u,
-                            0x06000000u, 0x77000000u, 0x00000000u}) {
-    nextTl();
-    h.send(viaUdp(kBoard, quadWriteReq(fw, 0x0008, cmd)));
-    ASSERT_TRUE(settle("PROM command"));
-    waitPromIdle();
-    readProm("PROM registers after a command");
-  }
-  // A READ, then a command while it runs (error [24]).
-  nextTl();
-  h.send(viaUdp(kBoard, quadWriteReq(fw, 0x0008, 0x03000000u)));
-  nextTl();
-  h.send(viaUdp(kBoard, quadWriteReq(fw, 0x0008, 0x05000000u)));
-  ASSERT_TRUE(settle("PROM command while busy"));
-  waitPromIdle();
-  readProm("PROM registers after a command while busy");
-  // A page-program block (command and 16 quadlets), then one out of order (error [25]).
-  std::vector<std::uint32_t> page(17);
-  page[0] = 0x02000100u;
-  for (std::size_t k = 1; k < page.size(); ++k)
-    page[k] = 0x01020304u * static_cast<std::uint32_t>(k);
-  nextTl();
-  h.send(viaUdp(kBoard, blockWriteReq(fw, 0x2000, page)));
-  ASSERT_TRUE(settle("PROM page-program block"));
-  waitPromIdle();
-  readProm("PROM registers after a page program");
-  nextTl();
-  h.send(viaUdp(kBoard, quadWriteReq(fw, 0x2005, 0x1u)));
-  ASSERT_TRUE(settle("PROM block quadlet out of order"));
-  waitPromIdle();
-  readProm("PROM registers after a quadlet out of order");
+  promCommandsAndBlockWritesAgree(h, fw, kBoard);
 }
 
 TEST_F(CoreVsModel, RawEthernetBusGenerationAndNodeRulesAgree) {

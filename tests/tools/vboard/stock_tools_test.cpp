@@ -154,6 +154,7 @@ class StockTools : public ::testing::TestWithParam<Param> {
   void quadBlockQlacommandAndFpgatest();
   void broadcastRead();
   void qladispCyclesAmplifierPathsAndWatchdog();
+  void pgm1394();
 };
 
 // One board process per build and firmware, the tools one after the other as a lab would run them.
@@ -170,6 +171,10 @@ TEST_P(StockTools, SequencesGetTheDocumentedAnswers) {
   {
     SCOPED_TRACE("qladisp");
     ASSERT_NO_FATAL_FAILURE(qladispCyclesAmplifierPathsAndWatchdog());
+  }
+  {
+    SCOPED_TRACE("pgm1394");
+    ASSERT_NO_FATAL_FAILURE(pgm1394());
   }
 }
 
@@ -353,6 +358,88 @@ TEST(VboardInterfaceBoard, HelpStatesTheDefaultAndBadValuesAreUsageErrors) {
     VboardProcess vb(bad);
     EXPECT_EQ(vb.finish(false), 2) << bad[0] << " " << bad[1] << ": " << vb.err();
   }
+}
+
+// pgm1394 (docs/prom.md, "Register protocol": the host library's PromGetId, PromGetStatus,
+// PromSectorErase, PromProgramPage and PromReadData): the ID, a sector erase, a page program by
+// block write, the verify read back through the buffer, and an erased byte beside the page. The
+// flash behind vboard has the datasheet's typical times (the erase: 0.6 s of board time).
+void StockTools::pgm1394() {
+  StockHost& h = *host_;
+  // Status register 8 until [3:0] = 0 (idle), [31:24] must stay 0 ("FPGA error").
+  auto waitIdle = [&](const char* what) {
+    for (int k = 0; k < 1000; ++k) {
+      std::uint32_t st = 0;
+      if (!h.readQuadlet(kBoard, 8, st)) {
+        ADD_FAILURE() << what << ": no reply to the PROM status read";
+        return false;
+      }
+      if ((st >> 24) != 0) {
+        ADD_FAILURE() << what << ": FPGA error, status 0x" << std::hex << st;
+        return false;
+      }
+      if ((st & 0xFu) == 0) return true;
+    }
+    ADD_FAILURE() << what << ": the PROM interface stays busy";
+    return false;
+  };
+  auto result = [&](const char* what) {
+    std::uint32_t r = 0;
+    if (!waitIdle(what)) return ~0u;
+    EXPECT_TRUE(h.readQuadlet(kBoard, 9, r)) << what;
+    return r;
+  };
+  auto flashStatus = [&] {  // PromGetStatus: RDSR
+    h.writeQuadlet(kBoard, 8, 0x05000000u);
+    return result("PromGetStatus");
+  };
+  auto waitNotBusy = [&](const char* what) {  // until WIP (and, after the erase, WEL) clear
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
+      const std::uint32_t sr = flashStatus();
+      if (sr == ~0u) return false;
+      if ((sr & 0x1u) == 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ADD_FAILURE() << what << ": the flash stays busy";
+    return false;
+  };
+  // PromGetId.
+  h.writeQuadlet(kBoard, 8, 0x9F000000u);
+  EXPECT_EQ(result("PromGetId"), 0x00202015u) << "M25P16: manufacturer 20, type 20, capacity 15";
+  EXPECT_EQ(flashStatus(), 0u) << "idle, write enable latch clear";
+  // PromSectorErase(0x030000): WREN, SE, status until 0.
+  const std::uint32_t base = 0x030000;
+  h.writeQuadlet(kBoard, 8, 0x06000000u);
+  ASSERT_TRUE(waitIdle("WREN"));
+  EXPECT_EQ(flashStatus() & 0x2u, 0x2u) << "WEL after WREN";
+  h.writeQuadlet(kBoard, 8, 0xD8000000u | base);
+  ASSERT_TRUE(waitIdle("SE"));
+  ASSERT_TRUE(waitNotBusy("sector erase"));
+  EXPECT_EQ(flashStatus(), 0u);
+  // PromProgramPage(base + 0x100, 256 bytes): WREN, one 65-quadlet block write, the result = the
+  // quadlets sent, status until WIP clears.
+  std::vector<std::uint32_t> page(65);
+  page[0] = 0x02000000u | (base + 0x100);
+  for (std::size_t k = 1; k < page.size(); ++k)
+    page[k] = 0x9E3779B9u * static_cast<std::uint32_t>(k) ^ 0x00FF00FFu;
+  h.writeQuadlet(kBoard, 8, 0x06000000u);
+  ASSERT_TRUE(waitIdle("WREN"));
+  h.writeBlock(kBoard, 0x2000, page);
+  EXPECT_EQ(result("PromProgramPage"), 65u) << "quadlets sent, command included";
+  ASSERT_TRUE(waitNotBusy("page program"));
+  // PromReadData: READ 256 bytes into the buffer, result 64, block read of 0x2000.
+  auto readPage = [&](std::uint32_t addr) {
+    h.writeQuadlet(kBoard, 8, 0x03000000u | addr);
+    EXPECT_EQ(result("PromReadData"), 64u) << "quadlets stored";
+    return h.readBlock(kBoard, 0x2000, 64);
+  };
+  const auto back = readPage(base + 0x100);
+  ASSERT_EQ(back.size(), 64u);
+  for (std::size_t k = 0; k < 64; ++k) EXPECT_EQ(back[k], page[k + 1]) << "verify, quadlet " << k;
+  const auto below = readPage(base);
+  ASSERT_EQ(below.size(), 64u);
+  for (std::size_t k = 0; k < 64; ++k) EXPECT_EQ(below[k], 0xFFFFFFFFu) << "erased, quadlet " << k;
 }
 
 std::string paramName(const ::testing::TestParamInfo<Param>& info) {
