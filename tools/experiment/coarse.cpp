@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "analysis.hpp"
 #include "paper_table1.hpp"
@@ -34,6 +35,127 @@ PoseSample ringAt(const std::vector<PoseSample>& ring, double t, std::size_t& hi
   out.R = kin::expSo3(u * kin::logSo3(b.R * a.R.transpose())) * a.R;
   out.v = a.v + u * (b.v - a.v);
   out.w = a.w + u * (b.w - a.w);
+  return out;
+}
+
+/// Fills res.budget from the series (see CoarseResult::LagBudget).
+void lagBudget(const LabSeries& s, CoarseResult& res) {
+  const double end = res.end_s;
+  // The mean over the translation axes of fitShift(follower, leader) in [lo, hi].
+  const auto shift = [](const std::vector<double>& t, const std::array<std::vector<double>, 3>& f,
+                        const std::array<Signal, 3>& leader, double lo, double hi) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const ShiftFit fit = fitShift(t, f[k], leader[k], lo, hi);
+      if (fit.n > 0 && std::isfinite(fit.tau_s)) {
+        sum += fit.tau_s;
+        ++n;
+      }
+    }
+    return n > 0 ? sum / n : NAN;
+  };
+  {
+    std::vector<double> t;
+    std::array<std::vector<double>, 3> raw, filtered;
+    std::array<Signal, 3> truth, raw_sig;
+    for (std::size_t i = 0; i < s.t.size() && s.t[i] <= end; ++i) {
+      if (!s.fk_ok[i] || s.t[i] < kSkipS) continue;
+      t.push_back(s.t[i]);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto kk = static_cast<Eigen::Index>(k);
+        raw[k].push_back(s.fk[i].translation_mm[kk]);
+        filtered[k].push_back(s.ex[i][kk]);
+        truth[k].t.push_back(s.t[i]);
+        truth[k].x.push_back(s.truth[i].translation_mm[kk]);
+        raw_sig[k].t.push_back(s.t[i]);
+        raw_sig[k].x.push_back(s.fk[i].translation_mm[kk]);
+      }
+    }
+    if (t.size() > 100) {
+      res.budget.measurement_s = shift(t, raw, truth, -0.01, 0.03);
+      res.budget.filter_s = shift(t, filtered, raw_sig, -0.01, 0.05);
+    }
+  }
+  {
+    std::vector<double> t, age, ke;
+    std::array<std::vector<double>, 3> v;
+    std::array<Signal, 3> cmd;
+    for (std::size_t j = 0; j < s.ring.size() && j < s.command.size(); ++j) {
+      if (s.ring[j].t < kSkipS || s.ring[j].t > end) continue;
+      t.push_back(s.ring[j].t);
+      age.push_back(s.measurement_age_s[j]);
+      ke.push_back(s.k_e_t[j]);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto kk = static_cast<Eigen::Index>(k);
+        v[k].push_back(s.ring[j].v[kk]);
+        cmd[k].t.push_back(s.ring[j].t);
+        cmd[k].x.push_back(s.command[j][kk]);
+      }
+    }
+    if (t.size() > 20) {
+      res.budget.sample_age_s = meanSd(age).mean;
+      res.budget.mean_k_e_t = meanSd(ke).mean;
+      res.budget.robot_s = shift(t, v, cmd, -0.01, 0.06);
+    }
+  }
+  res.budget.rest_s = res.typical_lag_s - res.budget.measurement_s - res.budget.sample_age_s -
+                      res.budget.filter_s - res.budget.robot_s;
+}
+
+/// Mean and SD of one trajectory column (0 pose, 1 velocity, 2 acceleration) of axis k over
+/// kSkipS <= t <= end (Table 1's span).
+MeanSd column(const motion::Trajectory& tr, int what, std::size_t k, double end) {
+  std::vector<double> x;
+  for (const auto& p : tr.samples) {
+    if (p.t < kSkipS || p.t > end) continue;
+    x.push_back(what == 0 ? p.pose[k] : what == 1 ? p.velocity[k] : p.acceleration[k]);
+  }
+  return meanSd(x);
+}
+
+/// The input with the paper's motion statistics: per axis, the motion about its linear trend
+/// (the paper removes a linear fit of the walking body from its head data) scaled so that the
+/// velocity SD over the whole trajectory from kSkipS is Table 1's (D rows; the same factors for a
+/// short run as for a full one); velocity and acceleration with it; then
+/// faded in from rest over the first second (w = 3u^2 - 2u^3, product rule), as the virtual lab
+/// does. `scale` gets the six factors.
+motion::Trajectory paperStatistics(const motion::Trajectory& head, std::array<double, 6>& scale) {
+  motion::Trajectory out = head;
+  const double end = head.samples.empty() ? 0.0 : head.samples.back().t;
+  for (std::size_t k = 0; k < 6; ++k) {
+    // Least-squares line through the pose column over the whole trajectory.
+    double st = 0, sx = 0, stt = 0, stx = 0;
+    const auto n = static_cast<double>(head.samples.size());
+    for (const auto& p : head.samples) {
+      st += p.t;
+      sx += p.pose[k];
+      stt += p.t * p.t;
+      stx += p.t * p.pose[k];
+    }
+    const double den = n * stt - st * st;
+    const double b = den > 0.0 ? (n * stx - st * sx) / den : 0.0;
+    const double c = (sx - b * st) / n;
+    const double sd = column(head, 1, k, end).sd;
+    scale[k] = sd > 0.0 ? kTable1[k].d[3] / sd : 1.0;
+    for (auto& p : out.samples) {
+      const double trend = b * p.t + c;
+      p.pose[k] = trend + (p.pose[k] - trend) * scale[k];
+      p.velocity[k] = b + (p.velocity[k] - b) * scale[k];
+      p.acceleration[k] *= scale[k];
+    }
+  }
+  for (auto& p : out.samples) {
+    if (p.t >= 1.0) continue;
+    const double u = std::max(0.0, p.t), w = 3 * u * u - 2 * u * u * u, w1 = 6 * u - 6 * u * u,
+                 w2 = 6 - 12 * u;
+    for (std::size_t k = 0; k < 6; ++k) {
+      const double x = p.pose[k], v = p.velocity[k], a = p.acceleration[k];
+      p.pose[k] = w * x;
+      p.velocity[k] = w * v + w1 * x;
+      p.acceleration[k] = w * a + 2 * w1 * v + w2 * x;
+    }
+  }
   return out;
 }
 
@@ -76,7 +198,10 @@ CoarseResult analyseCoarse(Context& ctx, const LabSeries& s) {
   // both robots catching up from rest (the entire run is reported as well).
   std::vector<double>&exy = res.exy, &exyz = res.exyz, &erot = res.erot, &all_xy = res.all_xy;
   std::vector<double>&txy = res.txy, &txyz = res.txyz, &trot = res.trot;
-  for (std::size_t i = 0; i < s.t.size(); ++i) {
+  // A UR3 that stopped itself (protective stop) ends the head's motion: the statistics end there.
+  const double end = s.ur3_stop_t;
+  res.end_s = std::isfinite(end) ? end : (s.t.empty() ? 0.0 : s.t.back());
+  for (std::size_t i = 0; i < s.t.size() && s.t[i] <= end; ++i) {
     if (!s.fk_ok[i]) continue;
     const Eigen::Vector3d& p = s.fk[i].translation_mm;
     all_xy.push_back(p.head<2>().norm());
@@ -100,7 +225,7 @@ CoarseResult analyseCoarse(Context& ctx, const LabSeries& s) {
         ctx.path("coarse_figure.csv"),
         "t_s,head_x_mm,head_y_mm,head_z_mm,head_rx_deg,head_ry_deg,head_rz_deg,ring_x_mm,"
         "ring_y_mm,ring_z_mm,ring_rx_deg,ring_ry_deg,ring_rz_deg");
-    for (std::size_t i = 0; i < s.t.size(); ++i) {
+    for (std::size_t i = 0; i < s.t.size() && s.t[i] <= end; ++i) {
       if (s.t[i] < s.ring.front().t || s.t[i] > s.ring.back().t) continue;
       const PoseSample r = ringAt(s.ring, s.t[i], hint);
       PoseSample h = r;
@@ -158,6 +283,7 @@ CoarseResult analyseCoarse(Context& ctx, const LabSeries& s) {
   };
   const double tau = quantile(lags_t, 0.5);
   res.typical_lag_s = tau;
+  lagBudget(s, res);
   res.delay_xy = delayed(tau);
   res.paper_delay_xy = delayed(kPaperTypicalLagS);
   // The delay that leaves the paper's mean on this input: the first whole millisecond at which a
@@ -244,16 +370,99 @@ void runCoarse(Context& ctx) {
   r.figure({"No figure in the paper (18 mm radial clearance between helmet and ring, sec. I)",
             plot(ctx, "clearance", "clearance.png"),
             "This run: the safety monitor's helmet-ring clearance at every UR5 cycle"});
+  // The lag taken apart along the loop, each stage beside what the paper gives for it.
+  const CoarseResult::LagBudget& b = res.budget;
+  const std::string m_shift = "least-squares time shift, t >= 1 s, mean of the x, y, z axes";
+  r.metric({"lag budget: measurement (raw string pose behind the plant's truth)", "ms",
+            1e3 * b.measurement_s, NAN, 4.0, NAN,
+            m_shift + "; the paper's 'about 4 ms' (sec. IV-A, strings against the UR3's stream)"});
+  r.metric({"lag budget: sample age at the UR5 cycle (the 1 kHz hold)", "ms", 1e3 * b.sample_age_s,
+            NAN, NAN, NAN, "mean age of the measurement each UR5 cycle used"});
+  r.metric({"lag budget: the 30-sample moving average (filtered e_x behind the raw pose)", "ms",
+            1e3 * b.filter_s, NAN, 15.0, NAN,
+            m_shift + "; (N - 1) / 2 = 14.5 ms; the paper's 'about 15 ms' (sec. II-B)"});
+  r.metric({"lag budget: the UR5 (reported TCP velocity behind the commanded twist)", "ms",
+            1e3 * b.robot_s, NAN, 16.0, NAN,
+            m_shift + " at the UR5's cycles: the line read at the next cycle (8 ms), the speedl "
+                      "ramp, the servo lag (4 ms); the paper's 16 ms is the UR3's ramp lag, its "
+                      "'robot motion latency' (sec. IV-B)"});
+  r.metric({"lag budget: the rest, equation 1's closed loop (typical lag - the stages above)", "ms",
+            1e3 * b.rest_s, NAN, 55.0 - 35.0, NAN,
+            "K_p on e_x with only K_e^T of the feed-forward; the paper's: 55 - (4 + 15 + 16)"});
+  r.metric({"mean K_e^T (share of the velocity fed forward)", "", b.mean_k_e_t, NAN, NAN, NAN,
+            "equation 1's exponential gain, mean over the UR5 cycles"});
+  // The input's motion statistics beside Table 1's D rows (the paper's trajectory).
+  static const char* kTableAxes[6] = {"X", "Y", "Z", "roll", "pitch", "yaw"};
+  for (std::size_t k = 0; k < 6; ++k) {
+    const bool rot = k >= 3;
+    const char* u = rot ? "deg" : "mm";
+    const std::string ax = kTableAxes[k];
+    r.metric({"input displacement SD, " + ax, u, column(head, 0, k, res.end_s).sd, NAN,
+              kTable1[k].d[1], NAN, "the trajectory's own columns, t >= 1 s; paper: Table 1, D"});
+    r.metric({"input velocity SD, " + ax, std::string(u) + "/s", column(head, 1, k, res.end_s).sd,
+              NAN, kTable1[k].d[3], NAN, "the same"});
+    r.metric({"input acceleration SD, " + ax, std::string(u) + "/s^2",
+              column(head, 2, k, res.end_s).sd, NAN, kTable1[k].d[5], NAN, "the same"});
+  }
   for (const std::string& stop : s.stops) ctx.note("Safety stop: " + stop);
-  // Fidelity against the paper's coarse figures (issue: within +-30 %, or the documented plant
-  // difference that explains the gap). The inputs differ in speed, so the mean errors are also
-  // compared per unit of input speed: mean error / (typical lag x RMS desired speed), the RMS
-  // from the trajectory's own velocity columns (t >= 1 s) and, for the paper, from Table 1's D
-  // rows (mean^2 + SD^2). A follower that is a pure delay by the lag gives mean|v| / RMS(v) there.
+
+  // The same controller on this input scaled to the paper's motion statistics (Table 1's
+  // velocity SDs), in its own folder.
+  std::array<double, 6> scale{};
+  const motion::Trajectory scaled = paperStatistics(head, scale);
+  CoarseResult sres;
+  {
+    const std::string dir = ctx.path("paper-statistics");
+    std::filesystem::create_directories(dir);
+    Context sub(ctx.options(), dir, r);
+    sub.progress("coarse: the input scaled to the paper's motion statistics");
+    cosim::LabConfig scfg = cfg;
+    scfg.head = scaled;
+    const LabSeries ss = runLab(sub, scfg, duration);
+    sres = analyseCoarse(sub, ss);
+    for (const std::string& stop : ss.stops) ctx.note("Safety stop (paper statistics): " + stop);
+    const std::string png = plot(sub, "coarse", "coarse.png");
+    r.figure({"Fig. 8 (the paper's controller on its trajectory)",
+              png.empty() ? "" : "paper-statistics/" + png,
+              "This run on the input scaled to the paper's statistics: head and ring per axis "
+              "and their differences"});
+  }
+  const std::string m_scaled = "the input scaled to Table 1's velocity SDs (paper-statistics/)";
+  r.metric({"paper statistics: x-y tracking error, max", "mm", maxOf(sres.exy), NAN, 14.5, NAN,
+            m_scaled});
+  r.metric({"paper statistics: x-y tracking error, mean", "mm", meanSd(sres.exy).mean, NAN, 5.8,
+            NAN, m_scaled});
+  r.metric({"paper statistics: xyz tracking error, max", "mm", maxOf(sres.exyz), NAN, 15.7, NAN,
+            m_scaled});
+  r.metric({"paper statistics: xyz tracking error, mean", "mm", meanSd(sres.exyz).mean, NAN, 6.6,
+            NAN, m_scaled});
+  r.metric({"paper statistics: rotation tracking error, max", "deg", maxOf(sres.erot), NAN, 3.8,
+            NAN, m_scaled});
+  r.metric({"paper statistics: rotation tracking error, mean", "deg", meanSd(sres.erot).mean, NAN,
+            1.1, NAN, m_scaled});
+  r.metric({"paper statistics: lag, typical (median)", "ms", 1e3 * sres.typical_lag_s, NAN, 55.0,
+            NAN, m_scaled});
+  r.metric({"paper statistics: x-y error of a pure delay by the paper's 55 ms, mean", "mm",
+            meanSd(sres.paper_delay_xy).mean, NAN, 5.8, NAN, m_scaled});
+  r.metric({"paper statistics: statistics end", "s", sres.end_s, NAN, NAN, NAN,
+            "the run's end, or where the UR3 stopped itself"});
+  // The scaled input matches Table 1's velocity SDs by construction; its displacement and
+  // acceleration SDs show how far the rest of its statistics are from the paper's.
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string ax = kTableAxes[k];
+    r.metric({"paper statistics: input displacement SD, " + ax, "mm",
+              column(scaled, 0, k, sres.end_s).sd, NAN, kTable1[k].d[1], NAN, m_scaled});
+    r.metric({"paper statistics: input acceleration SD, " + ax, "mm/s^2",
+              column(scaled, 2, k, sres.end_s).sd, NAN, kTable1[k].d[5], NAN, m_scaled});
+  }
+
+  // The mean errors per unit of input speed: mean error / (typical lag x RMS desired speed),
+  // the RMS from the trajectory's velocity columns (t >= 1 s) and, for the paper, from Table 1's
+  // D rows (mean^2 + SD^2). A follower that is a pure delay by the lag gives mean|v| / RMS(v).
   double sum_xy = 0.0, sum_xyz = 0.0, sum_rot = 0.0, sum_abs_xy = 0.0;
   std::size_t n_d = 0;
   for (const auto& x : head.samples) {
-    if (x.t < kSkipS || x.t > duration) continue;
+    if (x.t < kSkipS || x.t > res.end_s) continue;
     const double vxy = x.velocity[0] * x.velocity[0] + x.velocity[1] * x.velocity[1];
     sum_abs_xy += std::sqrt(vxy);
     sum_xy += vxy;
@@ -280,10 +489,25 @@ void runCoarse(Context& ctx) {
   r.metric({"pure delay by the lag: mean x-y error per lag x input speed", "",
             meanSd(delay_xy).mean / (tau * rms_xy), NAN, NAN, NAN,
             "mean|v| / RMS(v) of this input's x-y velocity, in effect"});
+  const double mean_abs_over_rms = sum_abs_xy / nd / rms_xy;
+  // Fidelity against the paper's coarse figures (issue: within +-30 %, or the documented
+  // difference that explains the gap), said part by part with this run's numbers.
   {
     struct Check {
       const char* name;
       double run, paper;
+    };
+    const auto verdict = [](const Check* checks, std::size_t n) {
+      std::string within, outside;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Check& c = checks[i];
+        char item[80];
+        std::snprintf(item, sizeof item, "%s %+.0f %%", c.name, 100.0 * (c.run / c.paper - 1.0));
+        std::string& list = std::fabs(c.run / c.paper - 1.0) <= 0.30 ? within : outside;
+        list += (list.empty() ? "" : ", ") + std::string(item);
+      }
+      return "within: " + (within.empty() ? std::string("none") : within) +
+             "; outside: " + (outside.empty() ? std::string("none") : outside);
     };
     const Check checks[] = {
         {"x-y max", maxOf(exy), 14.5},      {"x-y mean", meanSd(exy).mean, 5.8},
@@ -291,38 +515,40 @@ void runCoarse(Context& ctx) {
         {"rotation max", maxOf(erot), 3.8}, {"rotation mean", meanSd(erot).mean, 1.1},
         {"typical lag", 1e3 * tau, 55.0},
     };
-    std::string within, outside;
-    for (const Check& c : checks) {
-      char item[80];
-      std::snprintf(item, sizeof item, "%s %+.0f %%", c.name, 100.0 * (c.run / c.paper - 1.0));
-      std::string& list = std::fabs(c.run / c.paper - 1.0) <= 0.30 ? within : outside;
-      list += (list.empty() ? "" : ", ") + std::string(item);
-    }
-    const double dev[3] = {norm_xy / paper_xy - 1.0, norm_xyz / paper_xyz - 1.0,
-                           norm_rot / paper_rot - 1.0};
-    // What explains the gap of the means (evidence from this run): a pure delay by the paper's
-    // own typical lag on this input, and the delay that leaves the paper's mean here.
-    const double mean_xy = meanSd(exy).mean, delay_mean = meanSd(res.delay_xy).mean;
-    const double paper_delay_mean = meanSd(res.paper_delay_xy).mean;
-    char fid[1600];
+    const Check scaled_checks[] = {
+        {"x-y max", maxOf(sres.exy), 14.5},
+        {"x-y mean", meanSd(sres.exy).mean, 5.8},
+        {"xyz max", maxOf(sres.exyz), 15.7},
+        {"xyz mean", meanSd(sres.exyz).mean, 6.6},
+        {"rotation max", maxOf(sres.erot), 3.8},
+        {"rotation mean", meanSd(sres.erot).mean, 1.1},
+        {"typical lag", 1e3 * sres.typical_lag_s, 55.0},
+    };
+    const double stages = b.measurement_s + b.sample_age_s + b.filter_s + b.robot_s;
+    char fid[2400];
     std::snprintf(
         fid, sizeof fid,
-        "Fidelity (the paper's coarse figures, +-30 %%): within: %s; outside: %s. Per "
-        "unit of input speed (mean error / (lag x RMS desired speed): this input's RMS "
-        "x-y speed is %.0f mm/s, the paper's %.0f mm/s) the mean errors deviate by "
-        "%+.0f %% (x-y), %+.0f %% (xyz), %+.0f %% (rotation) from the paper's. What explains "
-        "the gap of the means is the input, not a plant difference: on this trajectory a pure "
-        "delay by the paper's own 55 ms typical lag leaves an x-y mean of %.2f mm and a max of "
-        "%.1f mm (the paper's loop: 5.8 / 14.5 mm), and the paper's 5.8 mm mean is what a "
-        "%.0f ms delay leaves here. This run's loop leaves %.2f mm at a lag of %.1f ms, %.2f "
-        "times what a pure delay by that lag leaves (%.2f mm): it behaves as a delay. The "
-        "paper's mean and lag agree with each other only on an input whose mean x-y speed is "
-        "about 5.8 mm / 55 ms = 105 mm/s or less; this input's is %.0f mm/s (mean |v| / RMS = "
-        "%.2f). The paper's trajectory is not available, and Table 1 gives only its RMS.",
-        within.empty() ? "none" : within.c_str(), outside.empty() ? "none" : outside.c_str(),
-        rms_xy, paperRmsVelocity(0, 1), 100.0 * dev[0], 100.0 * dev[1], 100.0 * dev[2],
-        paper_delay_mean, maxOf(res.paper_delay_xy), 1e3 * res.paper_mean_delay_s, mean_xy,
-        1e3 * tau, mean_xy / delay_mean, delay_mean, sum_abs_xy / nd, sum_abs_xy / nd / rms_xy);
+        "Fidelity (the paper's coarse figures, +-30 %%): %s. What explains each part of the gap: "
+        "(1) The lag (%.1f ms against 55 ms): the stages measured here are %.2f ms measurement "
+        "(the paper measured about 4 ms; nothing documented in this chain gives it, so the plant "
+        "has none), %.2f ms sample age, %.1f ms filter (the paper: about 15), %.1f ms robot (the "
+        "paper's 16 ms robot motion latency), together %.1f ms against the paper's 35 ms; the "
+        "rest, equation 1's closed loop (K_p = %.0f /s, mean K_e^T = %.2f), is %.1f ms against "
+        "the 20 ms the paper's figures leave. (2) The input: this trial's velocity SD is %.2f x "
+        "Table 1's on X, %.2f x on Y and %.2f x on Z; scaled to Table 1's velocity SDs (X %.2f, "
+        "Y %.2f, Z %.2f, roll %.2f, pitch %.2f, yaw %.2f about each axis's linear trend), the "
+        "same controller gives %s. (3) What is left of the means is not a plant difference: on "
+        "that input a pure delay by the paper's own 55 ms leaves an x-y mean of %.2f mm (the "
+        "paper's loop: 5.8 mm), so the paper's mean and lag agree only on an input whose speed "
+        "comes in bursts (mean |v| / RMS lower than this gait's %.2f), which Table 1 (means and "
+        "SDs only) does not document; the paper's trajectory is not available.",
+        verdict(checks, 7).c_str(), 1e3 * tau, 1e3 * b.measurement_s, 1e3 * b.sample_age_s,
+        1e3 * b.filter_s, 1e3 * b.robot_s, 1e3 * stages, cfg.ur5.compensation.kp_translation_per_s,
+        b.mean_k_e_t, 1e3 * b.rest_s, column(head, 1, 0, res.end_s).sd / kTable1[0].d[3],
+        column(head, 1, 1, res.end_s).sd / kTable1[1].d[3],
+        column(head, 1, 2, res.end_s).sd / kTable1[2].d[3], scale[0], scale[1], scale[2], scale[3],
+        scale[4], scale[5], verdict(scaled_checks, 7).c_str(), meanSd(sres.paper_delay_xy).mean,
+        mean_abs_over_rms);
     ctx.note(fid);
   }
   ctx.note(describeControllers(cfg));

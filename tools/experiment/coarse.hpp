@@ -39,6 +39,18 @@ struct CoarseResult {
   /// up to 200 ms).
   double paper_mean_delay_s = 0.0;
   double typical_lag_s = 0.0;
+  /// The typical lag taken apart along the loop (s), each stage's least-squares time shift
+  /// (fitShift) on t >= kCoarseSkipS, mean over the translation axes: the strings' raw pose
+  /// behind the plant's truth (measurement), the age of the sample the UR5 cycle used (the 1 kHz
+  /// hold), the moving-averaged e_x behind the raw pose (filter), the UR5's reported TCP velocity
+  /// behind the twist the loop commanded (the robot: next-cycle start, speedl ramp, servo lag),
+  /// and what is left of the typical lag (equation 1's own closed-loop dynamics).
+  struct LagBudget {
+    double measurement_s = NAN, sample_age_s = NAN, filter_s = NAN, robot_s = NAN, rest_s = NAN;
+    double mean_k_e_t = NAN;  ///< mean K_e^T over the UR5 cycles (how much is fed forward)
+  } budget;
+  /// Where the statistics end: the run's end, or where the UR3 stopped (LabSeries::ur3_stop_t).
+  double end_s = 0.0;
 };
 
 /// One line for the report: the UR5 law and the estimator of `config`, with their parameters.

@@ -57,6 +57,11 @@ class Recorder final : public cosim::LabLogger {
     app::UrRobotIo::convert(*r.state, s);
     out_.ring.push_back(fromState(r.t_ns, s));
     out_.clearance_mm.push_back(r.cycle->clearance_mm);
+    out_.command.push_back(r.cycle->command.kind == control::RobotCommand::Kind::kSpeedl
+                               ? r.cycle->command.twist
+                               : kin::Vector6::Zero());
+    out_.measurement_age_s.push_back(static_cast<double>(r.cycle->measurement_age_ns) * 1e-9);
+    out_.k_e_t.push_back(r.cycle->terms.k_e_t);
     if (r.cycle->reason != control::SafetyReason::kNone && out_.stops.size() < 8) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "t=%.3f s: %s", static_cast<double>(r.t_ns) * 1e-9,
@@ -72,6 +77,17 @@ class Recorder final : public cosim::LabLogger {
     control::RobotState s;
     app::UrRobotIo::convert(*r.state, s);
     out_.helmet_ur3.push_back(fromState(r.t_ns, s));
+    // The UR3 leaving the ready state (a protective stop: the head stops moving) after it was
+    // ready: the motion the statistics are about ends here.
+    if (ur3_ready_ && !s.ready && !ur3_stop_noted_) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "t=%.3f s: the UR3 is not ready any more",
+                    static_cast<double>(r.t_ns) * 1e-9);
+      out_.stops.push_back(buf);
+      out_.ur3_stop_t = static_cast<double>(r.t_ns) * 1e-9;
+      ur3_stop_noted_ = true;
+    }
+    ur3_ready_ = s.ready;
   }
   void onReplay(const app::HeadReplayStep& s) override {
     cosim::LabLogger::onReplay(s);
@@ -102,6 +118,7 @@ class Recorder final : public cosim::LabLogger {
   LabSeries& out_;
   double duration_s_;
   std::chrono::steady_clock::time_point wall0_;
+  bool ur3_ready_ = false, ur3_stop_noted_ = false;
 };
 
 }  // namespace
@@ -144,6 +161,23 @@ LabSeries runLab(Context& ctx, const cosim::LabConfig& config, double duration_s
   if (out.stats.lines_past_horizon != 0) {
     throw Error("lab: the plant was asked past its horizon (a scheduling fault)");
   }
+  // A robot that stopped itself (a protective stop: joint speed, singularity, joint limit) ends
+  // the motion the statistics are about: say so, with the controller's own reason.
+  const auto robotStop = [&](const char* name, const ursim::UrController& robot) {
+    if (!robot.protectiveStopped()) return;
+    std::string why;
+    for (const std::string& line : robot.log()) {
+      if (why.empty() && line.find("protective stop:") != std::string::npos) why = line;
+    }
+    if (why.empty())
+      why = "protective stop: " + std::string(ursim::stopReasonName(robot.lastStopReason()));
+    const std::string text = std::string(name) + ": " + why +
+                             " (the statistics after it do not describe the experiment)";
+    out.stops.push_back(text);
+    ctx.progress("warning: " + text);
+  };
+  robotStop("UR3", lab.ur3());
+  robotStop("UR5", lab.ur5());
   return out;
 }
 

@@ -4,6 +4,7 @@
 // analysis needs in memory.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,9 +39,17 @@ struct LabSeries {
   // ur5.csv (125 Hz): the ring (UR5 TCP) in the UR5 base frame as the UR5 reports it.
   std::vector<PoseSample> ring;
   std::vector<double> clearance_mm;
-  std::vector<std::string> stops;  ///< "t=..: reason" of every cycle whose stop latched
+  /// The twist each cycle commanded (TCP, UR5 base frame, m/s and rad/s; zero for a stop) and
+  /// the age of the measurement it used (s).
+  std::vector<kin::Vector6> command;
+  std::vector<double> measurement_age_s;
+  std::vector<double> k_e_t;       ///< equation 1's K_e^T of each cycle
+  std::vector<std::string> stops;  ///< "t=..: reason" of every latched stop, robots' own too
   // ur3.csv (125 Hz): the helmet (UR3 TCP) in the UR3 base frame.
   std::vector<PoseSample> helmet_ur3;
+  /// When the UR3 left the ready state after being ready (a protective stop: the head stops
+  /// moving); infinity if it never did. The coarse statistics end there.
+  double ur3_stop_t = std::numeric_limits<double>::infinity();
   // replay.csv: desired and measured helmet at each replay step (UR3 base frame).
   std::vector<PoseSample> desired, measured;
   cosim::LabStats stats;

@@ -107,6 +107,28 @@ TEST_P(Experiments, CoarseLagAndErrorAreWithinTheDesignsBounds) {
   const double lag = r.value("coarse", "lag, typical (median)");
   EXPECT_GE(lag, 14.5 + 4.0);
   EXPECT_LE(lag, 100.0);
+  // The lag budget, stage by stage: the measurement within one 1 kHz read of the truth; the
+  // sample the UR5 cycle uses at most one read old; the moving average's (N - 1)/2 = 14.5 ms;
+  // the UR5's velocity behind its command by the wait for the next cycle (8 ms), the cycle's
+  // hold (half a cycle, 4 ms) and the servo lag (4 ms), plus at most one cycle of speedl ramp
+  // (a command step is limited to the acceleration clamp times one cycle).
+  EXPECT_LE(std::fabs(r.value("coarse",
+                              "lag budget: measurement (raw string pose behind the "
+                              "plant's truth)")),
+            1.0);
+  const double age = r.value("coarse", "lag budget: sample age at the UR5 cycle (the 1 kHz hold)");
+  EXPECT_GE(age, 0.0);
+  EXPECT_LE(age, 1.0);
+  EXPECT_NEAR(r.value("coarse",
+                      "lag budget: the 30-sample moving average (filtered e_x behind "
+                      "the raw pose)"),
+              14.5, 1.0);
+  const double robot =
+      r.value("coarse", "lag budget: the UR5 (reported TCP velocity behind the commanded twist)");
+  EXPECT_GE(robot, 8.0 + 4.0 + 4.0 - 1.0);
+  EXPECT_LE(robot, 8.0 + 4.0 + 4.0 + 8.0 + 1.0);
+  // The same controller on the input scaled to the paper's statistics keeps the clearance too.
+  EXPECT_LT(r.value("coarse", "paper statistics: x-y tracking error, max"), 18.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Firmware, Experiments,
