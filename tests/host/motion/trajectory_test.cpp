@@ -141,6 +141,52 @@ TEST(TrajectoryStats, MeanAndPopulationSdAfterSkip) {
   }
 }
 
+// A 100 Hz capture replayed at 60 Hz (issue 9: it was replayed as if it were 60 Hz): the
+// resampler's cubic Hermite of pose (with the velocity) and of velocity (with the acceleration)
+// and its linear acceleration reproduce a cubic motion exactly, at the new rate, from t = 0.
+TEST(TrajectoryResample, ACubicMotionAt100HzBecomesTheSameMotionAt60Hz) {
+  const auto pose = [](std::size_t a, double t) {
+    const double k = static_cast<double>(a) + 1.0;
+    return 3.0 * k + 20.0 * k * t - 7.0 * t * t + 4.0 * k * t * t * t;
+  };
+  const auto vel = [](std::size_t a, double t) {
+    const double k = static_cast<double>(a) + 1.0;
+    return 20.0 * k - 14.0 * t + 12.0 * k * t * t;
+  };
+  const auto acc = [](std::size_t a, double t) {
+    return -14.0 + 24.0 * (static_cast<double>(a) + 1.0) * t;
+  };
+  Trajectory in;
+  in.rate_hz = 100.0;
+  for (int i = 0; i <= 150; ++i) {  // 1.5 s, starting at 2 s (times restart at 0)
+    TrajectorySample s;
+    s.t = 2.0 + 0.01 * i;
+    for (std::size_t a = 0; a < 6; ++a) {
+      s.pose[a] = pose(a, 0.01 * i);
+      s.velocity[a] = vel(a, 0.01 * i);
+      s.acceleration[a] = acc(a, 0.01 * i);
+    }
+    in.samples.push_back(s);
+  }
+  const Trajectory out = petmoco::motion::resampleTrajectory(in, 60.0);
+  EXPECT_EQ(out.rate_hz, 60.0);
+  ASSERT_EQ(out.samples.size(), 91u);  // 0, 1/60, ..., 1.5 s
+  for (std::size_t k = 0; k < out.samples.size(); ++k) {
+    const TrajectorySample& s = out.samples[k];
+    const double t = static_cast<double>(k) / 60.0;
+    ASSERT_NEAR(s.t, t, 1e-12);
+    for (std::size_t a = 0; a < 6; ++a) {
+      EXPECT_NEAR(s.pose[a], pose(a, t), 1e-9) << k << " " << a;
+      EXPECT_NEAR(s.velocity[a], vel(a, t), 1e-9) << k << " " << a;
+      EXPECT_NEAR(s.acceleration[a], acc(a, t), 1e-9) << k << " " << a;
+    }
+  }
+  Trajectory one = in;
+  one.samples.resize(1);
+  EXPECT_THROW(petmoco::motion::resampleTrajectory(one, 60.0), ConfigError);
+  EXPECT_THROW(petmoco::motion::resampleTrajectory(in, 0.0), ConfigError);
+}
+
 // The shipped default input is what the converter makes from the shared TRC today.
 TEST(ShippedTrajectory, IsTheCurrentConversionOfTheSharedTreadmillTrial) {
   const Trajectory shipped = readTrajectoryCsv(kShipped);
