@@ -525,7 +525,31 @@ void runCoarse(Context& ctx) {
         {"typical lag", 1e3 * sres.typical_lag_s, 55.0},
     };
     const double stages = b.measurement_s + b.sample_age_s + b.filter_s + b.robot_s;
-    char fid[2400];
+    // Whether what is left of the x-y mean's gap on the paper-statistics input is in the input
+    // (a pure delay by the paper's lag already leaves more than the paper's mean) or in the loop.
+    const double scaled_delay = meanSd(sres.paper_delay_xy).mean;
+    // mean |v| / RMS(v) of the scaled input's x-y velocity over the statistics' span.
+    double scaled_abs = 0.0, scaled_sq = 0.0, scaled_n = 0.0;
+    for (const auto& x : scaled.samples) {
+      if (x.t < kSkipS || x.t > sres.end_s) continue;
+      const double v2 = x.velocity[0] * x.velocity[0] + x.velocity[1] * x.velocity[1];
+      scaled_abs += std::sqrt(v2);
+      scaled_sq += v2;
+      scaled_n += 1.0;
+    }
+    const double scaled_ratio =
+        scaled_sq > 0.0 ? scaled_abs / std::sqrt(scaled_n * scaled_sq) : NAN;
+    const std::string rest =
+        scaled_delay > kPaperMeanXyMm
+            ? "So what is left of the means is not a plant difference: no follower with the "
+              "paper's lag reaches the paper's mean on an input with its velocity SDs and this "
+              "gait's waveform; the paper's mean and lag agree only on an input whose speed comes "
+              "in bursts (a lower mean |v| / RMS), which Table 1 (means and SDs only) does not "
+              "document, and the paper's trajectory is not available."
+            : "A pure delay by the paper's lag leaves no more than the paper's mean on that input, "
+              "so the input does not explain what is left of the gap: it is in the loop (the "
+              "plant or the controller's settings).";
+    char fid[3000];
     std::snprintf(
         fid, sizeof fid,
         "Fidelity (the paper's coarse figures, +-30 %%): %s. What explains each part of the gap: "
@@ -537,18 +561,16 @@ void runCoarse(Context& ctx) {
         "the 20 ms the paper's figures leave. (2) The input: this trial's velocity SD is %.2f x "
         "Table 1's on X, %.2f x on Y and %.2f x on Z; scaled to Table 1's velocity SDs (X %.2f, "
         "Y %.2f, Z %.2f, roll %.2f, pitch %.2f, yaw %.2f about each axis's linear trend), the "
-        "same controller gives %s. (3) What is left of the means is not a plant difference: on "
-        "that input a pure delay by the paper's own 55 ms leaves an x-y mean of %.2f mm (the "
-        "paper's loop: 5.8 mm), so the paper's mean and lag agree only on an input whose speed "
-        "comes in bursts (mean |v| / RMS lower than this gait's %.2f), which Table 1 (means and "
-        "SDs only) does not document; the paper's trajectory is not available.",
+        "same controller gives %s. (3) On that input a pure delay by the paper's own 55 ms "
+        "leaves an x-y mean of %.2f mm (the paper's loop: 5.8 mm; that input's mean |v| / RMS "
+        "is %.2f, the shipped one's %.2f). %s",
         verdict(checks, 7).c_str(), 1e3 * tau, 1e3 * b.measurement_s, 1e3 * b.sample_age_s,
         1e3 * b.filter_s, 1e3 * b.robot_s, 1e3 * stages, cfg.ur5.compensation.kp_translation_per_s,
         b.mean_k_e_t, 1e3 * b.rest_s, column(head, 1, 0, res.end_s).sd / kTable1[0].d[3],
         column(head, 1, 1, res.end_s).sd / kTable1[1].d[3],
         column(head, 1, 2, res.end_s).sd / kTable1[2].d[3], scale[0], scale[1], scale[2], scale[3],
         scale[4], scale[5], verdict(scaled_checks, 7).c_str(), meanSd(sres.paper_delay_xy).mean,
-        mean_abs_over_rms);
+        scaled_ratio, mean_abs_over_rms, rest.c_str());
     ctx.note(fid);
   }
   ctx.note(describeControllers(cfg));
