@@ -115,7 +115,10 @@ function(petmoco_verilate)
     TOP_MODULE ${PV_TOP}
     SOURCES ${sources}
     VERILATOR_ARGS --x-assign fast --x-initial unique -Wno-fatal ${inc_args} ${PV_ARGS}
-    OPT_FAST -O2 OPT_SLOW -O1)
+    # -fno-semantic-interposition: the model is position-independent code; without it GCC may
+    # not inline the model's eval functions into each other (2 % fewer instructions per cycle
+    # of the bank, docs/rtl.md "Simulation speed").
+    OPT_FAST -O2 -fno-semantic-interposition OPT_SLOW -O1)
   set_target_properties(${PV_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   petmoco_share_verilated_runtime(${PV_TARGET})
   # Verilator's own headers are not -Wconversion clean: include them as system headers.

@@ -54,176 +54,228 @@ module prom_if #(
   localparam [3:0] GapLen = DeselectCycles[3:0];
 
   // ---- address decode ----
-  wire main_board_w = (waddr_i[15:12] == 4'd0) && (waddr_i[7:4] == 4'd0);
-  wire cmd_we       = we_i && main_board_w && (waddr_i[3:0] == 4'd8);
-  wire blk_we       = we_i && (waddr_i[15:12] == 4'd2);
-  wire [6:0] blk_k  = waddr_i[6:0];
-  wire blk_in_range = (waddr_i[11:7] == 5'd0) && (blk_k <= 7'd64);
-
-  wire main_board_r = (raddr_i[15:12] == 4'd0) && (raddr_i[7:4] == 4'd0);
-  wire rd_status    = main_board_r && (raddr_i[3:0] == 4'd8);
-  wire rd_result    = main_board_r && (raddr_i[3:0] == 4'd9);
-  wire rd_buf       = (raddr_i[15:12] == 4'd2);
-
-  // ---- opcodes: bits to send (0 = unknown), bits to receive, READ into the buffer ----
-  reg [5:0]  op_tx_bits;
-  reg [4:0]  op_rx_bits;  // bits to receive - 1
-  reg        op_rx;
-  reg        op_rx_quads;
-  always @* begin
-    op_tx_bits  = 6'd0;
-    op_rx_bits  = 5'd0;
-    op_rx       = 1'b0;
-    op_rx_quads = 1'b0;
-    case (wdata_i[31:24])
-      8'h06, 8'h04, 8'hC7, 8'hB9: op_tx_bits = 6'd8;              // WREN WRDI BE DP
-      8'h05: begin op_tx_bits = 6'd8;  op_rx = 1'b1; op_rx_bits = 5'd7;  end   // RDSR
-      8'h9F: begin op_tx_bits = 6'd8;  op_rx = 1'b1; op_rx_bits = 5'd23; end   // RDID (3 bytes)
-      8'h01: op_tx_bits = 6'd16;                                               // WRSR, data [23:16]
-      8'hD8: op_tx_bits = 6'd32;                                               // SE
-      8'hAB: begin op_tx_bits = 6'd32; op_rx = 1'b1; op_rx_bits = 5'd7;  end   // RES, 3 dummies
-      8'h03: begin op_tx_bits = 6'd32; op_rx = 1'b1; op_rx_bits = 5'd31; op_rx_quads = 1'b1; end
-      8'h0B: begin op_tx_bits = 6'd40; op_rx = 1'b1; op_rx_bits = 5'd31; op_rx_quads = 1'b1; end
-      default: ;
-    endcase
-  end
+  wire       blk_we       = we_i && (waddr_i[15:12] == 4'd2);
+  wire [6:0] blk_k        = waddr_i[6:0];
+  wire       blk_in_range = (waddr_i[11:7] == 5'd0) && (blk_k <= 7'd64);
 
   // ---- state ----
-  reg [2:0]  state_q, state_d;
-  reg        cs_n_q, cs_n_d;
-  reg        sclk_q, sclk_d;
-  reg [31:0] sh_q, sh_d;          // transmit shift register, MOSI = [31] (zeros shift in)
-  reg [5:0]  tx_left_q, tx_left_d;  // bits left to send in this chunk
-  reg [4:0]  rx_bits_q, rx_bits_d;  // bits to receive - 1 (short reads), 31 (READ: per quadlet)
-  reg [4:0]  rx_bit_q, rx_bit_d;    // bits received in this quadlet
-  reg        rx_on_q, rx_on_d;      // something to receive after the bits sent
-  reg        rx_quads_q, rx_quads_d;
-  reg [31:0] in_q, in_d;          // receive shift register
-  reg [6:0]  rx_idx_q, rx_idx_d;  // quadlets stored by READ
-  reg        stream_q, stream_d;  // block write in progress
-  reg [6:0]  written_q, written_d;  // block quadlets received
-  reg [6:0]  sent_q, sent_d;        // block quadlets loaded into the shift register
-  reg [3:0]  gap_q, gap_d;
-  reg [2:0]  err_q, err_d;
+  reg [2:0]  state_q;
+  reg        cs_n_q;
+  reg        sclk_q;
+  reg [31:0] sh_q;         // transmit shift register, MOSI = [31] (zeros shift in)
+  reg [5:0]  tx_left_q;    // bits left to send in this chunk
+  reg [4:0]  rx_bits_q;    // bits to receive - 1 (short reads), 31 (READ: per quadlet)
+  reg [4:0]  rx_bit_q;     // bits received in this quadlet
+  reg        rx_on_q;      // something to receive after the bits sent
+  reg        rx_quads_q;
+  reg [31:0] in_q;         // receive shift register
+  reg [6:0]  rx_idx_q;     // quadlets stored by READ
+  reg        stream_q;     // block write in progress
+  reg [6:0]  written_q;    // block quadlets received
+  reg [6:0]  sent_q;       // block quadlets loaded into the shift register
+  reg [3:0]  gap_q;
+  reg [2:0]  err_q;
   reg        rd_buf_q, rd_status_q, rd_result_q;  // what the last address selected
 
   wire [31:0] tx_rdata, rx_rdata;
-  reg         rx_we;
 
-  wire busy      = (state_q != SIdle);
-  wire cmd_start = cmd_we && !busy && (op_tx_bits != 6'd0);
-  wire blk_start = blk_we && !busy && (blk_k == 7'd0) && blk_in_range;
-  wire blk_next  = blk_we && stream_q && blk_in_range && (blk_k == written_q) && (blk_k != 7'd0);
-  wire blk_store = blk_start || blk_next;
+  wire busy = (state_q != SIdle);
+  // The buffers' write enables (the RAMs are their own modules).
+  wire blk_store = blk_we && blk_in_range
+                   && ((!busy && blk_k == 7'd0) || (stream_q && blk_k == written_q && blk_k != 7'd0));
+  wire rx_we     = (state_q == SFall) && (tx_left_q == 6'd0) && (rx_bit_q == rx_bits_q) && rx_quads_q;
 
-  always @* begin
-    state_d    = state_q;
-    cs_n_d     = cs_n_q;
-    sclk_d     = sclk_q;
-    sh_d       = sh_q;
-    tx_left_d  = tx_left_q;
-    rx_bits_d  = rx_bits_q;
-    rx_bit_d   = rx_bit_q;
-    rx_on_d    = rx_on_q;
-    rx_quads_d = rx_quads_q;
-    in_d       = in_q;
-    rx_idx_d   = rx_idx_q;
-    stream_d   = stream_q;
-    written_d  = written_q;
-    sent_d     = sent_q;
-    gap_d      = gap_q;
-    err_d      = err_q;
-    rx_we      = 1'b0;
+  // One clocked process; every register has one non-blocking assignment, its next value (reset
+  // included) computed in blocking temporaries first. Idle with no register write, the next state
+  // is the current state: the process then only takes the read selects (simulation speed,
+  // docs/rtl.md "Simulation-speed structure").
+  always @(posedge clk_i) begin : p_prom
+    reg [5:0]  op_tx_bits;   // opcode: bits to send (0 = unknown) ...
+    reg [4:0]  op_rx_bits;   // ... bits to receive - 1 ...
+    reg        op_rx, op_rx_quads;  // ... something to receive, READ into the buffer
+    reg        main_board_w, cmd_we, cmd_start, blk_start, blk_next;
+    reg [2:0]  state_d;
+    reg        cs_n_d, sclk_d;
+    reg [31:0] sh_d, in_d;
+    reg [5:0]  tx_left_d;
+    reg [4:0]  rx_bits_d, rx_bit_d;
+    reg        rx_on_d, rx_quads_d, stream_d;
+    reg [6:0]  rx_idx_d, written_d, sent_d;
+    reg [3:0]  gap_d;
+    reg [2:0]  err_d;
+    reg        main_board_r;
 
-    // ---- the register side ----
-    if (cmd_we) begin
-      if (busy) err_d[0] = 1'b1;
-      else if (op_tx_bits == 6'd0 && wdata_i[31:24] != 8'h00) err_d[2] = 1'b1;
-    end
-    if (blk_we && !blk_store) err_d[busy && blk_k == 7'd0 ? 0 : 1] = 1'b1;
-    if (blk_next) written_d = written_q + 7'd1;
+    // ---- the read selects, at every edge ----
+    main_board_r = (raddr_i[15:12] == 4'd0) && (raddr_i[7:4] == 4'd0);
+    rd_buf_q    <= !rst_i && (raddr_i[15:12] == 4'd2);
+    rd_status_q <= !rst_i && main_board_r && (raddr_i[3:0] == 4'd8);
+    rd_result_q <= !rst_i && main_board_r && (raddr_i[3:0] == 4'd9);
 
-    // ---- the SPI side ----
-    case (state_q)
-      SIdle: begin
-        if (cmd_start) begin
-          sh_d       = wdata_i;
-          tx_left_d  = op_tx_bits;
-          rx_bits_d  = op_rx_bits;
-          rx_on_d    = op_rx;
-          rx_quads_d = op_rx_quads;
-          state_d    = SSelect;
-        end else if (blk_start) begin
-          sh_d       = wdata_i;
-          tx_left_d  = 6'd32;
-          rx_on_d    = 1'b0;
-          rx_quads_d = 1'b0;
-          stream_d   = 1'b1;
-          written_d  = 7'd1;
-          sent_d     = 7'd1;
-          state_d    = SSelect;
-        end
-        if (cmd_start || blk_start) begin
-          in_d     = 32'd0;
-          rx_bit_d = 5'd0;
-          rx_idx_d = 7'd0;
-          err_d    = 3'd0;
-        end
+    if (rst_i || we_i || busy) begin
+      // ---- opcodes ----
+      op_tx_bits  = 6'd0;
+      op_rx_bits  = 5'd0;
+      op_rx       = 1'b0;
+      op_rx_quads = 1'b0;
+      case (wdata_i[31:24])
+        8'h06, 8'h04, 8'hC7, 8'hB9: op_tx_bits = 6'd8;              // WREN WRDI BE DP
+        8'h05: begin op_tx_bits = 6'd8;  op_rx = 1'b1; op_rx_bits = 5'd7;  end   // RDSR
+        8'h9F: begin op_tx_bits = 6'd8;  op_rx = 1'b1; op_rx_bits = 5'd23; end   // RDID (3 bytes)
+        8'h01: op_tx_bits = 6'd16;                                               // WRSR, data [23:16]
+        8'hD8: op_tx_bits = 6'd32;                                               // SE
+        8'hAB: begin op_tx_bits = 6'd32; op_rx = 1'b1; op_rx_bits = 5'd7;  end   // RES, 3 dummies
+        8'h03: begin op_tx_bits = 6'd32; op_rx = 1'b1; op_rx_bits = 5'd31; op_rx_quads = 1'b1; end
+        8'h0B: begin op_tx_bits = 6'd40; op_rx = 1'b1; op_rx_bits = 5'd31; op_rx_quads = 1'b1; end
+        default: ;
+      endcase
+      main_board_w = (waddr_i[15:12] == 4'd0) && (waddr_i[7:4] == 4'd0);
+      cmd_we       = we_i && main_board_w && (waddr_i[3:0] == 4'd8);
+      cmd_start    = cmd_we && !busy && (op_tx_bits != 6'd0);
+      blk_start    = blk_we && !busy && (blk_k == 7'd0) && blk_in_range;
+      blk_next     = blk_we && stream_q && blk_in_range && (blk_k == written_q) && (blk_k != 7'd0);
+
+      state_d    = state_q;
+      cs_n_d     = cs_n_q;
+      sclk_d     = sclk_q;
+      sh_d       = sh_q;
+      tx_left_d  = tx_left_q;
+      rx_bits_d  = rx_bits_q;
+      rx_bit_d   = rx_bit_q;
+      rx_on_d    = rx_on_q;
+      rx_quads_d = rx_quads_q;
+      in_d       = in_q;
+      rx_idx_d   = rx_idx_q;
+      stream_d   = stream_q;
+      written_d  = written_q;
+      sent_d     = sent_q;
+      gap_d      = gap_q;
+      err_d      = err_q;
+
+      // ---- the register side ----
+      if (cmd_we) begin
+        if (busy) err_d[0] = 1'b1;
+        else if (op_tx_bits == 6'd0 && wdata_i[31:24] != 8'h00) err_d[2] = 1'b1;
       end
-      SSelect: begin
-        cs_n_d  = 1'b0;
-        state_d = SRise;
-      end
-      SRise: begin
-        sclk_d = 1'b1;
-        if (tx_left_q == 6'd0) in_d = {in_q[30:0], miso_i};
-        state_d = SFall;
-      end
-      SFall: begin
-        sclk_d  = 1'b0;
-        state_d = SRise;
-        if (tx_left_q != 6'd0) begin
-          sh_d      = {sh_q[30:0], 1'b0};
-          tx_left_d = tx_left_q - 6'd1;
-          if (tx_left_q == 6'd1) begin
-            if (stream_q) state_d = (sent_q != written_q) ? SLoad : SEnd;
-            else if (!rx_on_q) state_d = SEnd;
+      if (blk_we && !blk_store) err_d[busy && blk_k == 7'd0 ? 0 : 1] = 1'b1;
+      if (blk_next) written_d = written_q + 7'd1;
+
+      // ---- the SPI side ----
+      case (state_q)
+        SIdle: begin
+          if (cmd_start) begin
+            sh_d       = wdata_i;
+            tx_left_d  = op_tx_bits;
+            rx_bits_d  = op_rx_bits;
+            rx_on_d    = op_rx;
+            rx_quads_d = op_rx_quads;
+            state_d    = SSelect;
+          end else if (blk_start) begin
+            sh_d       = wdata_i;
+            tx_left_d  = 6'd32;
+            rx_on_d    = 1'b0;
+            rx_quads_d = 1'b0;
+            stream_d   = 1'b1;
+            written_d  = 7'd1;
+            sent_d     = 7'd1;
+            state_d    = SSelect;
           end
-        end else begin
-          rx_bit_d = rx_bit_q + 5'd1;
-          if (rx_bit_q == rx_bits_q) begin  // the last bit (of a quadlet, for READ)
+          if (cmd_start || blk_start) begin
+            in_d     = 32'd0;
             rx_bit_d = 5'd0;
-            if (rx_quads_q) begin
-              rx_we    = 1'b1;
-              rx_idx_d = rx_idx_q + 7'd1;
-              if (rx_idx_q == 7'd63) state_d = SEnd;
-            end else begin
-              state_d = SEnd;
+            rx_idx_d = 7'd0;
+            err_d    = 3'd0;
+          end
+        end
+        SSelect: begin
+          cs_n_d  = 1'b0;
+          state_d = SRise;
+        end
+        SRise: begin
+          sclk_d = 1'b1;
+          if (tx_left_q == 6'd0) in_d = {in_q[30:0], miso_i};
+          state_d = SFall;
+        end
+        SFall: begin
+          sclk_d  = 1'b0;
+          state_d = SRise;
+          if (tx_left_q != 6'd0) begin
+            sh_d      = {sh_q[30:0], 1'b0};
+            tx_left_d = tx_left_q - 6'd1;
+            if (tx_left_q == 6'd1) begin
+              if (stream_q) state_d = (sent_q != written_q) ? SLoad : SEnd;
+              else if (!rx_on_q) state_d = SEnd;
+            end
+          end else begin
+            rx_bit_d = rx_bit_q + 5'd1;
+            if (rx_bit_q == rx_bits_q) begin  // the last bit (of a quadlet, for READ)
+              rx_bit_d = 5'd0;
+              if (rx_quads_q) begin
+                rx_idx_d = rx_idx_q + 7'd1;   // the quadlet goes to the buffer (rx_we)
+                if (rx_idx_q == 7'd63) state_d = SEnd;
+              end else begin
+                state_d = SEnd;
+              end
             end
           end
         end
+        SLoad: begin
+          sh_d      = tx_rdata;
+          tx_left_d = 6'd32;
+          sent_d    = sent_q + 7'd1;
+          state_d   = SRise;
+        end
+        SEnd: begin
+          cs_n_d = 1'b1;
+          sh_d   = 32'd0;  // MOSI low between transactions
+          // The result register is the receive register: the count once the transaction is over.
+          if (stream_q) in_d = {25'd0, sent_q};
+          else if (rx_quads_q) in_d = {25'd0, rx_idx_q};
+          stream_d = 1'b0;
+          gap_d    = GapLen;
+          state_d  = SGap;
+        end
+        default: begin  // SGap
+          gap_d = gap_q - 4'd1;
+          if (gap_q <= 4'd1) state_d = SIdle;
+        end
+      endcase
+
+      if (rst_i) begin
+        state_d    = SIdle;
+        cs_n_d     = 1'b1;
+        sclk_d     = 1'b0;
+        sh_d       = 32'd0;
+        tx_left_d  = 6'd0;
+        rx_bits_d  = 5'd0;
+        rx_bit_d   = 5'd0;
+        rx_on_d    = 1'b0;
+        rx_quads_d = 1'b0;
+        in_d       = 32'd0;
+        rx_idx_d   = 7'd0;
+        stream_d   = 1'b0;
+        written_d  = 7'd0;
+        sent_d     = 7'd0;
+        gap_d      = 4'd0;
+        err_d      = 3'd0;
       end
-      SLoad: begin
-        sh_d      = tx_rdata;
-        tx_left_d = 6'd32;
-        sent_d    = sent_q + 7'd1;
-        state_d   = SRise;
-      end
-      SEnd: begin
-        cs_n_d = 1'b1;
-        sh_d   = 32'd0;  // MOSI low between transactions
-        // The result register is the receive register: the count once the transaction is over.
-        if (stream_q) in_d = {25'd0, sent_q};
-        else if (rx_quads_q) in_d = {25'd0, rx_idx_q};
-        stream_d = 1'b0;
-        gap_d    = GapLen;
-        state_d  = SGap;
-      end
-      default: begin  // SGap
-        gap_d = gap_q - 4'd1;
-        if (gap_q <= 4'd1) state_d = SIdle;
-      end
-    endcase
+
+      state_q    <= state_d;
+      cs_n_q     <= cs_n_d;
+      sclk_q     <= sclk_d;
+      sh_q       <= sh_d;
+      tx_left_q  <= tx_left_d;
+      rx_bits_q  <= rx_bits_d;
+      rx_bit_q   <= rx_bit_d;
+      rx_on_q    <= rx_on_d;
+      rx_quads_q <= rx_quads_d;
+      in_q       <= in_d;
+      rx_idx_q   <= rx_idx_d;
+      stream_q   <= stream_d;
+      written_q  <= written_d;
+      sent_q     <= sent_d;
+      gap_q      <= gap_d;
+      err_q      <= err_d;
+    end
   end
 
   // ---- buffers: block-write quadlets (to send), READ quadlets (to the bus) ----
@@ -248,52 +300,10 @@ module prom_if #(
   // Read data one edge after the address: the buffer's registered output, or the state now.
   wire [31:0] status = {5'd0, err_q, 16'd0, cs_n_q, sclk_q, 1'b0, sh_q[31], stream_q, state_q};
 
-  always @(posedge clk_i) begin
-    if (rst_i) begin
-      state_q    <= SIdle;
-      cs_n_q     <= 1'b1;
-      sclk_q     <= 1'b0;
-      sh_q       <= 32'd0;
-      tx_left_q  <= 6'd0;
-      rx_bits_q  <= 5'd0;
-      rx_bit_q   <= 5'd0;
-      rx_on_q    <= 1'b0;
-      rx_quads_q <= 1'b0;
-      in_q       <= 32'd0;
-      rx_idx_q   <= 7'd0;
-      stream_q   <= 1'b0;
-      written_q  <= 7'd0;
-      sent_q     <= 7'd0;
-      gap_q      <= 4'd0;
-      err_q      <= 3'd0;
-      rd_buf_q   <= 1'b0;
-      rd_status_q <= 1'b0;
-      rd_result_q <= 1'b0;
-    end else begin
-      state_q    <= state_d;
-      cs_n_q     <= cs_n_d;
-      sclk_q     <= sclk_d;
-      sh_q       <= sh_d;
-      tx_left_q  <= tx_left_d;
-      rx_bits_q  <= rx_bits_d;
-      rx_bit_q   <= rx_bit_d;
-      rx_on_q    <= rx_on_d;
-      rx_quads_q <= rx_quads_d;
-      in_q       <= in_d;
-      rx_idx_q   <= rx_idx_d;
-      stream_q   <= stream_d;
-      written_q  <= written_d;
-      sent_q     <= sent_d;
-      gap_q      <= gap_d;
-      err_q      <= err_d;
-      rd_buf_q   <= rd_buf;
-      rd_status_q <= rd_status;
-      rd_result_q <= rd_result;
-    end
-  end
-
   assign rdata_o = rd_buf_q ? rx_rdata : rd_status_q ? status : rd_result_q ? in_q : 32'd0;
-  assign hit_o   = rd_status || rd_result || rd_buf;
+  assign hit_o   = ((raddr_i[15:12] == 4'd0) && (raddr_i[7:4] == 4'd0)
+                    && (raddr_i[3:0] == 4'd8 || raddr_i[3:0] == 4'd9))
+                   || (raddr_i[15:12] == 4'd2);
   assign idle_o  = !busy;
   assign sclk_o  = sclk_q;
   assign mosi_o  = sh_q[31];
