@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "../common/data_paths.hpp"
 #include "analysis.hpp"
 #include "paper_table1.hpp"
 #include "petmoco/app/run_log.hpp"
@@ -198,9 +199,12 @@ CoarseResult analyseCoarse(Context& ctx, const LabSeries& s) {
   // both robots catching up from rest (the entire run is reported as well).
   std::vector<double>&exy = res.exy, &exyz = res.exyz, &erot = res.erot, &all_xy = res.all_xy;
   std::vector<double>&txy = res.txy, &txyz = res.txyz, &trot = res.trot;
-  // A UR3 that stopped itself (protective stop) ends the head's motion: the statistics end there.
-  const double end = s.ur3_stop_t;
+  // A safety stop (the UR5 loop's latch, or either robot's protective stop) ends the
+  // compensation: the UR5 stands still (or the head does) from there, so every statistic below
+  // (errors, lags, the lag budget, the clearance, the input's own statistics) ends there.
+  const double end = s.stop_t;
   res.end_s = std::isfinite(end) ? end : (s.t.empty() ? 0.0 : s.t.back());
+  res.end_reason = std::isfinite(end) ? s.stop_reason : "the run's end";
   for (std::size_t i = 0; i < s.t.size() && s.t[i] <= end; ++i) {
     if (!s.fk_ok[i]) continue;
     const Eigen::Vector3d& p = s.fk[i].translation_mm;
@@ -264,8 +268,8 @@ CoarseResult analyseCoarse(Context& ctx, const LabSeries& s) {
     }
     f.close();
   }
-  for (double c : s.clearance_mm) {
-    if (std::isfinite(c)) res.clearance_mm.push_back(c);
+  for (std::size_t i = 0; i < s.ring.size() && s.ring[i].t <= end; ++i) {
+    if (std::isfinite(s.clearance_mm[i])) res.clearance_mm.push_back(s.clearance_mm[i]);
   }
 
   // What a pure delay by this run's typical lag leaves on this input (the input's share of the
@@ -353,7 +357,8 @@ void runCoarse(Context& ctx) {
             "latencies sum to 4 + 15 + 16 = 35 ms)"});
   r.metric({"clearance, minimum", "mm",
             clear.empty() ? NAN : *std::min_element(clear.begin(), clear.end()), NAN, NAN, NAN,
-            "helmet-ring clearance of the safety monitor, every UR5 cycle"});
+            "helmet-ring clearance of the safety monitor, every UR5 cycle up to the statistics' "
+            "end"});
   r.metric({"x-y error against the plant's truth, max", "mm", maxOf(txy), NAN, NAN, NAN,
             "simulation only: the exact relative pose"});
   r.metric({"xyz error against the plant's truth, mean", "mm", meanSd(txyz).mean, NAN, NAN, NAN,
@@ -404,7 +409,19 @@ void runCoarse(Context& ctx) {
     r.metric({"input acceleration SD, " + ax, std::string(u) + "/s^2",
               column(head, 2, k, res.end_s).sd, NAN, kTable1[k].d[5], NAN, "the same"});
   }
+  const std::string m_end =
+      "the run's end, or the first safety stop (the UR5 loop's latch, or either robot's "
+      "protective stop): every statistic of the run ends there";
+  r.metric({"statistics end", "s", res.end_s, NAN, NAN, NAN, m_end});
   for (const std::string& stop : s.stops) ctx.note("Safety stop: " + stop);
+  // Says when and why the statistics end (before the scaled run's notes).
+  const auto noteEnd = [&ctx](const char* run, const CoarseResult& c) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "The statistics%s end at t = %.3f s: %s.", run, c.end_s,
+                  c.end_reason.c_str());
+    ctx.note(buf);
+  };
+  noteEnd("", res);
 
   // The same controller on this input scaled to the paper's motion statistics (Table 1's
   // velocity SDs), in its own folder.
@@ -421,6 +438,7 @@ void runCoarse(Context& ctx) {
     const LabSeries ss = runLab(sub, scfg, duration);
     sres = analyseCoarse(sub, ss);
     for (const std::string& stop : ss.stops) ctx.note("Safety stop (paper statistics): " + stop);
+    noteEnd(" of the paper-statistics run", sres);
     const std::string png = plot(sub, "coarse", "coarse.png");
     r.figure({"Fig. 8 (the paper's controller on its trajectory)",
               png.empty() ? "" : "paper-statistics/" + png,
@@ -444,8 +462,7 @@ void runCoarse(Context& ctx) {
             NAN, m_scaled});
   r.metric({"paper statistics: x-y error of a pure delay by the paper's 55 ms, mean", "mm",
             meanSd(sres.paper_delay_xy).mean, NAN, 5.8, NAN, m_scaled});
-  r.metric({"paper statistics: statistics end", "s", sres.end_s, NAN, NAN, NAN,
-            "the run's end, or where the UR3 stopped itself"});
+  r.metric({"paper statistics: statistics end", "s", sres.end_s, NAN, NAN, NAN, m_end});
   // The scaled input matches Table 1's velocity SDs by construction; its displacement and
   // acceleration SDs show how far the rest of its statistics are from the paper's.
   for (std::size_t k = 0; k < 3; ++k) {
@@ -549,6 +566,12 @@ void runCoarse(Context& ctx) {
             : "A pure delay by the paper's lag leaves no more than the paper's mean on that input, "
               "so the input does not explain what is left of the gap: it is in the loop (the "
               "plant or the controller's settings).";
+    // The trajectory this run was given, by its file name (or the shipped one's).
+    const std::string& given = ctx.options().trajectory_path;
+    const std::string input_name =
+        "the input " + std::filesystem::path(given.empty() ? tools::kShippedTrajectory : given)
+                           .filename()
+                           .string();
     char fid[3000];
     std::snprintf(
         fid, sizeof fid,
@@ -563,14 +586,14 @@ void runCoarse(Context& ctx) {
         "Y %.2f, Z %.2f, roll %.2f, pitch %.2f, yaw %.2f about each axis's linear trend), the "
         "same controller gives %s. (3) On that input a pure delay by the paper's own 55 ms "
         "leaves an x-y mean of %.2f mm (the paper's loop: 5.8 mm; that input's mean |v| / RMS "
-        "is %.2f, the shipped one's %.2f). %s",
+        "is %.2f, %s's %.2f). %s",
         verdict(checks, 7).c_str(), 1e3 * tau, 1e3 * b.measurement_s, 1e3 * b.sample_age_s,
         1e3 * b.filter_s, 1e3 * b.robot_s, 1e3 * stages, cfg.ur5.compensation.kp_translation_per_s,
         b.mean_k_e_t, 1e3 * b.rest_s, column(head, 1, 0, res.end_s).sd / kTable1[0].d[3],
         column(head, 1, 1, res.end_s).sd / kTable1[1].d[3],
         column(head, 1, 2, res.end_s).sd / kTable1[2].d[3], scale[0], scale[1], scale[2], scale[3],
         scale[4], scale[5], verdict(scaled_checks, 7).c_str(), meanSd(sres.paper_delay_xy).mean,
-        scaled_ratio, mean_abs_over_rms, rest.c_str());
+        scaled_ratio, input_name.c_str(), mean_abs_over_rms, rest.c_str());
     ctx.note(fid);
   }
   ctx.note(describeControllers(cfg));

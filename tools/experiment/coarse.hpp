@@ -49,8 +49,10 @@ struct CoarseResult {
     double measurement_s = NAN, sample_age_s = NAN, filter_s = NAN, robot_s = NAN, rest_s = NAN;
     double mean_k_e_t = NAN;  ///< mean K_e^T over the UR5 cycles (how much is fed forward)
   } budget;
-  /// Where the statistics end: the run's end, or where the UR3 stopped (LabSeries::ur3_stop_t).
+  /// Where the statistics end (s): the run's end, or the first safety stop (LabSeries::stop_t:
+  /// the UR5 loop's latch or either robot's protective stop), and why.
   double end_s = 0.0;
+  std::string end_reason;
 };
 
 /// One line for the report: the UR5 law and the estimator of `config`, with their parameters.

@@ -62,10 +62,17 @@ class Recorder final : public cosim::LabLogger {
                                : kin::Vector6::Zero());
     out_.measurement_age_s.push_back(static_cast<double>(r.cycle->measurement_age_ns) * 1e-9);
     out_.k_e_t.push_back(r.cycle->terms.k_e_t);
+    const double t = static_cast<double>(r.t_ns) * 1e-9;
+    if (r.cycle->reason != control::SafetyReason::kNone) {
+      firstStop(t, std::string("the UR5 loop stopped: ") + control::toString(r.cycle->reason));
+    }
+    // The UR5 leaving the ready state after it was ready (a protective stop): the loop sees it
+    // at its next cycle at the latest (robot not ready), the robot stood still from here.
+    if (ur5_ready_ && !s.ready) firstStop(t, "the UR5 is not ready any more");
+    ur5_ready_ = s.ready;
     if (r.cycle->reason != control::SafetyReason::kNone && out_.stops.size() < 8) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, "t=%.3f s: %s", static_cast<double>(r.t_ns) * 1e-9,
-                    control::toString(r.cycle->reason));
+      std::snprintf(buf, sizeof buf, "t=%.3f s: %s", t, control::toString(r.cycle->reason));
       if (out_.stops.empty() ||
           out_.stops.back().find(control::toString(r.cycle->reason)) == std::string::npos) {
         out_.stops.push_back(buf);
@@ -85,6 +92,7 @@ class Recorder final : public cosim::LabLogger {
                     static_cast<double>(r.t_ns) * 1e-9);
       out_.stops.push_back(buf);
       out_.ur3_stop_t = static_cast<double>(r.t_ns) * 1e-9;
+      firstStop(out_.ur3_stop_t, "the UR3 is not ready any more");
       ur3_stop_noted_ = true;
     }
     ur3_ready_ = s.ready;
@@ -114,11 +122,19 @@ class Recorder final : public cosim::LabLogger {
   }
 
  private:
+  /// Keeps the earliest stop (LabSeries::stop_t).
+  void firstStop(double t, const std::string& why) {
+    if (t < out_.stop_t) {
+      out_.stop_t = t;
+      out_.stop_reason = why;
+    }
+  }
+
   Context& ctx_;
   LabSeries& out_;
   double duration_s_;
   std::chrono::steady_clock::time_point wall0_;
-  bool ur3_ready_ = false, ur3_stop_noted_ = false;
+  bool ur3_ready_ = false, ur3_stop_noted_ = false, ur5_ready_ = false;
 };
 
 }  // namespace

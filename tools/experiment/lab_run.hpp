@@ -48,8 +48,14 @@ struct LabSeries {
   // ur3.csv (125 Hz): the helmet (UR3 TCP) in the UR3 base frame.
   std::vector<PoseSample> helmet_ur3;
   /// When the UR3 left the ready state after being ready (a protective stop: the head stops
-  /// moving); infinity if it never did. The coarse statistics end there.
+  /// moving); infinity if it never did.
   double ur3_stop_t = std::numeric_limits<double>::infinity();
+  /// The first safety stop of the run: the UR5 loop latching a stop (any reason: clearance,
+  /// stale, implausible, the robot not ready ...) or either robot leaving the ready state after
+  /// it was ready (a protective stop); infinity if there was none. After it the UR5 stands still
+  /// (or the head does), so the coarse statistics end there. `stop_reason` says which.
+  double stop_t = std::numeric_limits<double>::infinity();
+  std::string stop_reason;
   // replay.csv: desired and measured helmet at each replay step (UR3 base frame).
   std::vector<PoseSample> desired, measured;
   cosim::LabStats stats;

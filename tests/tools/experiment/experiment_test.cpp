@@ -9,10 +9,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "petmoco/control/safety.hpp"
 #include "report.hpp"
 
 namespace petmoco::experiment {
@@ -208,6 +214,74 @@ TEST(RtdeExperiment, At500HzTheLoopRunsFourTimesAsOftenAndLagsNoMore) {
   }
   EXPECT_GE(r.value("rtde", "lag, typical (median) (coarse, 500 Hz rtde)"), 14.5 + 4.0);
   EXPECT_LT(r.value("rtde", "lag, typical (median) (predictive, 500 Hz rtde)"), 14.5 + 4.0);
+}
+
+// A coarse run whose UR5 loop stops early: the plausible rotation envelope narrowed to 2.5 deg,
+// which the helmet leaves at about 1.6 s on the shipped trajectory (it stays within 1.3 deg over
+// the first second). After the stop the UR5 stands still while the head walks on, so every
+// statistic must end at the stop: the report gives its time and why, the x-y error is the logged
+// measurement's (encoder.csv) up to it, and no 2 s lag window closes before it.
+TEST(CoarseExperiment, TheStatisticsEndAtTheUr5LoopsSafetyStop) {
+  Options o;
+  o.duration_s = 2.5;
+  o.plots = false;
+  o.progress = false;
+  o.ur5.safety.max_offset_deg = 2.5;
+  o.out_dir = std::string(PETMOCO_TEST_OUT) + "/stop";
+  const std::string dir = o.out_dir + "/coarse";
+  std::filesystem::create_directories(dir);
+  Report r;
+  r.begin("coarse", "", "", "coarse");
+  Context ctx(o, dir, r);
+  find("coarse").run(ctx);
+  const double end = r.value("coarse", "statistics end");
+  ASSERT_TRUE(std::isfinite(end));
+  ASSERT_GT(end, 1.2);
+  ASSERT_LT(end, 2.3);
+  // The loop's stop and the note that says where and why the statistics end.
+  const std::string reason = control::toString(control::SafetyReason::kPoseOutOfRange);
+  char when[64];
+  std::snprintf(when, sizeof when, "t=%.3f s: ", end);
+  char ends[64];
+  std::snprintf(ends, sizeof ends, "The statistics end at t = %.3f s: ", end);
+  bool stop_noted = false, end_noted = false;
+  for (const std::string& n : r.notes("coarse")) {
+    stop_noted |= n.find(std::string("Safety stop: ") + when + reason) == 0;
+    end_noted |= n.find(ends) == 0 && n.find(reason) != std::string::npos;
+  }
+  EXPECT_TRUE(stop_noted);
+  EXPECT_TRUE(end_noted);
+  // The x-y error from t = 1 s, recomputed from the logged measurement up to the stop and over
+  // the whole run (which the standing still makes larger).
+  std::ifstream csv(dir + "/encoder.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  double upto = 0.0, whole = 0.0;
+  while (std::getline(csv, line)) {
+    std::vector<double> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(std::stod(cell));
+    ASSERT_GE(c.size(), 44u);
+    // t_s, seq, read_ok, fk_status (0: converged), ..., fk_x_mm (43rd), fk_y_mm.
+    if (c[0] < 1.0 || c[2] != 1.0 || c[3] != 0.0) continue;
+    const double xy = std::hypot(c[42], c[43]);
+    whole = std::max(whole, xy);
+    if (c[0] <= end) upto = std::max(upto, xy);
+  }
+  ASSERT_GT(whole, upto + 1.0) << "the run must go on long enough after the stop to show it";
+  EXPECT_NEAR(r.value("coarse", "x-y tracking error, max"), upto, 0.01);
+  EXPECT_TRUE(std::isnan(r.value("coarse", "lag, typical (median)")));
+  // The scaled run (the same envelope) stops too: its statistics end at its own stop.
+  const std::string scaled_stop = "Safety stop (paper statistics): t=";
+  double scaled_t = NAN;
+  for (const std::string& n : r.notes("coarse")) {
+    if (n.rfind(scaled_stop, 0) == 0 && std::isnan(scaled_t)) {
+      scaled_t = std::stod(n.substr(scaled_stop.size()));
+    }
+  }
+  ASSERT_TRUE(std::isfinite(scaled_t));
+  ASSERT_LT(scaled_t, o.duration_s - 0.2);
+  EXPECT_NEAR(r.value("coarse", "paper statistics: statistics end"), scaled_t, 1e-3);
 }
 
 TEST(ExperimentRegistry, HoldsThePapersExperimentsInOrder) {
