@@ -63,7 +63,7 @@ class Recorder final : public cosim::LabLogger {
     out_.measurement_age_s.push_back(static_cast<double>(r.cycle->measurement_age_ns) * 1e-9);
     out_.k_e_t.push_back(r.cycle->terms.k_e_t);
     const double t = static_cast<double>(r.t_ns) * 1e-9;
-    if (r.cycle->reason != control::SafetyReason::kNone) {
+    if (r.cycle->reason != control::SafetyReason::kNone && t < out_.stop_t) {
       firstStop(t, std::string("the UR5 loop stopped: ") + control::toString(r.cycle->reason));
     }
     // The UR5 leaving the ready state after it was ready (a protective stop): the loop sees it
