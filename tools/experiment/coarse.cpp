@@ -515,16 +515,22 @@ void runCoarse(Context& ctx) {
       double run, paper;
     };
     const auto verdict = [](const Check* checks, std::size_t n) {
-      std::string within, outside;
+      std::string within, outside, unmeasured;
       for (std::size_t i = 0; i < n; ++i) {
         const Check& c = checks[i];
+        // No value (e.g. no 2 s lag window before the statistics end at a stop).
+        if (!std::isfinite(c.run)) {
+          unmeasured += (unmeasured.empty() ? "" : ", ") + std::string(c.name);
+          continue;
+        }
         char item[80];
         std::snprintf(item, sizeof item, "%s %+.0f %%", c.name, 100.0 * (c.run / c.paper - 1.0));
         std::string& list = std::fabs(c.run / c.paper - 1.0) <= 0.30 ? within : outside;
         list += (list.empty() ? "" : ", ") + std::string(item);
       }
       return "within: " + (within.empty() ? std::string("none") : within) +
-             "; outside: " + (outside.empty() ? std::string("none") : outside);
+             "; outside: " + (outside.empty() ? std::string("none") : outside) +
+             (unmeasured.empty() ? std::string() : "; not measured: " + unmeasured);
     };
     const Check checks[] = {
         {"x-y max", maxOf(exy), 14.5},      {"x-y mean", meanSd(exy).mean, 5.8},
