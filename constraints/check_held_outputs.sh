@@ -9,12 +9,14 @@
 set -euo pipefail
 netlist="$1"; shift
 [ -f "$netlist" ] || { echo "check_held_outputs.sh: no netlist $netlist" >&2; exit 1; }
-# One line per I/O buffer cell: "TYPE I=<conn> T=<conn> PAD=<net>".
+# One line per I/O buffer cell: "TYPE I=<conn> T=<conn> PAD=<net>" (an IOBUF's pad is IO, its O
+# is the input to the logic).
 buffers=$(awk '
   /^  (OBUF|OBUFT|IOBUF) / { type = $1; cell = 1; i = ""; t = ""; pad = ""; next }
   cell && /\.I\(/  { s = $0; sub(/.*\.I\(/, "", s); sub(/\).*/, "", s); i = s }
   cell && /\.T\(/  { s = $0; sub(/.*\.T\(/, "", s); sub(/\).*/, "", s); t = s }
-  cell && /\.(O|IO)\(/ { s = $0; sub(/.*\.(O|IO)\(/, "", s); sub(/\).*/, "", s); pad = s }
+  cell && /\.IO\(/ { s = $0; sub(/.*\.IO\(/, "", s); sub(/\).*/, "", s); pad = s }
+  cell && type != "IOBUF" && /\.O\(/ { s = $0; sub(/.*\.O\(/, "", s); sub(/\).*/, "", s); pad = s }
   cell && /\);/ { print type, "I=" i, "T=" t, "PAD=" pad; cell = 0 }
 ' "$netlist" | sed 's/\\//g; s/ *\]/]/g; s/PAD= */PAD=/')
 status=0 held=0 inputs=0

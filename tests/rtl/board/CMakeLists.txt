@@ -2,10 +2,17 @@
 # The FPGA1394 board top through its KSZ8851 pins: the Verilated top (short chip reset, and the
 # reference timing in one test; see sim/rtl/board) against the KSZ8851 bus-functional model; lint
 # and synthesis of the top.
+# The QLA build at its pins (qla_top_pins.v: fpga1394_top InterfaceBoard = 1 with a pull, a drive
+# and an enable on every header pin), for what the core-level QLA tests cannot see (the header
+# mapping, the held lines, the DOUT lines, the PROM pins, the SD tristate).
+petmoco_verilate(TARGET petmoco_rtl_qla_top_pins TOP qla_top_pins
+                 FILELIST ${CMAKE_CURRENT_SOURCE_DIR}/qla_top_pins.f)
+target_link_libraries(petmoco_rtl_qla_top_pins PUBLIC petmoco_rtl_harness)
 petmoco_add_rtl_test(NAME petmoco_test_rtl_board
   SOURCES board_init_test.cpp board_protocol_test.cpp ksz8851_bfm_test.cpp
-          board_reference_timing_test.cpp
-  LIBS petmoco_rtl_board_top petmoco::sim_ksz8851 petmoco::host)
+          board_reference_timing_test.cpp qla_top_test.cpp
+  LIBS petmoco_rtl_board_top petmoco_rtl_qla_top_pins petmoco::sim_ksz8851 petmoco::sim_m25p16
+       petmoco::host)
 
 # Both interface-board variants of the top (fpga1394_top InterfaceBoard: 0 = 8ch, 1 = qla): lint,
 # synthesis within 25 % of the XC6SLX45's 27 288 LUTs, the UCFs (board pins + that variant's

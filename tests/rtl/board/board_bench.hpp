@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Test bench of the board top: the Verilated fpga1394_board on one side of the KSZ8851 pins and
-// the chip's bus-functional model on the other, stepped together every sysclk cycle; plus frame
-// builders written from the protocol tables (Ethernet II, ARP, IPv4, ICMP, UDP).
+// Test bench of the board top: a Verilated board (fpga1394_board, or the QLA build at its pins,
+// qla_top_pins) on one side of the KSZ8851 pins and the chip's bus-functional model on the other,
+// stepped together every sysclk cycle; plus frame builders written from the protocol tables
+// (Ethernet II, ARP, IPv4, ICMP, UDP).
 #pragma once
 
 #include <verilated.h>
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "Vfpga1394_board.h"
@@ -43,11 +45,34 @@ inline ksz8851::Timing shortTiming() {
   return t;
 }
 
-class BoardBench {
+/// What a bench needs of its top beyond the KSZ8851 pins (same names in every top): the inputs'
+/// levels at power-up and the driver's init_ok/link wires. One specialization per top.
+template <class Top>
+struct BenchTop;
+
+template <>
+struct BenchTop<Vfpga1394_board> {
+  static void powerUp(Vfpga1394_board& t, ChipTiming chip_timing) {
+    t.eth_short_timing_i = chip_timing == ChipTiming::kShort ? 1 : 0;
+    t.enc_a_i = 0;
+    t.enc_b_i = 0;
+    t.enc_i_i = 0;
+    t.eth_pme_i = 0;
+  }
+  static bool initOk(const Vfpga1394_board& t) {
+    return t.rootp->fpga1394_board__DOT__eth_init_ok != 0;
+  }
+  static bool linkUp(const Vfpga1394_board& t) {
+    return t.rootp->fpga1394_board__DOT__eth_link != 0;
+  }
+};
+
+template <class Top>
+class BasicBoardBench {
  public:
-  explicit BoardBench(std::uint32_t seed, std::uint8_t board_id = 5,
-                      const ksz8851::Timing& timing = shortTiming(),
-                      ChipTiming chip_timing = ChipTiming::kShort)
+  explicit BasicBoardBench(std::uint32_t seed, std::uint8_t board_id = 5,
+                           const ksz8851::Timing& timing = shortTiming(),
+                           ChipTiming chip_timing = ChipTiming::kShort)
       : context_(std::make_unique<VerilatedContext>()),
         chip_(timing),
         init_budget_(chip_timing == ChipTiming::kShort
@@ -55,15 +80,11 @@ class BoardBench {
                          : 2 * (kRefEthResetCycles + kRefEthWaitCycles) + 2000) {
     context_->randReset(2);
     context_->randSeed(static_cast<int>(seed & 0x7FFFFFFF));
-    top_ = std::make_unique<Vfpga1394_board>(context_.get(), "top");
+    top_ = std::make_unique<Top>(context_.get(), "top");
     top_->clk1394_i = 0;
-    top_->eth_short_timing_i = chip_timing == ChipTiming::kShort ? 1 : 0;
     top_->wenid_i = static_cast<CData>(~board_id & 0xF);
-    top_->enc_a_i = 0;
-    top_->enc_b_i = 0;
-    top_->enc_i_i = 0;
+    BenchTop<Top>::powerUp(*top_, chip_timing);
     top_->eth_irq_n_i = 1;
-    top_->eth_pme_i = 0;
     top_->eth_sd_i = 0xFFFF;
     top_->eval();
     // Past the FPGA's power-on reset: every register then holds its reset value.
@@ -72,16 +93,16 @@ class BoardBench {
 
   /// The top's power-on reset (16 cycles) plus margin.
   static constexpr std::uint64_t kPorSettleCycles = 24;
-  BoardBench(const BoardBench&) = delete;
-  BoardBench& operator=(const BoardBench&) = delete;
-  ~BoardBench() { top_->final(); }
+  BasicBoardBench(const BasicBoardBench&) = delete;
+  BasicBoardBench& operator=(const BasicBoardBench&) = delete;
+  ~BasicBoardBench() { top_->final(); }
 
-  Vfpga1394_board& top() { return *top_; }
+  Top& top() { return *top_; }
   ksz8851::Ksz8851Bfm& chip() { return chip_; }
   std::uint64_t cycles() const { return cycles_; }
 
-  bool initOk() const { return top_->rootp->fpga1394_board__DOT__eth_init_ok != 0; }
-  bool linkUp() const { return top_->rootp->fpga1394_board__DOT__eth_link != 0; }
+  bool initOk() const { return BenchTop<Top>::initOk(*top_); }
+  bool linkUp() const { return BenchTop<Top>::linkUp(*top_); }
 
   /// One sysclk cycle: rising edge, the chip sees the new pin values and answers, falling edge.
   void tick() {
@@ -103,7 +124,11 @@ class BoardBench {
     top_->eval();
     context_->timeInc(1);
     ++cycles_;
+    if (on_tick_) on_tick_(*top_, cycles_);
   }
+
+  /// Called at the end of every cycle with the top and the cycle count (other devices on its pins).
+  void onTick(std::function<void(Top&, std::uint64_t)> f) { on_tick_ = std::move(f); }
 
   /// Ticks until `done()` holds or `max_cycles` have passed; returns whether it held.
   bool runUntil(const std::function<bool()>& done, std::uint64_t max_cycles) {
@@ -133,12 +158,16 @@ class BoardBench {
 
  private:
   std::unique_ptr<VerilatedContext> context_;
-  std::unique_ptr<Vfpga1394_board> top_;
+  std::unique_ptr<Top> top_;
   ksz8851::Ksz8851Bfm chip_;
   std::uint64_t init_budget_;
   std::uint64_t cycles_ = 0;
   bool eight_bit_seen_ = false;
+  std::function<void(Top&, std::uint64_t)> on_tick_;
 };
+
+/// The bench of fpga1394_board (the 8-channel build's logic).
+using BoardBench = BasicBoardBench<Vfpga1394_board>;
 
 // ---- frames, built by hand from the header tables ----
 using Bytes = std::vector<std::uint8_t>;
