@@ -148,11 +148,14 @@ TEST_P(VboardBackend, RealTimeBlockPositionsFollowTheSineStimulus) {
   // the length at t = 0) position_k(t) = floor(60 (120 + A_k sin(2 pi f t))) - 7200.
   const std::vector<double> amp{2, 4, 6, 8, 10, 12, 14, 16};
   const double f = 10.0;
+  // The board's clock starts after it prints its ready line, at an instant this process cannot see:
+  // the test may read that line a few ms later. The spawn is the one instant known to come before
+  // the board's start, so simulated time is bounded by the wall time since the spawn.
+  const auto spawned = std::chrono::steady_clock::now();
   VboardProcess vb({"--firmware", GetParam(), "--amplitudes", "2,4,6,8,10,12,14,16", "--frequency",
                     "10", "--duration", "30"});
   const std::uint16_t port = vb.waitReady();
   ASSERT_NE(port, 0) << vb.err();
-  const auto ready = std::chrono::steady_clock::now();  // the run starts after this line
 
   net::UdpConfig ucfg;
   ucfg.server_ip = kServer;
@@ -176,8 +179,8 @@ TEST_P(VboardBackend, RealTimeBlockPositionsFollowTheSineStimulus) {
     ASSERT_EQ((q[1] >> 24) & 0xFu, 0u);  // status: board id 0
     const double t = static_cast<double>(cycles) / 49.152e6;
     // Paced: simulated time never ahead of wall time (by more than one exchange, ~30 us).
-    ASSERT_LE(
-        t, std::chrono::duration<double>(std::chrono::steady_clock::now() - ready).count() + 0.001);
+    ASSERT_LE(t, std::chrono::duration<double>(std::chrono::steady_clock::now() - spawned).count() +
+                     0.001);
     for (int k = 0; k < 8; ++k) {
       const auto measured = static_cast<std::int64_t>(q[12 + k] & 0xFFFFFFu) - 0x800000;
       const auto predicted =
