@@ -2,9 +2,9 @@
 # The FPGA1394 board top through its KSZ8851 pins: the Verilated top (short chip reset, and the
 # reference timing in one test; see sim/rtl/board) against the KSZ8851 bus-functional model; lint
 # and synthesis of the top.
-# The QLA build at its pins (qla_top_pins.v: fpga1394_top InterfaceBoard = 1 with a pull, a drive
-# and an enable on every header pin), for what the core-level QLA tests cannot see (the header
-# mapping, the held lines, the DOUT lines, the PROM pins, the SD tristate).
+# The QLA build at its pins (qla_top_pins.v: fpga1394_top InterfaceBoard = 1 with a drive and an
+# enable on every header pin), for what the core-level QLA tests cannot see (the header mapping,
+# the held lines, the PROM pins, the SD tristate).
 petmoco_verilate(TARGET petmoco_rtl_qla_top_pins TOP qla_top_pins
                  FILELIST ${CMAKE_CURRENT_SOURCE_DIR}/qla_top_pins.f)
 target_link_libraries(petmoco_rtl_qla_top_pins PUBLIC petmoco_rtl_harness)
