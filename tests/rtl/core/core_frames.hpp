@@ -188,4 +188,15 @@ inline std::vector<std::uint8_t> fuzzFrame(std::mt19937_64& rng, int board_id, F
   return f;
 }
 
+/// Calls `f(address)` for every register of the board (channel 0), every channel register of
+/// channels 1-9 and every counter (0x4100-0x4117): the addresses a whole-board comparison reads.
+template <class F>
+void forEveryRegisterAddress(F&& f) {
+  for (std::uint16_t a = 0; a < 16; ++a) f(a);
+  for (std::uint16_t ch = 1; ch <= 9; ++ch) {
+    for (std::uint16_t off = 0; off < 16; ++off) f(static_cast<std::uint16_t>(ch << 4 | off));
+  }
+  for (std::uint16_t k = 0; k < 24; ++k) f(static_cast<std::uint16_t>(0x4100 + k));
+}
+
 }  // namespace petmoco::test

@@ -57,13 +57,7 @@ class CoreVsModel : public ::testing::Test {
 
   /// Every register of the board (channel 0), every channel register, every counter.
   void compareAllRegisters(const char* what) {
-    for (std::uint16_t a = 0; a < 16; ++a) readAndCompare(a, what);
-    for (std::uint16_t ch = 1; ch <= 9; ++ch) {
-      for (std::uint16_t off = 0; off < 16; ++off)
-        readAndCompare(static_cast<std::uint16_t>(ch << 4 | off), what);
-    }
-    for (std::uint16_t k = 0; k < 24; ++k)
-      readAndCompare(static_cast<std::uint16_t>(0x4100 + k), what);
+    forEveryRegisterAddress([&](std::uint16_t a) { readAndCompare(a, what); });
   }
 };
 
