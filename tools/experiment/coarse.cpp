@@ -3,6 +3,7 @@
 // "Coarse Motion Correction" and Fig. 8): tracking error, lag, clearance.
 #include "coarse.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -113,6 +114,33 @@ MeanSd column(const motion::Trajectory& tr, int what, std::size_t k, double end)
     x.push_back(what == 0 ? p.pose[k] : what == 1 ? p.velocity[k] : p.acceleration[k]);
   }
   return meanSd(x);
+}
+
+/// RMS of the input's x-y, xyz and rotation velocity and the x-y velocity's mean |v| / RMS over
+/// kSkipS <= t <= end (the trajectory's own velocity columns).
+struct InputSpeed {
+  double rms_xy = 0.0, rms_xyz = 0.0, rms_rot = 0.0, xy_mean_abs_over_rms = 0.0;
+};
+InputSpeed inputSpeed(const motion::Trajectory& tr, double end) {
+  double sum_xy = 0.0, sum_xyz = 0.0, sum_rot = 0.0, sum_abs_xy = 0.0;
+  std::size_t n = 0;
+  for (const auto& x : tr.samples) {
+    if (x.t < kSkipS || x.t > end) continue;
+    const double vxy = x.velocity[0] * x.velocity[0] + x.velocity[1] * x.velocity[1];
+    sum_abs_xy += std::sqrt(vxy);
+    sum_xy += vxy;
+    sum_xyz += vxy + x.velocity[2] * x.velocity[2];
+    sum_rot += x.velocity[3] * x.velocity[3] + x.velocity[4] * x.velocity[4] +
+               x.velocity[5] * x.velocity[5];
+    ++n;
+  }
+  const double nd = static_cast<double>(std::max<std::size_t>(n, 1));
+  InputSpeed v;
+  v.rms_xy = std::sqrt(sum_xy / nd);
+  v.rms_xyz = std::sqrt(sum_xyz / nd);
+  v.rms_rot = std::sqrt(sum_rot / nd);
+  v.xy_mean_abs_over_rms = sum_xy > 0.0 ? sum_abs_xy / nd / v.rms_xy : NAN;
+  return v;
 }
 
 /// The input with the paper's motion statistics: per axis, the motion about its linear trend
@@ -476,21 +504,8 @@ void runCoarse(Context& ctx) {
   // The mean errors per unit of input speed: mean error / (typical lag x RMS desired speed),
   // the RMS from the trajectory's velocity columns (t >= 1 s) and, for the paper, from Table 1's
   // D rows (mean^2 + SD^2). A follower that is a pure delay by the lag gives mean|v| / RMS(v).
-  double sum_xy = 0.0, sum_xyz = 0.0, sum_rot = 0.0, sum_abs_xy = 0.0;
-  std::size_t n_d = 0;
-  for (const auto& x : head.samples) {
-    if (x.t < kSkipS || x.t > res.end_s) continue;
-    const double vxy = x.velocity[0] * x.velocity[0] + x.velocity[1] * x.velocity[1];
-    sum_abs_xy += std::sqrt(vxy);
-    sum_xy += vxy;
-    sum_xyz += vxy + x.velocity[2] * x.velocity[2];
-    sum_rot += x.velocity[3] * x.velocity[3] + x.velocity[4] * x.velocity[4] +
-               x.velocity[5] * x.velocity[5];
-    ++n_d;
-  }
-  const double nd = static_cast<double>(std::max<std::size_t>(n_d, 1));
-  const double rms_xy = std::sqrt(sum_xy / nd), rms_xyz = std::sqrt(sum_xyz / nd);
-  const double rms_rot = std::sqrt(sum_rot / nd);
+  const InputSpeed speed = inputSpeed(head, res.end_s);
+  const double rms_xy = speed.rms_xy, rms_xyz = speed.rms_xyz, rms_rot = speed.rms_rot;
   const double norm_xy = meanSd(exy).mean / (tau * rms_xy);
   const double norm_xyz = meanSd(exyz).mean / (tau * rms_xyz);
   const double norm_rot = meanSd(erot).mean / (tau * rms_rot);
@@ -506,7 +521,7 @@ void runCoarse(Context& ctx) {
   r.metric({"pure delay by the lag: mean x-y error per lag x input speed", "",
             meanSd(delay_xy).mean / (tau * rms_xy), NAN, NAN, NAN,
             "mean|v| / RMS(v) of this input's x-y velocity, in effect"});
-  const double mean_abs_over_rms = sum_abs_xy / nd / rms_xy;
+  const double mean_abs_over_rms = speed.xy_mean_abs_over_rms;
   // Fidelity against the paper's coarse figures (issue: within +-30 %, or the documented
   // difference that explains the gap), said part by part with this run's numbers.
   {
@@ -514,10 +529,9 @@ void runCoarse(Context& ctx) {
       const char* name;
       double run, paper;
     };
-    const auto verdict = [](const Check* checks, std::size_t n) {
+    const auto verdict = [](const std::array<Check, 7>& checks) {
       std::string within, outside, unmeasured;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Check& c = checks[i];
+      for (const Check& c : checks) {
         // No value (e.g. no 2 s lag window before the statistics end at a stop).
         if (!std::isfinite(c.run)) {
           unmeasured += (unmeasured.empty() ? "" : ", ") + std::string(c.name);
@@ -532,36 +546,25 @@ void runCoarse(Context& ctx) {
              "; outside: " + (outside.empty() ? std::string("none") : outside) +
              (unmeasured.empty() ? std::string() : "; not measured: " + unmeasured);
     };
-    const Check checks[] = {
-        {"x-y max", maxOf(exy), 14.5},      {"x-y mean", meanSd(exy).mean, 5.8},
-        {"xyz max", maxOf(exyz), 15.7},     {"xyz mean", meanSd(exyz).mean, 6.6},
-        {"rotation max", maxOf(erot), 3.8}, {"rotation mean", meanSd(erot).mean, 1.1},
-        {"typical lag", 1e3 * tau, 55.0},
+    // The paper's seven coarse figures beside a run's.
+    const auto checksOf = [](const CoarseResult& c) {
+      return std::array<Check, 7>{{
+          {"x-y max", maxOf(c.exy), 14.5},
+          {"x-y mean", meanSd(c.exy).mean, 5.8},
+          {"xyz max", maxOf(c.exyz), 15.7},
+          {"xyz mean", meanSd(c.exyz).mean, 6.6},
+          {"rotation max", maxOf(c.erot), 3.8},
+          {"rotation mean", meanSd(c.erot).mean, 1.1},
+          {"typical lag", 1e3 * c.typical_lag_s, 55.0},
+      }};
     };
-    const Check scaled_checks[] = {
-        {"x-y max", maxOf(sres.exy), 14.5},
-        {"x-y mean", meanSd(sres.exy).mean, 5.8},
-        {"xyz max", maxOf(sres.exyz), 15.7},
-        {"xyz mean", meanSd(sres.exyz).mean, 6.6},
-        {"rotation max", maxOf(sres.erot), 3.8},
-        {"rotation mean", meanSd(sres.erot).mean, 1.1},
-        {"typical lag", 1e3 * sres.typical_lag_s, 55.0},
-    };
+    const std::array<Check, 7> checks = checksOf(res), scaled_checks = checksOf(sres);
     const double stages = b.measurement_s + b.sample_age_s + b.filter_s + b.robot_s;
     // Whether what is left of the x-y mean's gap on the paper-statistics input is in the input
     // (a pure delay by the paper's lag already leaves more than the paper's mean) or in the loop.
     const double scaled_delay = meanSd(sres.paper_delay_xy).mean;
     // mean |v| / RMS(v) of the scaled input's x-y velocity over the statistics' span.
-    double scaled_abs = 0.0, scaled_sq = 0.0, scaled_n = 0.0;
-    for (const auto& x : scaled.samples) {
-      if (x.t < kSkipS || x.t > sres.end_s) continue;
-      const double v2 = x.velocity[0] * x.velocity[0] + x.velocity[1] * x.velocity[1];
-      scaled_abs += std::sqrt(v2);
-      scaled_sq += v2;
-      scaled_n += 1.0;
-    }
-    const double scaled_ratio =
-        scaled_sq > 0.0 ? scaled_abs / std::sqrt(scaled_n * scaled_sq) : NAN;
+    const double scaled_ratio = inputSpeed(scaled, sres.end_s).xy_mean_abs_over_rms;
     const std::string rest =
         scaled_delay > kPaperMeanXyMm
             ? "So what is left of the means is not a plant difference: no follower with the "
@@ -593,12 +596,12 @@ void runCoarse(Context& ctx) {
         "same controller gives %s. (3) On that input a pure delay by the paper's own 55 ms "
         "leaves an x-y mean of %.2f mm (the paper's loop: 5.8 mm; that input's mean |v| / RMS "
         "is %.2f, %s's %.2f). %s",
-        verdict(checks, 7).c_str(), 1e3 * tau, 1e3 * b.measurement_s, 1e3 * b.sample_age_s,
+        verdict(checks).c_str(), 1e3 * tau, 1e3 * b.measurement_s, 1e3 * b.sample_age_s,
         1e3 * b.filter_s, 1e3 * b.robot_s, 1e3 * stages, cfg.ur5.compensation.kp_translation_per_s,
         b.mean_k_e_t, 1e3 * b.rest_s, column(head, 1, 0, res.end_s).sd / kTable1[0].d[3],
         column(head, 1, 1, res.end_s).sd / kTable1[1].d[3],
         column(head, 1, 2, res.end_s).sd / kTable1[2].d[3], scale[0], scale[1], scale[2], scale[3],
-        scale[4], scale[5], verdict(scaled_checks, 7).c_str(), meanSd(sres.paper_delay_xy).mean,
+        scale[4], scale[5], verdict(scaled_checks).c_str(), meanSd(sres.paper_delay_xy).mean,
         scaled_ratio, input_name.c_str(), mean_abs_over_rms, rest.c_str());
     ctx.note(fid);
   }
